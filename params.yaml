@@ -1,0 +1,64 @@
+# auvid pipeline parameters: `seed`, then one section per stage in pipeline order.
+# Every value is validated when a stage reads it (src/auvid/params.py); all keys are required.
+seed: 2022
+
+simulate:
+  dt: 0.1                  # s, data rate of every log
+  substeps: 5              # RK4 steps per sample (h = dt / substeps = 0.02 s)
+  ident_samples: 5010      # identification trajectory: 4990 pairs at time step 20 (paper)
+  test_samples: 1010       # independent test trajectory (its own excitation seed)
+  initial: {z: 50.0, u: 1.5, n: 900.0}   # start depth (m), surge (m/s), propeller (rpm)
+  excitation:              # piecewise-constant random commands, each channel its own hold time
+    rpm: [600, 1500]
+    rudder_deg: [-15, 15]
+    stern_deg: [-10, 10]
+    hold_s: [2.0, 10.0]
+  depth_hold:              # weak loop under the excitation keeps depth and pitch bounded
+    z_ref: 50.0            # m
+    depth_gain: 0.02       # rad of stern plane per m of depth error
+    pitch_gain: 0.3        # rad of stern plane per rad of pitch
+  envelope:                # a run that leaves it stops with an error
+    max_pitch_deg: 45.0
+    min_depth_m: 5.0
+  noise:                   # 1-sigma white sensor noise of the recorded logs, SI units
+    position: 0.02         # m (x, y, z)
+    attitude: 0.001        # rad (phi, theta, psi)
+    velocity: 0.005        # m/s (u, v, w)
+    rate: 0.001            # rad/s (p, q, r)
+  faults:                  # the faulty field-like log data/raw/ident_faulty.csv
+    dropout_rate: 0.01     # fraction of rows whose sensor channels are lost (NaN)
+    spike_rate: 0.005      # fraction of rows with a spike in one sensor channel
+    spike_size: 3.0        # spike height, in standard deviations of that channel's signal
+    frozen_runs: 5         # number of times one sensor channel freezes
+    frozen_length: 4       # samples a frozen channel repeats its last value
+    duplicate_rate: 0.005  # fraction of rows logged twice
+    out_of_order_rate: 0.005  # fraction of rows swapped with their successor
+    time_jitter_s: 0.002   # 1-sigma timestamp jitter
+
+prepare:
+  source: simulated        # `simulated`, or the path of a field log, e.g. data/external/trial.csv
+  test_source: null        # field logs: a second log for the test split; null holds out the tail
+  test_fraction: 0.2       # share of a field log held out as test when test_source is null
+  columns: {}              # field-log column -> log-format column, e.g. {roll: phi, rpm: n}
+  angle_unit: rad          # rad | deg: unit of phi theta psi p q r delta_r delta_s in the log
+  propeller_unit: rpm      # rpm | rps: unit of n in the log
+  min_rows: 100            # fewer rows than this is an error
+  max_gap_s: 0.5           # gaps up to this are interpolated; longer ones split the log
+  spike_threshold: 12.0    # robust z-score (in MAD units) beyond which a reading is a spike
+  spike_window: 5          # samples in the rolling median of the spike filter
+  frozen_samples: 4        # this many identical readings in a row is a frozen sensor (0: off)
+
+window:
+  n_train: 4000            # first windows of the identification log train; the rest validate
+
+train:
+  epochs: 20
+  learning_rate: 0.001
+  device: auto             # auto | cpu | cuda
+
+search:
+  space:                   # the paper's grid (Table 2)
+    n_n1: [50, 100, 150, 200]
+    n_n2: [50, 100, 150, 200]
+    batch_size: [8, 16, 32, 64]
+    time_step: [5, 10, 15, 20]

@@ -1,0 +1,123 @@
+"""Cleaning what real sensors produce, on a log already in the log format.
+
+In order: drop rows without a time, sort out-of-order rows, drop duplicated timestamps, unwrap the
+heading, blank frozen readings and spikes, then resample every channel onto the fixed grid
+t0 + k dt. A gap up to `max_gap_s` is bridged by interpolation (zero-order hold for the commands,
+which are piecewise constant); a longer gap is never bridged: it ends a segment, and windows never
+cross segments. Every row or cell touched is counted under its reason.
+"""
+
+import warnings
+
+import numpy as np
+import pandas as pd
+from numpy.lib.stride_tricks import sliding_window_view
+
+from auvid.logformat import LOG_COLUMNS
+from auvid.params import Prepare
+from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
+
+ON_GRID = 0.25  # a sample within this fraction of dt of a grid time is a reading of that time
+
+
+def clean_log(log: pd.DataFrame, cfg: Prepare, dt: float) -> tuple[pd.DataFrame, dict[str, int]]:
+    """Return (cleaned table with LOG_COLUMNS and a `segment` column, counts per reason)."""
+    counts = {"rows_in": len(log)}
+    timed = log["t"].notna()
+    counts["nan_time_rows"] = int((~timed).sum())
+    log = log[timed]
+    t = log["t"].to_numpy()
+    counts["out_of_order_rows"] = int((t < np.maximum.accumulate(t)).sum())
+    log = log.sort_values("t", kind="stable")
+    duplicate = np.r_[False, np.diff(log["t"].to_numpy()) < 1e-3 * dt]
+    counts["duplicate_rows"] = int(duplicate.sum())
+    log = log[~duplicate].reset_index(drop=True)
+    counts["nan_rows"] = int(log[list(STATE_NAMES + CONTROL_NAMES)].isna().any(axis=1).sum())
+
+    sensors = log[list(STATE_NAMES)].copy()
+    psi = sensors["psi"]
+    sensors.loc[psi.notna(), "psi"] = np.unwrap(psi.dropna().to_numpy())
+    frozen = frozen_mask(sensors, cfg.frozen_samples)
+    sensors = sensors.mask(frozen)
+    spikes = spike_mask(sensors, cfg.spike_window, cfg.spike_threshold)
+    sensors = sensors.mask(spikes)
+    counts["frozen_cells"] = int(frozen.to_numpy().sum())
+    counts["spike_cells"] = int(spikes.to_numpy().sum())
+
+    t = log["t"].to_numpy()
+    grid = t[0] + dt * np.arange(int(round((t[-1] - t[0]) / dt)) + 1)
+    columns, filled, repaired = {"t": grid}, [], []
+    for name in LOG_COLUMNS[1:]:
+        source = sensors[name] if name in sensors else log[name]
+        hold = name in CONTROL_NAMES
+        values, ok, bridged = resample(t, source.to_numpy(), grid, dt, cfg.max_gap_s, hold)
+        columns[name] = values
+        filled.append(ok)
+        repaired.append(bridged)
+    keep = np.all(filled, axis=0)
+    counts["repaired_rows"] = int((np.any(repaired, axis=0) & keep).sum())
+    counts["gap_rows"] = int((~keep).sum())
+    table = pd.DataFrame(columns)
+    table["segment"] = np.cumsum(~keep)  # constant between dropped rows
+    table = table[keep].reset_index(drop=True)
+    table["segment"] = pd.factorize(table["segment"])[0]
+    counts["segments"] = int(table["segment"].nunique())
+    counts["rows_out"] = len(table)
+    return table, counts
+
+
+def frozen_mask(sensors: pd.DataFrame, run_length: int) -> pd.DataFrame:
+    """True for every reading that repeats the previous one in a run of at least `run_length`
+    identical readings (the first of the run is the last genuine one). 0 turns it off."""
+    if run_length == 0:
+        return pd.DataFrame(False, index=sensors.index, columns=sensors.columns)
+    same = sensors.eq(sensors.shift())
+    run_id = (~same).cumsum()
+    sizes = run_id.apply(lambda ids: ids.map(ids.value_counts()))
+    return same & (sizes >= run_length)
+
+
+def spike_mask(sensors: pd.DataFrame, window: int, threshold: float) -> pd.DataFrame:
+    """Hampel-type filter that follows trends: each reading is predicted by the median of its
+    `window - 1` neighbours after removing the local slope (the median first difference), so a
+    steadily growing channel such as x is not mistaken for spikes. A reading further than
+    `threshold` robust standard deviations (1.4826 MAD of the channel's residuals) is a spike."""
+    half = window // 2
+    offsets = np.delete(np.arange(-half, half + 1), half)
+    x = sensors.to_numpy(dtype=float)
+    padded = np.pad(x, ((half, half), (0, 0)), mode="reflect", reflect_type="odd")
+    around = np.delete(sliding_window_view(padded, 2 * half + 1, axis=0), half, axis=-1)
+    steps = sliding_window_view(np.diff(padded, axis=0), 2 * half, axis=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN neighbourhoods stay NaN
+        slope = np.nanmedian(steps, axis=-1, keepdims=True)
+        residual = x - np.nanmedian(around - offsets * slope, axis=-1)
+        mad = np.nanmedian(np.abs(residual - np.nanmedian(residual, axis=0)), axis=0)
+    spikes = np.abs(residual) > threshold * 1.4826 * mad
+    return pd.DataFrame(spikes, index=sensors.index, columns=sensors.columns)
+
+
+def resample(
+    t: np.ndarray, x: np.ndarray, grid: np.ndarray, dt: float, max_gap: float, hold: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One channel onto the grid. Returns (values, filled, bridged): `filled` is False inside a
+    gap longer than `max_gap`; `bridged` marks grid times with no reading of their own."""
+    ok = ~np.isnan(x)
+    tv, xv = t[ok], x[ok]
+    if len(tv) == 0:
+        nothing = np.zeros(len(grid), dtype=bool)
+        return np.full(len(grid), np.nan), nothing, nothing
+    tol = ON_GRID * dt
+    hi = np.clip(np.searchsorted(tv, grid), 0, len(tv) - 1)
+    lo = np.clip(hi - 1, 0, len(tv) - 1)
+    nearest = np.where(np.abs(tv[hi] - grid) <= np.abs(tv[lo] - grid), hi, lo)
+    read = np.abs(tv[nearest] - grid) <= tol
+    inside = (tv[lo] <= grid) & (grid <= tv[hi])
+    bridged = ~read & inside & (tv[hi] - tv[lo] <= max_gap + tol)
+    filled = read | bridged
+    if hold:
+        last = np.clip(np.searchsorted(tv, grid + tol, side="right") - 1, 0, len(tv) - 1)
+        values = xv[last]
+    else:
+        values = np.interp(grid, tv, xv)
+    return np.where(filled, values, np.nan), filled, bridged

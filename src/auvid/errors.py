@@ -1,0 +1,19 @@
+"""One exception type for every problem a user can fix, and the wrapper that turns it into a
+one-line message and a non-zero exit in the stage scripts."""
+
+import sys
+from collections.abc import Callable
+
+
+class AuvidError(Exception):
+    """A problem with the user's input (params, a log, an envelope); the message says the fix."""
+
+
+def run_stage(main: Callable[..., object], *args: str) -> int:
+    """Call a stage's main; an AuvidError becomes `error: <message>` on stderr and exit code 1."""
+    try:
+        main(*args)
+    except AuvidError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    return 0

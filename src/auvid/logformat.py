@@ -1,0 +1,127 @@
+"""The one CSV log format of every trajectory, simulated or recorded on a vehicle, and reading it.
+
+Columns (SI units): t [s]; x y z [m, NED, z down]; phi theta psi [rad, psi unwrapped];
+u v w [m/s, body]; p q r [rad/s, body]; n [rpm]; delta_r delta_s [rad].
+A field log with other names or units is read through `prepare.columns`, `prepare.angle_unit`
+and `prepare.propeller_unit`.
+"""
+
+import difflib
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pandera.pandas as pa
+
+from auvid.errors import AuvidError
+from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
+
+LOG_COLUMNS = ("t", *STATE_NAMES, *CONTROL_NAMES)
+ANGLE_COLUMNS = ("phi", "theta", "psi", "p", "q", "r", "delta_r", "delta_s")
+CSV_FLOAT_FORMAT = "%.10g"
+
+NUMERIC = pa.DataFrameSchema({c: pa.Column(float, coerce=True, nullable=True) for c in LOG_COLUMNS})
+
+
+def _below(limit: float, hint: str) -> pa.Check:
+    # The 99th percentile, not the maximum, so that a few spikes do not look like a unit error.
+    return pa.Check(lambda s: bool(s.abs().quantile(0.99) <= limit), error=hint)
+
+
+_DEG = "looks like degrees; set prepare.angle_unit: deg"
+_LIMITS = {  # column: (largest plausible |value| in SI units, what a larger one means)
+    "phi": (math.pi / 2, _DEG),
+    "theta": (math.pi / 2, _DEG),
+    "delta_r": (0.7, _DEG),
+    "delta_s": (0.7, _DEG),
+    "p": (math.pi, _DEG + " (deg/s)"),
+    "q": (math.pi, _DEG + " (deg/s)"),
+    "r": (math.pi, _DEG + " (deg/s)"),
+    "n": (1e4, "is not in rpm; set prepare.propeller_unit: rps"),
+    "u": (20.0, "is not in m/s"),
+}
+PLAUSIBLE = pa.DataFrameSchema(
+    {c: pa.Column(checks=_below(*limit), nullable=True) for c, limit in _LIMITS.items()}
+)
+
+
+def read_log(
+    path: str | Path,
+    columns: dict[str, str] | None = None,
+    angle_unit: str = "rad",
+    propeller_unit: str = "rpm",
+    min_rows: int = 2,
+) -> pd.DataFrame:
+    """Read a log into the log format (float columns in LOG_COLUMNS order, SI units).
+
+    Raises AuvidError with the file, the column or row, and the fix for: an unreadable or empty
+    file, too few rows, a missing column, a non-numeric value, a time column that cannot order
+    the rows, and units that are not plausible.
+    """
+    path = Path(path)
+    try:
+        raw = pd.read_csv(path, skipinitialspace=True)
+    except FileNotFoundError:
+        raise AuvidError(f"{path}: file not found; check prepare.source") from None
+    except pd.errors.EmptyDataError:
+        raise AuvidError(f"{path}: the file is empty; it needs a header row and data") from None
+    except pd.errors.ParserError as exc:
+        raise AuvidError(f"{path}: not a readable CSV table ({exc})") from None
+    raw = raw.rename(columns=lambda c: str(c).strip()).rename(columns=columns or {})
+    _require_columns(path, raw)
+    if len(raw) < min_rows:
+        raise AuvidError(
+            f"{path}: {len(raw)} data rows; at least {min_rows} are needed (prepare.min_rows)"
+        )
+    try:
+        table = NUMERIC.validate(raw[list(LOG_COLUMNS)], lazy=True)
+    except pa.errors.SchemaErrors as exc:
+        raise AuvidError(_first_bad_value(path, exc.failure_cases)) from None
+    _require_orderable_time(path, table["t"])
+    if angle_unit == "deg":
+        table[list(ANGLE_COLUMNS)] = np.radians(table[list(ANGLE_COLUMNS)])
+    if propeller_unit == "rps":
+        table["n"] *= 60.0
+    try:
+        PLAUSIBLE.validate(table, lazy=True)
+    except pa.errors.SchemaErrors as exc:
+        case = exc.failure_cases.iloc[0]
+        raise AuvidError(f"{path}: column '{case['column']}' {case['check']}") from None
+    return table
+
+
+def _require_columns(path: Path, raw: pd.DataFrame) -> None:
+    missing = [c for c in LOG_COLUMNS if c not in raw.columns]
+    if not missing:
+        return
+    spare = [c for c in raw.columns if c not in LOG_COLUMNS]
+    name = missing[0]
+    close = difflib.get_close_matches(name, spare, n=1, cutoff=0.5)
+    seen = f"; found '{close[0]}'" if close else ""
+    mapping = f"{{{close[0] if close else 'your_name'}: {name}}}"
+    raise AuvidError(
+        f"{path}: column '{name}' is missing{seen} (missing: {', '.join(missing)}); rename it or "
+        f"map it with prepare.columns: {mapping}"
+    )
+
+
+def _first_bad_value(path: Path, cases: pd.DataFrame) -> str:
+    case = cases.dropna(subset=["index"]).sort_values("index").iloc[0]
+    row = int(case["index"])
+    return (
+        f"{path}: column '{case['column']}', data row {row + 1} (line {row + 2}): "
+        f"{case['failure_case']!r} is not a number; correct or delete that row"
+    )
+
+
+def _require_orderable_time(path: Path, t: pd.Series) -> None:
+    if t.notna().sum() < 2 or t.nunique() < 2:
+        raise AuvidError(
+            f"{path}: column 't' is constant or empty, so it cannot order the rows; "
+            "it must hold the sample time in seconds"
+        )
+
+
+def write_log(table: pd.DataFrame, path: str | Path) -> None:
+    table.to_csv(path, index=False, float_format=CSV_FLOAT_FORMAT)

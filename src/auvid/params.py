@@ -1,0 +1,161 @@
+"""params.yaml, validated when read: a wrong type, an out-of-range value or an unknown key stops
+the stage with a message that names the key. One model per params section, in pipeline order."""
+
+from pathlib import Path
+from typing import Annotated, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from auvid.errors import AuvidError
+
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+Rate = Annotated[float, Field(ge=0, lt=0.2)]
+Range = Annotated[list[float], Field(min_length=2, max_length=2)]
+Grid = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=1)]
+
+
+class Section(BaseModel):
+    """Every key is required (params.yaml is the one place defaults live); unknown keys fail."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
+
+
+def _ascending(value: list[float]) -> list[float]:
+    if value[0] > value[1]:
+        raise ValueError(f"must be [low, high] with low <= high, got {value}")
+    return value
+
+
+class Excitation(Section):
+    rpm: Range
+    rudder_deg: Range
+    stern_deg: Range
+    hold_s: Range
+
+    _check = field_validator("rpm", "rudder_deg", "stern_deg", "hold_s")(_ascending)
+
+
+class Initial(Section):
+    z: Positive
+    u: NonNegative
+    n: NonNegative
+
+
+class DepthHold(Section):
+    z_ref: Positive
+    depth_gain: NonNegative  # rad of stern plane per m of depth error
+    pitch_gain: NonNegative  # rad of stern plane per rad of pitch
+
+
+class Envelope(Section):
+    max_pitch_deg: Annotated[float, Field(gt=0, lt=90)]
+    min_depth_m: NonNegative
+
+
+class Noise(Section):
+    position: NonNegative
+    attitude: NonNegative
+    velocity: NonNegative
+    rate: NonNegative
+
+
+class Faults(Section):
+    dropout_rate: Rate
+    spike_rate: Rate
+    spike_size: Positive
+    frozen_runs: Annotated[int, Field(ge=0)]
+    frozen_length: Annotated[int, Field(ge=2)]
+    duplicate_rate: Rate
+    out_of_order_rate: Rate
+    time_jitter_s: NonNegative
+
+
+class Simulate(Section):
+    dt: Positive
+    substeps: Annotated[int, Field(ge=2)]
+    ident_samples: Annotated[int, Field(ge=50)]
+    test_samples: Annotated[int, Field(ge=50)]
+    initial: Initial
+    excitation: Excitation
+    depth_hold: DepthHold
+    envelope: Envelope
+    noise: Noise
+    faults: Faults
+
+
+class Prepare(Section):
+    source: str
+    test_source: str | None
+    test_fraction: Annotated[float, Field(gt=0, lt=1)]
+    columns: dict[str, str]
+    angle_unit: Literal["rad", "deg"]
+    propeller_unit: Literal["rpm", "rps"]
+    min_rows: Annotated[int, Field(ge=2)]
+    max_gap_s: Positive
+    spike_threshold: Positive
+    spike_window: Annotated[int, Field(ge=3)]
+    frozen_samples: Annotated[int, Field(ge=0)]
+
+
+class Window(Section):
+    n_train: Annotated[int, Field(ge=1)]
+
+
+class Train(Section):
+    epochs: Annotated[int, Field(ge=1)]
+    learning_rate: Positive
+    device: Literal["auto", "cpu", "cuda"]
+
+
+class Space(Section):
+    n_n1: Grid
+    n_n2: Grid
+    batch_size: Grid
+    time_step: Grid
+
+
+class Search(Section):
+    space: Space
+
+
+class Params(Section):
+    seed: Annotated[int, Field(ge=0)]
+    simulate: Simulate
+    prepare: Prepare
+    window: Window
+    train: Train
+    search: Search
+
+    @model_validator(mode="after")
+    def _windows_fit(self) -> "Params":
+        longest = max(self.search.space.time_step)
+        if self.prepare.source == "simulated" and self.simulate.test_samples < longest + 2:
+            raise ValueError(
+                f"simulate.test_samples = {self.simulate.test_samples} leaves no test window at "
+                f"time step {longest}; raise it to at least {longest + 2}"
+            )
+        return self
+
+
+def load_params(path: str | Path = "params.yaml") -> Params:
+    """Read and validate params.yaml; raises AuvidError naming the file, the key and the fix."""
+    path = Path(path)
+    try:
+        raw = yaml.safe_load(path.read_text()) or {}
+    except FileNotFoundError:
+        raise AuvidError(f"{path}: not found; run from the project root") from None
+    except yaml.YAMLError as exc:
+        raise AuvidError(f"{path}: not valid YAML: {exc}") from None
+    try:
+        return Params.model_validate(raw)
+    except ValidationError as exc:
+        raise AuvidError(f"{path}: " + "; ".join(_describe(e) for e in exc.errors())) from None
+
+
+def _describe(error: dict) -> str:
+    key = ".".join(str(part) for part in error["loc"]) or "(top level)"
+    if error["type"] == "extra_forbidden":
+        return f"{key}: unknown key; remove it or check its spelling against the README"
+    return f"{key}: {error['msg'].removeprefix('Value error, ')} (got {error.get('input')!r})"

@@ -1,0 +1,183 @@
+"""Fixed-step RK4 simulation of the vehicle under piecewise-constant random excitation.
+
+Commands are held over each data interval dt; the integrator takes `substeps` RK4 steps inside it
+(VEHICLE.md: never integrate at h = dt). A weak depth/pitch-hold loop is added to the random
+stern-plane command so that long runs stay in the envelope; the sum is what the log records.
+"""
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from tqdm import tqdm
+
+from auvid.errors import AuvidError
+from auvid.params import Noise as NoiseParams
+from auvid.params import Simulate as SimulateParams
+from auvid.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
+
+SENSOR_GROUPS = {
+    "position": ("x", "y", "z"),
+    "attitude": ("phi", "theta", "psi"),
+    "velocity": ("u", "v", "w"),
+    "rate": ("p", "q", "r"),
+}
+
+
+class EnvelopeError(AuvidError):
+    """The simulated vehicle left its operating envelope (steep pitch, surfacing, or blow-up)."""
+
+
+@dataclass(frozen=True)
+class Excitation:
+    rpm: tuple[float, float]
+    rudder_rad: tuple[float, float]
+    stern_rad: tuple[float, float]
+    hold_s: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class DepthHold:
+    """delta_s += -depth_gain * (z - z_ref) + pitch_gain * theta (rad/m, rad/rad)."""
+
+    z_ref: float
+    depth_gain: float
+    pitch_gain: float
+
+    def stern_correction(self, state: np.ndarray) -> float:
+        return -self.depth_gain * (state[2] - self.z_ref) + self.pitch_gain * state[4]
+
+
+@dataclass(frozen=True)
+class Envelope:
+    max_pitch_rad: float
+    min_depth_m: float
+
+
+def rk4_step(f: Callable, state: np.ndarray, command: np.ndarray, h: float) -> np.ndarray:
+    k1 = f(state, command)
+    k2 = f(state + 0.5 * h * k1, command)
+    k3 = f(state + 0.5 * h * k2, command)
+    k4 = f(state + h * k3, command)
+    return state + (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
+def random_commands(exc: Excitation, n_samples: int, dt: float, rng: np.random.Generator):
+    """(n_samples, 3) piecewise-constant commands; each channel holds for its own random time,
+    rounded to a whole number of samples."""
+    lo_hold = max(1, round(exc.hold_s[0] / dt))
+    hi_hold = max(lo_hold, round(exc.hold_s[1] / dt))
+    out = np.empty((n_samples, 3))
+    for j, (lo, hi) in enumerate([exc.rpm, exc.rudder_rad, exc.stern_rad]):
+        k = 0
+        while k < n_samples:
+            hold = int(rng.integers(lo_hold, hi_hold + 1))
+            out[k : k + hold, j] = rng.uniform(lo, hi)
+            k += hold
+    return out
+
+
+def simulate(
+    model: VehicleModel,
+    initial: np.ndarray,
+    commands: np.ndarray,
+    dt: float,
+    substeps: int,
+    depth_hold: DepthHold | None = None,
+    envelope: Envelope | None = None,
+    progress: str | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Integrate from `initial` (15 numbers) under `commands` (N, 3), one row held per sample.
+
+    Returns the states at the N sample times (N, 15) and the commands actually applied (N, 3),
+    which include the depth-hold correction and are clipped to the actuator limits.
+    """
+    c = model.c
+    limits_lo = np.array([0.0, -c.delta_max_rad, -c.delta_max_rad])
+    limits_hi = np.array([c.n_max_rpm, c.delta_max_rad, c.delta_max_rad])
+    states = np.empty((len(commands), 15))
+    applied = np.empty_like(commands, dtype=float)
+    state = np.asarray(initial, dtype=float).copy()
+    h = dt / substeps
+    for k in tqdm(range(len(commands)), desc=progress, disable=progress is None, mininterval=1):
+        _check_envelope(state, k * dt, envelope)
+        states[k] = state
+        command = np.array(commands[k], dtype=float)
+        if depth_hold is not None:
+            command[2] += depth_hold.stern_correction(state)
+        command = np.clip(command, limits_lo, limits_hi)
+        applied[k] = command
+        for _ in range(substeps):
+            state = rk4_step(model.derivatives, state, command, h)
+    return states, applied
+
+
+def _check_envelope(state: np.ndarray, t: float, envelope: Envelope | None) -> None:
+    if not np.all(np.isfinite(state)):
+        raise EnvelopeError(f"simulation blew up at t = {t:.1f} s (non-finite state)")
+    if envelope is None:
+        return
+    if abs(state[4]) > envelope.max_pitch_rad:
+        raise EnvelopeError(
+            f"pitch reached {np.degrees(state[4]):.1f} deg at t = {t:.1f} s, beyond "
+            f"simulate.envelope.max_pitch_deg = {np.degrees(envelope.max_pitch_rad):.0f}; narrow "
+            "simulate.excitation.stern_deg or raise simulate.depth_hold.pitch_gain"
+        )
+    if state[2] < envelope.min_depth_m:
+        raise EnvelopeError(
+            f"depth reached {state[2]:.1f} m at t = {t:.1f} s, above "
+            f"simulate.envelope.min_depth_m = {envelope.min_depth_m}; raise "
+            "simulate.depth_hold.depth_gain or simulate.depth_hold.z_ref"
+        )
+
+
+def to_log(states: np.ndarray, commands: np.ndarray, dt: float) -> pd.DataFrame:
+    """A trajectory as a table in the log format (t, 12 states, 3 commands; SI units)."""
+    table = pd.DataFrame(states[:, :12], columns=list(STATE_NAMES))
+    table.insert(0, "t", np.arange(len(states)) * dt)
+    for j, name in enumerate(CONTROL_NAMES):
+        table[name] = commands[:, j]
+    return table
+
+
+def simulate_trial(
+    model: VehicleModel, cfg: SimulateParams, n_samples: int, rng: np.random.Generator, name: str
+) -> pd.DataFrame:
+    """One random-excitation trial from the `simulate` params: the noise-free truth log."""
+    exc = cfg.excitation
+    excitation = Excitation(
+        rpm=tuple(exc.rpm),
+        rudder_rad=tuple(np.radians(exc.rudder_deg)),
+        stern_rad=tuple(np.radians(exc.stern_deg)),
+        hold_s=tuple(exc.hold_s),
+    )
+    commands = random_commands(excitation, n_samples, cfg.dt, rng)
+    initial = np.zeros(15)
+    initial[[2, 6, 12]] = cfg.initial.z, cfg.initial.u, cfg.initial.n
+    hold = cfg.depth_hold
+    envelope = Envelope(np.radians(cfg.envelope.max_pitch_deg), cfg.envelope.min_depth_m)
+    try:
+        states, applied = simulate(
+            model,
+            initial,
+            commands,
+            cfg.dt,
+            cfg.substeps,
+            DepthHold(hold.z_ref, hold.depth_gain, hold.pitch_gain),
+            envelope,
+            progress=f"simulate {name}",
+        )
+    except EnvelopeError as exc:
+        raise EnvelopeError(f"{name} trajectory: {exc}") from None
+    return to_log(states, applied, cfg.dt)
+
+
+def add_sensor_noise(truth: pd.DataFrame, noise: NoiseParams, rng: np.random.Generator):
+    """The recorded log: truth plus white noise per sensor group; commands are recorded exactly."""
+    sigma = {"position": noise.position, "attitude": noise.attitude}
+    sigma |= {"velocity": noise.velocity, "rate": noise.rate}
+    recorded = truth.copy()
+    for group, names in SENSOR_GROUPS.items():
+        recorded[list(names)] += rng.normal(0.0, sigma[group], (len(truth), len(names)))
+    return recorded

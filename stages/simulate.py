@@ -1,0 +1,53 @@
+"""Simulate the Sailfish-210 AUV under random excitation.
+
+Reads params.yaml (seed, simulate). Writes to OUT_DIR (data/raw/):
+  ident_truth.csv, ident_recorded.csv  identification trajectory, noise-free and with sensor noise
+  test_truth.csv, test_recorded.csv    independent test trajectory (its own excitation seed)
+  ident_faulty.csv, ident_faulty.json  a faulty field-like copy of ident_recorded and its faults
+"""
+
+import argparse
+import sys
+
+import numpy as np
+
+from auvid.errors import run_stage
+from auvid.faults import inject_faults
+from auvid.logformat import write_log
+from auvid.outputs import staged_dir, write_json
+from auvid.params import load_params
+from auvid.simulation import add_sensor_noise, simulate_trial
+from auvid.vehicle import VehicleModel
+
+STREAMS = {"ident": 0, "test": 1, "faults": 2}  # one random stream per product, from one seed
+
+
+def main(out_dir: str, params_path: str = "params.yaml") -> None:
+    params = load_params(params_path)
+    cfg = params.simulate
+    model = VehicleModel()
+    logs = {}
+    for name, n_samples in [("ident", cfg.ident_samples), ("test", cfg.test_samples)]:
+        rng = np.random.default_rng([params.seed, STREAMS[name]])
+        truth = simulate_trial(model, cfg, n_samples, rng, name)
+        logs[f"{name}_truth"] = truth
+        logs[f"{name}_recorded"] = add_sensor_noise(truth, cfg.noise, rng)
+    rng = np.random.default_rng([params.seed, STREAMS["faults"]])
+    logs["ident_faulty"], injected = inject_faults(logs["ident_recorded"], cfg.faults, rng)
+
+    with staged_dir(out_dir) as tmp:
+        for name, table in logs.items():
+            write_log(table, tmp / f"{name}.csv")
+        write_json(tmp / "ident_faulty.json", injected)
+    ident = logs["ident_truth"]
+    print(
+        f"simulate: {len(ident)} + {len(logs['test_truth'])} samples at {cfg.dt} s; "
+        f"ident depth {ident.z.min():.1f}-{ident.z.max():.1f} m, "
+        f"|pitch| <= {np.degrees(ident.theta.abs().max()):.1f} deg -> {out_dir}"
+    )
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("out_dir", help="output folder, e.g. data/raw")
+    sys.exit(run_stage(main, parser.parse_args().out_dir))
