@@ -37,6 +37,7 @@ simulate:
 
 prepare:
   source: simulated        # `simulated`, or the path of a field log, e.g. data/external/trial.csv
+  dt: 0.1                  # s, every log is resampled to this fixed interval
   test_source: null        # field logs: a second log for the test split; null holds out the tail
   test_fraction: 0.2       # share of a field log held out as test when test_source is null
   columns: {}              # field-log column -> log-format column, e.g. {roll: phi, rpm: n}

@@ -23,6 +23,30 @@ ON_GRID = 0.25  # a sample within this fraction of dt of a grid time is a readin
 def clean_log(log: pd.DataFrame, cfg: Prepare, dt: float) -> tuple[pd.DataFrame, dict[str, int]]:
     """Return (cleaned table with LOG_COLUMNS and a `segment` column, counts per reason)."""
     counts = {"rows_in": len(log)}
+    log = order_rows(log, dt, counts)
+    sensors = blank_bad_readings(log, cfg, dt, counts)
+    t = log["t"].to_numpy()
+    grid = t[0] + dt * np.arange(int(round((t[-1] - t[0]) / dt)) + 1)
+    columns, filled, bridged = {"t": grid}, [], []
+    for name in LOG_COLUMNS[1:]:
+        hold = name in CONTROL_NAMES
+        source = log[name] if hold else sensors[name]
+        columns[name], ok, gap = resample(t, source.to_numpy(), grid, dt, cfg.max_gap_s, hold)
+        filled.append(ok)
+        bridged.append(gap)
+    keep = np.all(filled, axis=0)
+    counts["repaired_rows"] = int((np.any(bridged, axis=0) & keep).sum())
+    counts["gap_rows"] = int((~keep).sum())
+    table = pd.DataFrame(columns).assign(segment=np.cumsum(~keep))  # constant between gaps
+    table = table[keep].reset_index(drop=True)
+    table["segment"] = pd.factorize(table["segment"])[0]
+    counts["segments"] = int(table["segment"].nunique())
+    counts["rows_out"] = len(table)
+    return table, counts
+
+
+def order_rows(log: pd.DataFrame, dt: float, counts: dict[str, int]) -> pd.DataFrame:
+    """Drop rows without a time, sort out-of-order rows, drop duplicated timestamps."""
     timed = log["t"].notna()
     counts["nan_time_rows"] = int((~timed).sum())
     log = log[timed]
@@ -33,37 +57,26 @@ def clean_log(log: pd.DataFrame, cfg: Prepare, dt: float) -> tuple[pd.DataFrame,
     counts["duplicate_rows"] = int(duplicate.sum())
     log = log[~duplicate].reset_index(drop=True)
     counts["nan_rows"] = int(log[list(STATE_NAMES + CONTROL_NAMES)].isna().any(axis=1).sum())
+    return log
 
+
+def blank_bad_readings(
+    log: pd.DataFrame, cfg: Prepare, dt: float, counts: dict[str, int]
+) -> pd.DataFrame:
+    """The sensor channels with the heading unwrapped and frozen readings and spikes set to NaN."""
     sensors = log[list(STATE_NAMES)].copy()
     psi = sensors["psi"]
     sensors.loc[psi.notna(), "psi"] = np.unwrap(psi.dropna().to_numpy())
     frozen = frozen_mask(sensors, cfg.frozen_samples)
     sensors = sensors.mask(frozen)
-    spikes = spike_mask(sensors, cfg.spike_window, cfg.spike_threshold)
-    sensors = sensors.mask(spikes)
+    # Spikes are judged on the dt grid, so that a missing row is a gap to the filter, not a jump.
+    slot = np.round((log["t"].to_numpy() - log["t"].iloc[0]) / dt).astype(int)
+    on_grid = pd.DataFrame(np.nan, index=range(slot[-1] + 1), columns=sensors.columns)
+    on_grid.iloc[slot] = sensors.to_numpy()
+    spikes = spike_mask(on_grid, cfg.spike_window, cfg.spike_threshold).to_numpy()[slot]
     counts["frozen_cells"] = int(frozen.to_numpy().sum())
-    counts["spike_cells"] = int(spikes.to_numpy().sum())
-
-    t = log["t"].to_numpy()
-    grid = t[0] + dt * np.arange(int(round((t[-1] - t[0]) / dt)) + 1)
-    columns, filled, repaired = {"t": grid}, [], []
-    for name in LOG_COLUMNS[1:]:
-        source = sensors[name] if name in sensors else log[name]
-        hold = name in CONTROL_NAMES
-        values, ok, bridged = resample(t, source.to_numpy(), grid, dt, cfg.max_gap_s, hold)
-        columns[name] = values
-        filled.append(ok)
-        repaired.append(bridged)
-    keep = np.all(filled, axis=0)
-    counts["repaired_rows"] = int((np.any(repaired, axis=0) & keep).sum())
-    counts["gap_rows"] = int((~keep).sum())
-    table = pd.DataFrame(columns)
-    table["segment"] = np.cumsum(~keep)  # constant between dropped rows
-    table = table[keep].reset_index(drop=True)
-    table["segment"] = pd.factorize(table["segment"])[0]
-    counts["segments"] = int(table["segment"].nunique())
-    counts["rows_out"] = len(table)
-    return table, counts
+    counts["spike_cells"] = int(spikes.sum())
+    return sensors.mask(spikes)
 
 
 def frozen_mask(sensors: pd.DataFrame, run_length: int) -> pd.DataFrame:
@@ -121,3 +134,11 @@ def resample(
     else:
         values = np.interp(grid, tv, xv)
     return np.where(filled, values, np.nan), filled, bridged
+
+
+def hold_out_tail(table: pd.DataFrame, fraction: float) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Split a cleaned log in time: the last `fraction` of its rows become a separate test log."""
+    cut = int(round(len(table) * (1 - fraction)))
+    head, tail = table.iloc[:cut].copy(), table.iloc[cut:].reset_index(drop=True)
+    tail["segment"] -= tail["segment"].iloc[0] if len(tail) else 0
+    return head, tail

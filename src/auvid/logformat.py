@@ -20,6 +20,9 @@ from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
 LOG_COLUMNS = ("t", *STATE_NAMES, *CONTROL_NAMES)
 ANGLE_COLUMNS = ("phi", "theta", "psi", "p", "q", "r", "delta_r", "delta_s")
 CSV_FLOAT_FORMAT = "%.10g"
+# Names field logs often use, so that a missing column can be matched to what is there.
+ALIASES = {"time": "t", "roll": "phi", "pitch": "theta", "yaw": "psi", "heading": "psi"}
+ALIASES |= {"depth": "z", "rpm": "n", "rps": "n", "rudder": "delta_r", "elevator": "delta_s"}
 
 NUMERIC = pa.DataFrameSchema({c: pa.Column(float, coerce=True, nullable=True) for c in LOG_COLUMNS})
 
@@ -97,7 +100,8 @@ def _require_columns(path: Path, raw: pd.DataFrame) -> None:
         return
     spare = [c for c in raw.columns if c not in LOG_COLUMNS]
     name = missing[0]
-    close = difflib.get_close_matches(name, spare, n=1, cutoff=0.5)
+    aliases = [c for c in spare if ALIASES.get(c.lower().split("_")[0]) == name]
+    close = aliases or difflib.get_close_matches(name, spare, n=1, cutoff=0.5)
     seen = f"; found '{close[0]}'" if close else ""
     mapping = f"{{{close[0] if close else 'your_name'}: {name}}}"
     raise AuvidError(

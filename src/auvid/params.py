@@ -87,6 +87,7 @@ class Simulate(Section):
 
 class Prepare(Section):
     source: str
+    dt: Positive
     test_source: str | None
     test_fraction: Annotated[float, Field(gt=0, lt=1)]
     columns: dict[str, str]

@@ -1,0 +1,57 @@
+# The auvid pipeline. Outputs are `persist`ed so that a stage that fails (bad params, a malformed
+# log) leaves the previous outputs in place: the scripts replace them only when they succeed.
+stages:
+  simulate:
+    cmd: python stages/simulate.py data/raw
+    deps:
+      - stages/simulate.py
+      - src/auvid/vehicle.py
+      - src/auvid/kinematics.py
+      - src/auvid/simulation.py
+      - src/auvid/faults.py
+      - src/auvid/logformat.py
+      - src/auvid/params.py
+    params:
+      - seed
+      - simulate
+    outs:
+      - data/raw:
+          persist: true
+
+  prepare:
+    cmd: python stages/prepare.py data/raw data/prepared reports/prepare/metrics.json
+    deps:
+      - stages/prepare.py
+      - data/raw
+      - data/external
+      - src/auvid/logformat.py
+      - src/auvid/cleaning.py
+      - src/auvid/scaling.py
+      - src/auvid/windowing.py
+      - src/auvid/params.py
+    params:
+      - prepare
+      - window.n_train
+      - search.space.time_step
+    outs:
+      - data/prepared:
+          persist: true
+    metrics:
+      - reports/prepare/metrics.json:
+          cache: false
+          persist: true
+
+  window:
+    cmd: python stages/window.py data/prepared data/windows
+    deps:
+      - stages/window.py
+      - data/prepared
+      - src/auvid/windowing.py
+      - src/auvid/scaling.py
+      - src/auvid/params.py
+    params:
+      - window
+      - search.space.time_step
+    outs:
+      - data/windows:
+          persist: true

@@ -1,0 +1,69 @@
+"""Windows for the one-step model (paper Eq. 21-23), as PIPELINE.md defines them.
+
+A window ending at row k holds the normalised inputs of rows k-T+1 .. k (the 9 non-position
+states phi..r and the 3 commands) and targets the normalised change of all 12 states from row k
+to row k+1, the heading change wrapped. Windows never cross a segment boundary. They are built at
+the longest time step of the search space; a shorter time step T is the slice [:, -T:], so every
+configuration is scored on the same targets.
+"""
+
+import numpy as np
+import pandas as pd
+from numpy.lib.stride_tricks import sliding_window_view
+
+from auvid.errors import AuvidError
+from auvid.kinematics import wrap_angle
+from auvid.scaling import MinMaxScaler
+from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
+
+FEATURE_NAMES = STATE_NAMES[3:] + CONTROL_NAMES
+TARGET_NAMES = STATE_NAMES
+HEADING = STATE_NAMES.index("psi")
+
+
+def window_ends(segment: np.ndarray, length: int) -> np.ndarray:
+    """Rows k whose window (k-length+1 .. k) and next row k+1 all lie in one segment."""
+    k = np.arange(length - 1, len(segment) - 1)
+    return k[segment[k - length + 1] == segment[k + 1]]
+
+
+def state_changes(states: np.ndarray) -> np.ndarray:
+    """Row-to-row change of the 12 states (N-1, 12), heading change wrapped to [-pi, pi)."""
+    change = np.diff(states, axis=0)
+    change[:, HEADING] = wrap_angle(change[:, HEADING])
+    return change
+
+
+def make_windows(table: pd.DataFrame, scaler: MinMaxScaler, length: int) -> dict[str, np.ndarray]:
+    """Inputs (n, length, 12), targets (n, 12) (float32) and the time of each window's last row."""
+    ends = window_ends(table["segment"].to_numpy(), length)
+    features = scaler.select(FEATURE_NAMES).transform(table[list(FEATURE_NAMES)].to_numpy())
+    changes = scaler.select(TARGET_NAMES).scale_change(
+        state_changes(table[list(TARGET_NAMES)].to_numpy())
+    )
+    # sliding_window_view gives (rows, features, length); window j ends at row j + length - 1.
+    inputs = sliding_window_view(features, length, axis=0)[ends - length + 1].transpose(0, 2, 1)
+    return {
+        "inputs": np.ascontiguousarray(inputs, dtype=np.float32),
+        "targets": changes[ends].astype(np.float32),
+        "t": table["t"].to_numpy()[ends],
+    }
+
+
+def training_rows(segment: np.ndarray, length: int, n_train: int) -> int:
+    """Number of leading rows that the first `n_train` windows touch: the training part, on which
+    the scaler is fitted. No later window's target uses any of those rows as its next state."""
+    ends = window_ends(segment, length)
+    if len(ends) <= n_train:
+        raise AuvidError(
+            f"window.n_train = {n_train}, but the identification log gives only {len(ends)} "
+            f"windows at time step {length}, leaving none to validate; lower window.n_train"
+        )
+    return int(ends[n_train - 1]) + 2
+
+
+def split(windows: dict[str, np.ndarray], n_train: int) -> tuple[dict, dict]:
+    """Chronological split: the first n_train windows train, the rest validate."""
+    head = {k: v[:n_train] for k, v in windows.items()}
+    tail = {k: v[n_train:] for k, v in windows.items()}
+    return head, tail

@@ -1,0 +1,72 @@
+"""Validate, clean and normalise the identification and test logs.
+
+Reads params.yaml (prepare; window.n_train and search.space.time_step define the training part)
+and either RAW_DIR/{ident,test}_recorded.csv (prepare.source: simulated) or a field log.
+Writes OUT_DIR (data/prepared/): ident.csv, test.csv (cleaned, resampled, with a `segment`
+column) and scaler.json (min-max, fitted on the training part only); METRICS: rows in, out and
+per cleaning reason, per log.
+"""
+
+import argparse
+import sys
+from pathlib import Path
+
+from auvid.cleaning import clean_log, hold_out_tail
+from auvid.errors import AuvidError, run_stage
+from auvid.logformat import read_log, write_log
+from auvid.outputs import staged_dir, write_json
+from auvid.params import load_params
+from auvid.scaling import MinMaxScaler
+from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
+from auvid.windowing import training_rows
+
+
+def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "params.yaml") -> None:
+    params = load_params(params_path)
+    cfg = params.prepare
+    if cfg.source == "simulated":
+        sources = {"ident": Path(raw_dir) / "ident_recorded.csv"}
+        sources["test"] = Path(raw_dir) / "test_recorded.csv"
+        options = {}
+    else:
+        sources = {"ident": Path(cfg.source)}
+        if cfg.test_source is not None:
+            sources["test"] = Path(cfg.test_source)
+        options = {"columns": cfg.columns}
+        options |= {"angle_unit": cfg.angle_unit, "propeller_unit": cfg.propeller_unit}
+
+    tables, metrics = {}, {}
+    for name, path in sources.items():
+        log = read_log(path, min_rows=cfg.min_rows, **options)
+        tables[name], counts = clean_log(log, cfg, cfg.dt)
+        metrics |= {f"{name}_{reason}": n for reason, n in counts.items()}
+    if "test" not in tables:
+        tables["ident"], tables["test"] = hold_out_tail(tables["ident"], cfg.test_fraction)
+    longest = max(params.search.space.time_step)
+    if len(tables["test"]) < longest + 2:
+        raise AuvidError(
+            f"{sources.get('test', sources['ident'])}: the test log keeps {len(tables['test'])} "
+            f"rows after cleaning, too few for one window at time step {longest}"
+        )
+    rows = training_rows(tables["ident"]["segment"].to_numpy(), longest, params.window.n_train)
+    scaler = MinMaxScaler.fit(tables["ident"].iloc[:rows], STATE_NAMES + CONTROL_NAMES)
+    metrics["scaler_rows"] = rows
+
+    with staged_dir(out_dir) as tmp:
+        for name, table in tables.items():
+            write_log(table, tmp / f"{name}.csv")
+        scaler.save(tmp / "scaler.json")
+    write_json(metrics_path, metrics)
+    print(
+        f"prepare: ident {metrics['ident_rows_in']} -> {len(tables['ident'])} rows "
+        f"({tables['ident']['segment'].nunique()} segments), test {len(tables['test'])} rows; "
+        f"scaler fitted on {rows} rows -> {out_dir}"
+    )
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    for name in ["raw_dir", "out_dir", "metrics"]:
+        parser.add_argument(name)
+    args = parser.parse_args()
+    sys.exit(run_stage(main, args.raw_dir, args.out_dir, args.metrics))

@@ -1,0 +1,48 @@
+"""Cut the prepared logs into windows for the one-step model.
+
+Reads params.yaml (window; search.space.time_step for the longest time step) and PREPARED_DIR
+(ident.csv, test.csv, scaler.json). Writes OUT_DIR (data/windows/): train.npz and val.npz (the
+chronological window.n_train / rest split of the identification log) and test.npz (the test log),
+each with `inputs` (n, T_max, 12), `targets` (n, 12), `t` and the feature and target names.
+"""
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from auvid.errors import run_stage
+from auvid.outputs import staged_dir
+from auvid.params import load_params
+from auvid.scaling import MinMaxScaler
+from auvid.windowing import FEATURE_NAMES, TARGET_NAMES, make_windows, split, training_rows
+
+
+def main(prepared_dir: str, out_dir: str, params_path: str = "params.yaml") -> None:
+    params = load_params(params_path)
+    prepared = Path(prepared_dir)
+    scaler = MinMaxScaler.load(prepared / "scaler.json")
+    longest = max(params.search.space.time_step)
+    ident = pd.read_csv(prepared / "ident.csv")
+    training_rows(ident["segment"].to_numpy(), longest, params.window.n_train)  # enough windows?
+    train, val = split(make_windows(ident, scaler, longest), params.window.n_train)
+    test = make_windows(pd.read_csv(prepared / "test.csv"), scaler, longest)
+
+    names = {"feature_names": np.array(FEATURE_NAMES), "target_names": np.array(TARGET_NAMES)}
+    with staged_dir(out_dir) as tmp:
+        for name, windows in [("train", train), ("val", val), ("test", test)]:
+            np.savez(tmp / f"{name}.npz", **windows, **names)
+    print(
+        f"window: train {len(train['targets'])}, val {len(val['targets'])}, "
+        f"test {len(test['targets'])} windows of {longest} steps -> {out_dir}"
+    )
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("prepared_dir")
+    parser.add_argument("out_dir")
+    args = parser.parse_args()
+    sys.exit(run_stage(main, args.prepared_dir, args.out_dir))

@@ -1,0 +1,34 @@
+"""Shared test helpers: the repository root and small params files."""
+
+from pathlib import Path
+
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def params_dict(**changes) -> dict:
+    """The repository's params.yaml as a dict, with dotted-key changes applied
+    (e.g. `simulate__ident_samples=400` or {"simulate.ident_samples": 400})."""
+    params = yaml.safe_load((REPO / "params.yaml").read_text())
+    for dotted, value in changes.items():
+        *parents, leaf = dotted.replace("__", ".").split(".")
+        node = params
+        for key in parents:
+            node = node[key]
+        node[leaf] = value
+    return params
+
+
+TINY = {
+    "simulate.ident_samples": 400,
+    "simulate.test_samples": 120,
+    "window.n_train": 250,
+    "search.space.time_step": [5, 10],
+    "prepare.min_rows": 50,
+}
+
+
+def write_params(path: Path, **changes) -> Path:
+    path.write_text(yaml.safe_dump(params_dict(**(TINY | changes)), sort_keys=False))
+    return path

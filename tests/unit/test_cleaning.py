@@ -1,0 +1,133 @@
+"""Cleaning against a faulty log whose faults are known, and reading malformed logs."""
+
+import numpy as np
+import pandas as pd
+import pytest
+from helpers import params_dict
+
+from auvid.cleaning import clean_log
+from auvid.errors import AuvidError
+from auvid.faults import inject_faults
+from auvid.logformat import ANGLE_COLUMNS, LOG_COLUMNS, read_log, write_log
+from auvid.params import Params
+from auvid.simulation import add_sensor_noise, simulate_trial
+from auvid.vehicle import STATE_NAMES, VehicleModel
+
+PARAMS = Params.model_validate(params_dict())
+NOISE = {**dict.fromkeys("xyz", PARAMS.simulate.noise.position)}
+NOISE |= dict.fromkeys(["phi", "theta", "psi"], PARAMS.simulate.noise.attitude)
+NOISE |= dict.fromkeys("uvw", PARAMS.simulate.noise.velocity)
+NOISE |= dict.fromkeys("pqr", PARAMS.simulate.noise.rate)
+
+
+@pytest.fixture(scope="module")
+def logs():
+    rng = np.random.default_rng(7)
+    truth = simulate_trial(VehicleModel(), PARAMS.simulate, 2000, rng, "test")
+    recorded = add_sensor_noise(truth, PARAMS.simulate.noise, rng)
+    faulty, injected = inject_faults(recorded, PARAMS.simulate.faults, rng)
+    return truth, recorded, faulty, injected
+
+
+def test_clean_log_passes_a_good_log_through_unchanged(logs):
+    _, recorded, _, _ = logs
+    cleaned, counts = clean_log(recorded, PARAMS.prepare, PARAMS.prepare.dt)
+    assert counts["rows_out"] == counts["rows_in"] == len(recorded)
+    assert counts["segments"] == 1
+    assert all(counts[k] == 0 for k in counts if k not in ("rows_in", "rows_out", "segments"))
+    np.testing.assert_allclose(cleaned[list(LOG_COLUMNS)], recorded[list(LOG_COLUMNS)])
+
+
+def test_every_injected_fault_is_counted_and_the_result_matches_the_truth(logs):
+    truth, _, faulty, injected = logs
+    cleaned, counts = clean_log(faulty, PARAMS.prepare, PARAMS.prepare.dt)
+    assert injected["dropout"] > 0 and injected["spike"] > 0 and injected["duplicate"] > 0
+    assert counts["nan_rows"] == injected["dropout"]
+    assert counts["spike_cells"] == injected["spike"]
+    assert counts["frozen_cells"] == injected["frozen_cells"]
+    assert counts["duplicate_rows"] == injected["duplicate"]
+    assert counts["out_of_order_rows"] == injected["out_of_order"]
+    assert counts["rows_out"] == len(truth) and counts["segments"] == 1
+    np.testing.assert_allclose(cleaned["t"], truth["t"], atol=0.25 * PARAMS.prepare.dt)
+    for name in STATE_NAMES:
+        rms = np.sqrt(np.mean((cleaned[name] - truth[name]) ** 2))
+        assert rms < 1.1 * NOISE[name], name
+    for name in ["n", "delta_r", "delta_s"]:
+        np.testing.assert_array_equal(cleaned[name], truth[name])
+
+
+def test_a_long_gap_splits_the_log_instead_of_being_interpolated(logs):
+    _, recorded, _, _ = logs
+    gapped = recorded.drop(index=range(500, 530))  # 3 s missing
+    cleaned, counts = clean_log(gapped, PARAMS.prepare, PARAMS.prepare.dt)
+    assert counts["segments"] == 2
+    assert counts["gap_rows"] == 30
+    assert not np.any(np.isin(np.round(cleaned["t"], 6), np.round(recorded["t"][500:530], 6)))
+    first = cleaned[cleaned["segment"] == 0]
+    assert first["t"].iloc[-1] == pytest.approx(recorded["t"][499])
+
+
+def test_column_map_and_units_are_applied(logs, tmp_path):
+    _, recorded, _, _ = logs
+    field = recorded.copy()
+    field[list(ANGLE_COLUMNS)] = np.degrees(field[list(ANGLE_COLUMNS)])
+    field["n"] /= 60.0
+    field = field.rename(columns={"phi": "roll", "n": "prop_rps"})
+    write_log(field, tmp_path / "field.csv")
+    table = read_log(
+        tmp_path / "field.csv",
+        columns={"roll": "phi", "prop_rps": "n"},
+        angle_unit="deg",
+        propeller_unit="rps",
+    )
+    np.testing.assert_allclose(table, recorded[list(LOG_COLUMNS)], rtol=1e-8, atol=1e-9)
+
+
+def _write(tmp_path, table: pd.DataFrame | str) -> str:
+    path = tmp_path / "log.csv"
+    if isinstance(table, str):
+        path.write_text(table)
+    else:
+        table.to_csv(path, index=False)
+    return str(path)
+
+
+def _malformed(recorded: pd.DataFrame, case: str):
+    table = recorded.iloc[:200].copy()
+    if case == "missing column":
+        return table.rename(columns={"theta": "pitch"})
+    if case == "non-numeric value":
+        return table.astype({"u": object}).assign(u=lambda d: d["u"].where(d.index != 17, "abc"))
+    if case == "empty file":
+        return ""
+    if case == "too few rows":
+        return table.iloc[:10]
+    if case == "constant time":
+        return table.assign(t=1.0)
+    if case == "non-numeric time":
+        return table.astype({"t": object}).assign(t="noon")
+    if case == "degrees as radians":
+        return table.assign(theta=np.degrees(table["theta"]) + 20.0)
+    raise ValueError(case)
+
+
+@pytest.mark.parametrize(
+    ("case", "expected"),
+    [
+        ("missing column", ["column 'theta' is missing", "found 'pitch'", "prepare.columns"]),
+        ("non-numeric value", ["column 'u'", "data row 18", "'abc' is not a number"]),
+        ("empty file", ["the file is empty"]),
+        ("too few rows", ["10 data rows", "prepare.min_rows"]),
+        ("constant time", ["column 't' is constant", "cannot order the rows"]),
+        ("non-numeric time", ["column 't'", "'noon' is not a number"]),
+        ("degrees as radians", ["column 'theta'", "prepare.angle_unit: deg"]),
+    ],
+)
+def test_malformed_logs_get_one_clear_error(logs, tmp_path, case, expected):
+    path = _write(tmp_path, _malformed(logs[1], case))
+    with pytest.raises(AuvidError) as error:
+        read_log(path, min_rows=50)
+    message = str(error.value)
+    assert message.startswith(path) and "\n" not in message
+    for part in expected:
+        assert part in message
