@@ -1,0 +1,47 @@
+"""`dvc repro` of the whole pipeline on tiny params in a fresh git repository, twice."""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+from helpers import REPO, write_params
+
+
+def sh(*cmd: str, cwd: Path) -> str:
+    env = os.environ | {
+        "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}",
+        "DVC_NO_ANALYTICS": "1",
+    }
+    done = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
+    assert done.returncode == 0, f"{' '.join(cmd)} failed:\n{done.stdout}\n{done.stderr}"
+    return done.stdout
+
+
+def test_dvc_repro_builds_everything_then_does_nothing(tmp_path):
+    project = tmp_path / "project"
+    project.mkdir()
+    for name in ["stages", "src", "data/external"]:
+        shutil.copytree(REPO / name, project / name, ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copy(REPO / "dvc.yaml", project)
+    write_params(project / "params.yaml")
+    sh("git", "init", "-q", cwd=project)
+    sh("dvc", "init", "-q", cwd=project)
+
+    first = sh("dvc", "repro", cwd=project)
+    for stage in ["simulate", "prepare", "window"]:
+        assert f"Running stage '{stage}'" in first
+    for name in ["ident_truth", "ident_recorded", "test_truth", "test_recorded", "ident_faulty"]:
+        assert (project / "data/raw" / f"{name}.csv").is_file()
+    assert (project / "data/prepared/scaler.json").is_file()
+    metrics = json.loads((project / "reports/prepare/metrics.json").read_text())
+    assert metrics["ident_rows_out"] == 400
+    with np.load(project / "data/windows/val.npz") as val:
+        assert val["inputs"].shape == (140, 10, 12)
+
+    second = sh("dvc", "repro", cwd=project)
+    assert "Running stage" not in second
+    assert "up to date" in second

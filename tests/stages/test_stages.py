@@ -1,0 +1,99 @@
+"""Each stage's main() on tiny inputs: outputs written, and clear errors that keep old outputs."""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from helpers import REPO, write_params
+
+sys.path.insert(0, str(REPO / "stages"))
+import prepare  # noqa: E402
+import simulate  # noqa: E402
+import window  # noqa: E402
+
+from auvid.errors import run_stage  # noqa: E402
+from auvid.vehicle import CONTROL_NAMES, STATE_NAMES  # noqa: E402
+
+
+@pytest.fixture
+def built(tmp_path: Path, tiny_params: Path, monkeypatch) -> Path:
+    """simulate -> prepare -> window in tmp_path with the tiny params."""
+    monkeypatch.chdir(tmp_path)
+    assert run_stage(simulate.main, "data/raw") == 0
+    assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 0
+    assert run_stage(window.main, "data/prepared", "data/windows") == 0
+    return tmp_path
+
+
+def test_the_three_stages_write_their_outputs(built):
+    raw = built / "data/raw"
+    for name in ["ident", "test"]:
+        for kind in ["truth", "recorded"]:
+            assert len(pd.read_csv(raw / f"{name}_{kind}.csv")) == {"ident": 400, "test": 120}[name]
+    injected = json.loads((raw / "ident_faulty.json").read_text())
+    assert injected["dropout"] == 4
+    metrics = json.loads((built / "reports/prepare/metrics.json").read_text())
+    assert metrics["ident_rows_in"] == metrics["ident_rows_out"] == 400
+    assert metrics["scaler_rows"] == 250 + 10
+    scaler = json.loads((built / "data/prepared/scaler.json").read_text())
+    assert tuple(scaler) == STATE_NAMES + CONTROL_NAMES
+    sizes = {"train": 250, "val": 400 - 10 - 250, "test": 120 - 10}
+    for split, n in sizes.items():
+        with np.load(built / f"data/windows/{split}.npz") as data:
+            assert data["inputs"].shape == (n, 10, 12)
+            assert data["targets"].shape == (n, 12)
+            assert list(data["target_names"])[:3] == ["x", "y", "z"]
+
+
+def test_same_seed_same_data(built, tmp_path):
+    again = tmp_path / "again"
+    assert run_stage(simulate.main, str(again)) == 0
+    for name in ["ident_recorded.csv", "test_truth.csv", "ident_faulty.csv"]:
+        assert (again / name).read_bytes() == (built / "data/raw" / name).read_bytes()
+
+
+def test_a_field_log_is_cleaned_and_its_tail_held_out(built):
+    write_params(built / "params.yaml", **{"prepare.source": "data/raw/ident_faulty.csv"})
+    assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 0
+    metrics = json.loads((built / "reports/prepare/metrics.json").read_text())
+    injected = json.loads((built / "data/raw/ident_faulty.json").read_text())
+    assert metrics["ident_duplicate_rows"] == injected["duplicate"]
+    assert metrics["ident_nan_rows"] == injected["dropout"]
+    test = pd.read_csv(built / "data/prepared/test.csv")
+    assert len(test) == pytest.approx(0.2 * 400, abs=1)
+
+
+def snapshot(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+
+
+@pytest.mark.parametrize(
+    ("changes", "log", "message"),
+    [
+        ({"prepare.spike_threshold": "high"}, None, "prepare.spike_threshold: Input should be"),
+        ({"prepare.source": "data/external/trial.csv"}, "t,x\n0,1\n", "column 'y' is missing"),
+        ({"prepare.source": "data/external/missing.csv"}, None, "file not found"),
+    ],
+)
+def test_a_failing_prepare_leaves_earlier_outputs_intact(built, capsys, changes, log, message):
+    before = snapshot(built / "data/prepared") | snapshot(built / "reports")
+    if log is not None:
+        (built / "data/external").mkdir(parents=True, exist_ok=True)
+        (built / "data/external/trial.csv").write_text(log)
+    write_params(built / "params.yaml", **changes)
+    assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 1
+    error = capsys.readouterr().err
+    assert error.startswith("error: ") and message in error and error.count("\n") == 1
+    assert snapshot(built / "data/prepared") | snapshot(built / "reports") == before
+
+
+def test_leaving_the_envelope_is_a_clear_error(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    write_params(tmp_path / "params.yaml", **{"simulate.envelope.max_pitch_deg": 1.0})
+    assert run_stage(simulate.main, "data/raw") == 1
+    error = capsys.readouterr().err
+    assert "ident trajectory: pitch reached" in error and "simulate.envelope.max_pitch_deg" in error
+    assert not (tmp_path / "data/raw").exists()

@@ -1,0 +1,57 @@
+"""params.yaml validation: every bad value names its key."""
+
+import pytest
+import yaml
+from helpers import REPO, params_dict
+
+from auvid.errors import AuvidError
+from auvid.params import load_params
+
+
+def load_with(tmp_path, **changes):
+    path = tmp_path / "params.yaml"
+    path.write_text(yaml.safe_dump(params_dict(**changes)))
+    return load_params(path)
+
+
+def test_the_repository_params_are_valid():
+    params = load_params(REPO / "params.yaml")
+    assert max(params.search.space.time_step) == 20
+    assert params.simulate.ident_samples - max(params.search.space.time_step) == 4990
+
+
+@pytest.mark.parametrize(
+    ("changes", "expected"),
+    [
+        ({"simulate.dt": "fast"}, "simulate.dt: Input should be a valid number"),
+        ({"simulate.substeps": 2.5}, "simulate.substeps: Input should be a valid integer"),
+        ({"simulate.dt": -0.1}, "simulate.dt: Input should be greater than 0"),
+        ({"window.n_train": 0}, "window.n_train: Input should be greater than or equal to 1"),
+        ({"prepare.angle_unit": "grad"}, "prepare.angle_unit: Input should be 'rad' or 'deg'"),
+        ({"simulate.excitation.rpm": [1500, 600]}, "simulate.excitation.rpm: must be [low, high]"),
+        ({"search.space.time_step": []}, "search.space.time_step: List should have at least 1"),
+        ({"train.epochs": True}, "train.epochs: Input should be a valid integer"),
+        ({"prepare.spike_treshold": 3}, "prepare.spike_treshold: unknown key"),
+    ],
+)
+def test_bad_values_name_the_key(tmp_path, changes, expected):
+    with pytest.raises(AuvidError) as error:
+        load_with(tmp_path, **changes)
+    assert str(error.value).startswith(str(tmp_path / "params.yaml"))
+    assert expected in str(error.value)
+
+
+def test_a_missing_key_is_named(tmp_path):
+    params = params_dict()
+    del params["prepare"]["max_gap_s"]
+    path = tmp_path / "params.yaml"
+    path.write_text(yaml.safe_dump(params))
+    with pytest.raises(AuvidError, match="prepare.max_gap_s: Field required"):
+        load_params(path)
+
+
+def test_invalid_yaml_is_reported(tmp_path):
+    path = tmp_path / "params.yaml"
+    path.write_text("seed: [1\n")
+    with pytest.raises(AuvidError, match="not valid YAML"):
+        load_params(path)
