@@ -21,10 +21,10 @@ simulate:
     max_pitch_deg: 45.0
     min_depth_m: 5.0
   noise:                   # 1-sigma white sensor noise of the recorded logs, SI units
-    position: 0.02         # m (x, y, z)
-    attitude: 0.001        # rad (phi, theta, psi)
-    velocity: 0.005        # m/s (u, v, w)
-    rate: 0.001            # rad/s (p, q, r)
+    position: 0.01         # m (x, y, z)
+    attitude: 0.0002       # rad (phi, theta, psi)
+    velocity: 0.002        # m/s (u, v, w)
+    rate: 0.0002           # rad/s (p, q, r)
   faults:                  # the faulty field-like log data/raw/ident_faulty.csv
     dropout_rate: 0.01     # fraction of rows whose sensor channels are lost (NaN)
     spike_rate: 0.005      # fraction of rows with a spike in one sensor channel
@@ -33,7 +33,7 @@ simulate:
     frozen_length: 4       # samples a frozen channel repeats its last value
     duplicate_rate: 0.005  # fraction of rows logged twice
     out_of_order_rate: 0.005  # fraction of rows swapped with their successor
-    time_jitter_s: 0.002   # 1-sigma timestamp jitter
+    time_jitter_s: 0.0005  # 1-sigma timestamp jitter, s
 
 prepare:
   source: simulated        # `simulated`, or the path of a field log, e.g. data/external/trial.csv
@@ -45,8 +45,8 @@ prepare:
   propeller_unit: rpm      # rpm | rps: unit of n in the log
   min_rows: 100            # fewer rows than this is an error
   max_gap_s: 0.5           # gaps up to this are interpolated; longer ones split the log
-  spike_threshold: 12.0    # robust z-score (in MAD units) beyond which a reading is a spike
-  spike_window: 5          # samples in the rolling median of the spike filter
+  spike_threshold: 20.0    # robust z-score (MAD units) of a reading both neighbours miss: spike
+  spike_window: 11         # readings over which the spike filter measures its local scale
   frozen_samples: 4        # this many identical readings in a row is a frozen sensor (0: off)
 
 window:

@@ -7,11 +7,8 @@ which are piecewise constant); a longer gap is never bridged: it ends a segment,
 cross segments. Every row or cell touched is counted under its reason.
 """
 
-import warnings
-
 import numpy as np
 import pandas as pd
-from numpy.lib.stride_tricks import sliding_window_view
 
 from auvid.logformat import LOG_COLUMNS
 from auvid.params import Prepare
@@ -91,22 +88,19 @@ def frozen_mask(sensors: pd.DataFrame, run_length: int) -> pd.DataFrame:
 
 
 def spike_mask(sensors: pd.DataFrame, window: int, threshold: float) -> pd.DataFrame:
-    """Hampel-type filter that follows trends: each reading is predicted by the median of its
-    `window - 1` neighbours after removing the local slope (the median first difference), so a
-    steadily growing channel such as x is not mistaken for spikes. A reading further than
-    `threshold` robust standard deviations (1.4826 MAD of the channel's residuals) is a spike."""
-    half = window // 2
-    offsets = np.delete(np.arange(-half, half + 1), half)
+    """True for a reading that both straight-line extrapolations miss, from the two readings
+    before it and from the two after it, by more than `threshold` robust standard deviations
+    (1.4826 times the median miss over the `window` readings around it, or over the whole channel
+    if that is larger). A kink, such as a rate when a fin steps, is followed by one side; a spike
+    by neither. The local scale tolerates oscillations that the channel's scale would flag."""
     x = sensors.to_numpy(dtype=float)
-    padded = np.pad(x, ((half, half), (0, 0)), mode="reflect", reflect_type="odd")
-    around = np.delete(sliding_window_view(padded, 2 * half + 1, axis=0), half, axis=-1)
-    steps = sliding_window_view(np.diff(padded, axis=0), 2 * half, axis=0)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN neighbourhoods stay NaN
-        slope = np.nanmedian(steps, axis=-1, keepdims=True)
-        residual = x - np.nanmedian(around - offsets * slope, axis=-1)
-        mad = np.nanmedian(np.abs(residual - np.nanmedian(residual, axis=0)), axis=0)
-    spikes = np.abs(residual) > threshold * 1.4826 * mad
+    padded = np.pad(x, ((2, 2), (0, 0)), constant_values=np.nan)
+    from_left = x - (2 * padded[1:-3] - padded[:-4])
+    from_right = x - (2 * padded[3:-1] - padded[4:])
+    miss = np.fmin(np.abs(from_left), np.abs(from_right))  # NaN only where both sides are
+    local = pd.DataFrame(miss).rolling(window, center=True, min_periods=1).median().to_numpy()
+    scale = 1.4826 * np.fmax(local, np.nanmedian(miss, axis=0))  # never below the channel's own
+    spikes = miss > threshold * scale
     return pd.DataFrame(spikes, index=sensors.index, columns=sensors.columns)
 
 

@@ -11,8 +11,9 @@ from auvid.vehicle import STATE_NAMES
 
 def inject_faults(
     log: pd.DataFrame, cfg: Faults, rng: np.random.Generator
-) -> tuple[pd.DataFrame, dict[str, int]]:
-    """Return (faulty log, number of each fault injected).
+) -> tuple[pd.DataFrame, dict]:
+    """Return (faulty log, record): the record has the number of each kind of fault (`counts`)
+    and every fault (`faults`: kind, the time of the row in the clean log, and the channel).
 
     Each fault gets its own slot of rows, far enough from the others that they never overlap:
     dropouts (every sensor channel NaN), spikes (one channel off by `spike_size` standard
@@ -40,13 +41,19 @@ def inject_faults(
     faulty = log.copy()
     sensors = faulty[list(STATE_NAMES)].to_numpy(copy=True)
     scale = sensors.std(axis=0)
+    times = log["t"].to_numpy()
+    row_faults = [(kind, k) for kind in ("dropout", "duplicate", "out_of_order") for k in at[kind]]
+    faults = [{"kind": kind, "t": float(times[k]), "column": None} for kind, k in row_faults]
     sensors[at["dropout"], :] = np.nan
     for k in at["spike"]:
         j = rng.integers(len(STATE_NAMES))
         sensors[k, j] += rng.choice([-1.0, 1.0]) * cfg.spike_size * scale[j]
+        faults.append({"kind": "spike", "t": float(times[k]), "column": STATE_NAMES[j]})
     for k in at["frozen"]:
         j = rng.integers(len(STATE_NAMES))
         sensors[k : k + cfg.frozen_length, j] = sensors[k - 1, j]
+        for row in range(k, k + cfg.frozen_length):
+            faults.append({"kind": "frozen", "t": float(times[row]), "column": STATE_NAMES[j]})
     faulty[list(STATE_NAMES)] = sensors
     faulty["t"] += rng.normal(0.0, cfg.time_jitter_s, n)
 
@@ -56,4 +63,5 @@ def inject_faults(
     duplicates = np.array(at["duplicate"], dtype=int)  # slots never overlap, so row d sits at d
     order = np.insert(order, duplicates + 1, duplicates)
     counts["frozen_cells"] = cfg.frozen_runs * cfg.frozen_length
-    return faulty.iloc[order].reset_index(drop=True), counts
+    faults.sort(key=lambda f: f["t"])
+    return faulty.iloc[order].reset_index(drop=True), {"counts": counts, "faults": faults}

@@ -33,7 +33,7 @@ def test_the_three_stages_write_their_outputs(built):
     for name in ["ident", "test"]:
         for kind in ["truth", "recorded"]:
             assert len(pd.read_csv(raw / f"{name}_{kind}.csv")) == {"ident": 400, "test": 120}[name]
-    injected = json.loads((raw / "ident_faulty.json").read_text())
+    injected = json.loads((raw / "ident_faulty.json").read_text())["counts"]
     assert injected["dropout"] == 4
     metrics = json.loads((built / "reports/prepare/metrics.json").read_text())
     assert metrics["ident_rows_in"] == metrics["ident_rows_out"] == 400
@@ -59,7 +59,7 @@ def test_a_field_log_is_cleaned_and_its_tail_held_out(built):
     write_params(built / "params.yaml", **{"prepare.source": "data/raw/ident_faulty.csv"})
     assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 0
     metrics = json.loads((built / "reports/prepare/metrics.json").read_text())
-    injected = json.loads((built / "data/raw/ident_faulty.json").read_text())
+    injected = json.loads((built / "data/raw/ident_faulty.json").read_text())["counts"]
     assert metrics["ident_duplicate_rows"] == injected["duplicate"]
     assert metrics["ident_nan_rows"] == injected["dropout"]
     test = pd.read_csv(built / "data/prepared/test.csv")

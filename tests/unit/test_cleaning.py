@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 from helpers import params_dict
 
-from auvid.cleaning import clean_log
+from auvid.cleaning import blank_bad_readings, clean_log, order_rows
 from auvid.errors import AuvidError
 from auvid.faults import inject_faults
 from auvid.logformat import ANGLE_COLUMNS, LOG_COLUMNS, read_log, write_log
@@ -25,8 +25,8 @@ def logs():
     rng = np.random.default_rng(7)
     truth = simulate_trial(VehicleModel(), PARAMS.simulate, 2000, rng, "test")
     recorded = add_sensor_noise(truth, PARAMS.simulate.noise, rng)
-    faulty, injected = inject_faults(recorded, PARAMS.simulate.faults, rng)
-    return truth, recorded, faulty, injected
+    faulty, record = inject_faults(recorded, PARAMS.simulate.faults, rng)
+    return truth, recorded, faulty, record
 
 
 def test_clean_log_passes_a_good_log_through_unchanged(logs):
@@ -39,7 +39,8 @@ def test_clean_log_passes_a_good_log_through_unchanged(logs):
 
 
 def test_every_injected_fault_is_counted_and_the_result_matches_the_truth(logs):
-    truth, _, faulty, injected = logs
+    truth, _, faulty, record = logs
+    injected = record["counts"]
     cleaned, counts = clean_log(faulty, PARAMS.prepare, PARAMS.prepare.dt)
     assert injected["dropout"] > 0 and injected["spike"] > 0 and injected["duplicate"] > 0
     assert counts["nan_rows"] == injected["dropout"]
@@ -54,6 +55,18 @@ def test_every_injected_fault_is_counted_and_the_result_matches_the_truth(logs):
         assert rms < 1.1 * NOISE[name], name
     for name in ["n", "delta_r", "delta_s"]:
         np.testing.assert_array_equal(cleaned[name], truth[name])
+
+
+def test_spikes_and_frozen_readings_are_found_where_they_were_injected(logs):
+    _, _, faulty, record = logs
+    counts = {}
+    log = order_rows(faulty, PARAMS.prepare.dt, counts)
+    cleaned = blank_bad_readings(log, PARAMS.prepare, PARAMS.prepare.dt, counts)
+    blanked = cleaned.isna() & log[list(STATE_NAMES)].notna()
+    found = {(round(t, 1), c) for c in STATE_NAMES for t in log["t"][blanked[c]]}
+    cells = [f for f in record["faults"] if f["kind"] in ("spike", "frozen")]
+    injected = {(round(f["t"], 1), f["column"]) for f in cells}
+    assert found == injected
 
 
 def test_a_long_gap_splits_the_log_instead_of_being_interpolated(logs):

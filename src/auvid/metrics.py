@@ -1,0 +1,48 @@
+"""Error measures (paper Eq. 24, 26), defined once and used by every stage.
+
+Overall metrics are over all 12 targets in normalised units, the paper's scale. Group metrics
+split them by kind of state, because one group (the earth-frame position changes) can hide the
+others. Per-state metrics are in physical units (m, rad, m/s, rad/s per step).
+Keys: `<split>_<metric>[_<group or state>]`, e.g. `val_mse`, `val_mse_attitude`, `test_rmse_u`.
+"""
+
+import numpy as np
+
+from auvid.vehicle import STATE_NAMES
+
+GROUPS = {
+    "position": ("x", "y", "z"),
+    "attitude": ("phi", "theta", "psi"),
+    "linear_velocity": ("u", "v", "w"),
+    "angular_velocity": ("p", "q", "r"),
+}
+
+
+def error_metrics(pred: np.ndarray, target: np.ndarray) -> dict[str, float]:
+    """MAE, MSE and RMSE over every element."""
+    error = np.asarray(pred, dtype=np.float64) - np.asarray(target, dtype=np.float64)
+    mse = float(np.mean(error**2))
+    return {"mae": float(np.mean(np.abs(error))), "mse": mse, "rmse": float(np.sqrt(mse))}
+
+
+def summarize(split: str, pred: np.ndarray, target: np.ndarray, span: np.ndarray) -> dict:
+    """Overall and per-group metrics in normalised units, per-state RMSE in physical units.
+    `span` is the scaler's max - min of each of the 12 states (a change in normalised units times
+    its span is the physical change)."""
+    out = {f"{split}_{k}": v for k, v in error_metrics(pred, target).items()}
+    for group, names in GROUPS.items():
+        idx = [STATE_NAMES.index(n) for n in names]
+        out[f"{split}_mse_{group}"] = error_metrics(pred[:, idx], target[:, idx])["mse"]
+    physical = (np.asarray(pred, np.float64) - target) * span
+    for j, name in enumerate(STATE_NAMES):
+        out[f"{split}_rmse_{name}"] = float(np.sqrt(np.mean(physical[:, j] ** 2)))
+    return out
+
+
+def noise_floor_mse(noise_std: np.ndarray, span: np.ndarray) -> float:
+    """Smallest one-step MSE (normalised units) that white sensor noise of these standard
+    deviations leaves to any model. A recorded change is the true change plus e[k+1] - e[k]:
+    e[k+1] is unpredictable for every state, and e[k] too for the positions, which are not model
+    inputs (for the other states a model could in principle infer part of e[k] from its input)."""
+    unpredictable = np.where(np.isin(STATE_NAMES, GROUPS["position"]), 2.0, 1.0)
+    return float(np.mean(unpredictable * (np.asarray(noise_std) / span) ** 2))
