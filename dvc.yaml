@@ -55,3 +55,43 @@ stages:
     outs:
       - data/windows:
           persist: true
+
+  train_baseline:
+    cmd: >-
+      python stages/train_baseline.py data/windows data/prepared/scaler.json
+      models/baseline.pt reports/train_baseline
+    deps:
+      - stages/train_baseline.py
+      - data/windows
+      - data/prepared/scaler.json
+      - src/auvid/model.py
+      - src/auvid/training.py
+      - src/auvid/metrics.py
+      - src/auvid/reference.py
+      - src/auvid/tracking.py
+      - src/auvid/scaling.py
+      - src/auvid/params.py
+    params:
+      - seed
+      - train
+      - train_baseline
+      - search.space
+      - simulate.noise
+      - prepare.source
+    outs:
+      - models/baseline.pt:
+          persist: true
+    metrics:
+      - reports/train_baseline/metrics.json:
+          cache: false
+          persist: true
+    plots:
+      - reports/train_baseline/loss.csv:
+          cache: false
+          persist: true
+
+plots:
+  - reports/train_baseline/loss.csv:
+      x: epoch
+      y: [train_loss, val_loss]
+      title: Baseline LSTM loss (paper Fig. 7)

@@ -23,8 +23,8 @@ simulate:
   noise:                   # 1-sigma white sensor noise of the recorded logs, SI units
     position: 0.01         # m (x, y, z)
     attitude: 0.0002       # rad (phi, theta, psi)
-    velocity: 0.002        # m/s (u, v, w)
-    rate: 0.0002           # rad/s (p, q, r)
+    linear_velocity: 0.002  # m/s (u, v, w)
+    angular_velocity: 0.0002  # rad/s (p, q, r)
   faults:                  # the faulty field-like log data/raw/ident_faulty.csv
     dropout_rate: 0.01     # fraction of rows whose sensor channels are lost (NaN)
     spike_rate: 0.005      # fraction of rows with a spike in one sensor channel
@@ -52,10 +52,15 @@ prepare:
 window:
   n_train: 4000            # first windows of the identification log train; the rest validate
 
-train:
-  epochs: 20
-  learning_rate: 0.001
-  device: auto             # auto | cpu | cuda
+train:                     # settings shared by every LSTM training
+  epochs: 20               # the paper trains 100
+  learning_rate: 0.001     # Adam
+  patience: null           # stop after this many epochs without a better val loss; null: fixed
+  device: auto             # auto (CUDA when present) | cpu | cuda
+
+train_baseline:            # the "unoptimised" LSTM of Table 5
+  config: [50, 50, 8, 10]  # (N_n1, N_n2, N_b, N_ts): the paper's episode 0; or `random` (grid)
+  ridge_alpha: 1.0e-6      # ridge penalty (per window) of the linear reference predictor
 
 search:
   space:                   # the paper's grid (Table 2)

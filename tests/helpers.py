@@ -26,6 +26,8 @@ TINY = {
     "window.n_train": 250,
     "search.space.time_step": [5, 10],
     "prepare.min_rows": 50,
+    "train.epochs": 2,
+    "train_baseline.config": [16, 16, 32, 10],
 }
 
 

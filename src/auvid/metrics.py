@@ -8,14 +8,7 @@ Keys: `<split>_<metric>[_<group or state>]`, e.g. `val_mse`, `val_mse_attitude`,
 
 import numpy as np
 
-from auvid.vehicle import STATE_NAMES
-
-GROUPS = {
-    "position": ("x", "y", "z"),
-    "attitude": ("phi", "theta", "psi"),
-    "linear_velocity": ("u", "v", "w"),
-    "angular_velocity": ("p", "q", "r"),
-}
+from auvid.vehicle import STATE_GROUPS, STATE_NAMES
 
 
 def error_metrics(pred: np.ndarray, target: np.ndarray) -> dict[str, float]:
@@ -30,7 +23,7 @@ def summarize(split: str, pred: np.ndarray, target: np.ndarray, span: np.ndarray
     `span` is the scaler's max - min of each of the 12 states (a change in normalised units times
     its span is the physical change)."""
     out = {f"{split}_{k}": v for k, v in error_metrics(pred, target).items()}
-    for group, names in GROUPS.items():
+    for group, names in STATE_GROUPS.items():
         idx = [STATE_NAMES.index(n) for n in names]
         out[f"{split}_mse_{group}"] = error_metrics(pred[:, idx], target[:, idx])["mse"]
     physical = (np.asarray(pred, np.float64) - target) * span
@@ -39,10 +32,11 @@ def summarize(split: str, pred: np.ndarray, target: np.ndarray, span: np.ndarray
     return out
 
 
-def noise_floor_mse(noise_std: np.ndarray, span: np.ndarray) -> float:
-    """Smallest one-step MSE (normalised units) that white sensor noise of these standard
-    deviations leaves to any model. A recorded change is the true change plus e[k+1] - e[k]:
-    e[k+1] is unpredictable for every state, and e[k] too for the positions, which are not model
-    inputs (for the other states a model could in principle infer part of e[k] from its input)."""
-    unpredictable = np.where(np.isin(STATE_NAMES, GROUPS["position"]), 2.0, 1.0)
-    return float(np.mean(unpredictable * (np.asarray(noise_std) / span) ** 2))
+def noise_floor_mse(group_std: dict[str, float], span: np.ndarray) -> float:
+    """Smallest one-step MSE (normalised units) that white sensor noise, one standard deviation
+    per state group, leaves to any model. A recorded change is the true change plus
+    e[k+1] - e[k]: e[k+1] is unpredictable for every state, and e[k] too for the positions, which
+    are not model inputs (for the others a model could in principle infer part of e[k])."""
+    std = np.array([group_std[g] for g, names in STATE_GROUPS.items() for _ in names])
+    unpredictable = np.where(np.isin(STATE_NAMES, STATE_GROUPS["position"]), 2.0, 1.0)
+    return float(np.mean(unpredictable * (std / span) ** 2))

@@ -14,6 +14,7 @@ NonNegative = Annotated[float, Field(ge=0)]
 Rate = Annotated[float, Field(ge=0, lt=0.2)]
 Range = Annotated[list[float], Field(min_length=2, max_length=2)]
 Grid = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=1)]
+Hyperparameters = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=4, max_length=4)]
 
 
 class Section(BaseModel):
@@ -57,8 +58,8 @@ class Envelope(Section):
 class Noise(Section):
     position: NonNegative
     attitude: NonNegative
-    velocity: NonNegative
-    rate: NonNegative
+    linear_velocity: NonNegative
+    angular_velocity: NonNegative
 
 
 class Faults(Section):
@@ -107,7 +108,13 @@ class Window(Section):
 class Train(Section):
     epochs: Annotated[int, Field(ge=1)]
     learning_rate: Positive
+    patience: Annotated[int, Field(ge=1)] | None
     device: Literal["auto", "cpu", "cuda"]
+
+
+class TrainBaseline(Section):
+    config: Literal["random"] | Hyperparameters
+    ridge_alpha: NonNegative
 
 
 class Space(Section):
@@ -127,6 +134,7 @@ class Params(Section):
     prepare: Prepare
     window: Window
     train: Train
+    train_baseline: TrainBaseline
     search: Search
 
     @model_validator(mode="after")
@@ -136,6 +144,12 @@ class Params(Section):
             raise ValueError(
                 f"simulate.test_samples = {self.simulate.test_samples} leaves no test window at "
                 f"time step {longest}; raise it to at least {longest + 2}"
+            )
+        config = self.train_baseline.config
+        if config != "random" and config[3] > longest:
+            raise ValueError(
+                f"train_baseline.config has time step {config[3]}, longer than the windows "
+                f"(the largest search.space.time_step, {longest}); shorten it"
             )
         return self
 

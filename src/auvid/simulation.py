@@ -15,14 +15,7 @@ from tqdm import tqdm
 from auvid.errors import AuvidError
 from auvid.params import Noise as NoiseParams
 from auvid.params import Simulate as SimulateParams
-from auvid.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
-
-SENSOR_GROUPS = {
-    "position": ("x", "y", "z"),
-    "attitude": ("phi", "theta", "psi"),
-    "velocity": ("u", "v", "w"),
-    "rate": ("p", "q", "r"),
-}
+from auvid.vehicle import CONTROL_NAMES, STATE_GROUPS, STATE_NAMES, VehicleModel
 
 
 class EnvelopeError(AuvidError):
@@ -175,9 +168,8 @@ def simulate_trial(
 
 def add_sensor_noise(truth: pd.DataFrame, noise: NoiseParams, rng: np.random.Generator):
     """The recorded log: truth plus white noise per sensor group; commands are recorded exactly."""
-    sigma = {"position": noise.position, "attitude": noise.attitude}
-    sigma |= {"velocity": noise.velocity, "rate": noise.rate}
     recorded = truth.copy()
-    for group, names in SENSOR_GROUPS.items():
-        recorded[list(names)] += rng.normal(0.0, sigma[group], (len(truth), len(names)))
+    for group, names in STATE_GROUPS.items():
+        sigma = getattr(noise, group)
+        recorded[list(names)] += rng.normal(0.0, sigma, (len(truth), len(names)))
     return recorded

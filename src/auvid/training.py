@@ -68,6 +68,13 @@ def predict(model: IdentificationLSTM, inputs: torch.Tensor) -> torch.Tensor:
     return torch.cat([model(inputs[i : i + EVAL_BATCH]) for i in range(0, len(inputs), EVAL_BATCH)])
 
 
+def predict_windows(model: IdentificationLSTM, windows: dict[str, np.ndarray]) -> np.ndarray:
+    """Predictions for a split of windows, sliced to the model's own time step."""
+    device = next(model.parameters()).device
+    inputs, _ = as_tensors(windows, model.config.time_step, device)
+    return predict(model, inputs).cpu().numpy()
+
+
 def train_model(
     config: LSTMConfig,
     train: dict[str, np.ndarray],

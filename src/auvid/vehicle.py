@@ -17,6 +17,12 @@ from auvid.kinematics import body_to_ned, euler_rate_matrix
 
 STATE_NAMES = ("x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
 CONTROL_NAMES = ("n", "delta_r", "delta_s")
+STATE_GROUPS = {  # kinds of state, each measured by its own sensor
+    "position": ("x", "y", "z"),
+    "attitude": ("phi", "theta", "psi"),
+    "linear_velocity": ("u", "v", "w"),
+    "angular_velocity": ("p", "q", "r"),
+}
 
 
 @dataclass(frozen=True)

@@ -7,6 +7,8 @@ the longest time step of the search space; a shorter time step T is the slice [:
 configuration is scored on the same targets.
 """
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 from numpy.lib.stride_tricks import sliding_window_view
@@ -48,6 +50,12 @@ def make_windows(table: pd.DataFrame, scaler: MinMaxScaler, length: int) -> dict
         "targets": changes[ends].astype(np.float32),
         "t": table["t"].to_numpy()[ends],
     }
+
+
+def load_windows(path: str | Path) -> dict[str, np.ndarray]:
+    """One split written by the window stage: inputs, targets, t and the names."""
+    with np.load(path) as data:
+        return {key: data[key] for key in data.files}
 
 
 def training_rows(segment: np.ndarray, length: int, n_train: int) -> int:

@@ -21,7 +21,7 @@ def sh(*cmd: str, cwd: Path) -> str:
     return done.stdout
 
 
-def test_dvc_repro_builds_everything_then_does_nothing(tmp_path):
+def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     project = tmp_path / "project"
     project.mkdir()
     for name in ["stages", "src", "data/external"]:
@@ -32,7 +32,7 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path):
     sh("dvc", "init", "-q", cwd=project)
 
     first = sh("dvc", "repro", cwd=project)
-    for stage in ["simulate", "prepare", "window"]:
+    for stage in ["simulate", "prepare", "window", "train_baseline"]:
         assert f"Running stage '{stage}'" in first
     for name in ["ident_truth", "ident_recorded", "test_truth", "test_recorded", "ident_faulty"]:
         assert (project / "data/raw" / f"{name}.csv").is_file()
@@ -41,6 +41,9 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path):
     assert metrics["ident_rows_out"] == 400
     with np.load(project / "data/windows/val.npz") as val:
         assert val["inputs"].shape == (140, 10, 12)
+    assert (project / "models/baseline.pt").is_file()
+    assert "val_mse" in json.loads((project / "reports/train_baseline/metrics.json").read_text())
+    assert not (project / ".mlflow").exists()  # the test's store, never the project's
 
     second = sh("dvc", "repro", cwd=project)
     assert "Running stage" not in second

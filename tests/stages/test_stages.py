@@ -1,31 +1,16 @@
 """Each stage's main() on tiny inputs: outputs written, and clear errors that keep old outputs."""
 
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
-from helpers import REPO, write_params
+from helpers import write_params
+from stage_scripts import prepare, simulate
 
-sys.path.insert(0, str(REPO / "stages"))
-import prepare  # noqa: E402
-import simulate  # noqa: E402
-import window  # noqa: E402
-
-from auvid.errors import run_stage  # noqa: E402
-from auvid.vehicle import CONTROL_NAMES, STATE_NAMES  # noqa: E402
-
-
-@pytest.fixture
-def built(tmp_path: Path, tiny_params: Path, monkeypatch) -> Path:
-    """simulate -> prepare -> window in tmp_path with the tiny params."""
-    monkeypatch.chdir(tmp_path)
-    assert run_stage(simulate.main, "data/raw") == 0
-    assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 0
-    assert run_stage(window.main, "data/prepared", "data/windows") == 0
-    return tmp_path
+from auvid.errors import run_stage
+from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
 
 
 def test_the_three_stages_write_their_outputs(built):

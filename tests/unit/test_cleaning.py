@@ -11,13 +11,10 @@ from auvid.faults import inject_faults
 from auvid.logformat import ANGLE_COLUMNS, LOG_COLUMNS, read_log, write_log
 from auvid.params import Params
 from auvid.simulation import add_sensor_noise, simulate_trial
-from auvid.vehicle import STATE_NAMES, VehicleModel
+from auvid.vehicle import STATE_GROUPS, STATE_NAMES, VehicleModel
 
 PARAMS = Params.model_validate(params_dict())
-NOISE = {**dict.fromkeys("xyz", PARAMS.simulate.noise.position)}
-NOISE |= dict.fromkeys(["phi", "theta", "psi"], PARAMS.simulate.noise.attitude)
-NOISE |= dict.fromkeys("uvw", PARAMS.simulate.noise.velocity)
-NOISE |= dict.fromkeys("pqr", PARAMS.simulate.noise.rate)
+NOISE = {n: getattr(PARAMS.simulate.noise, g) for g, names in STATE_GROUPS.items() for n in names}
 
 
 @pytest.fixture(scope="module")

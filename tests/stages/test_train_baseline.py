@@ -1,0 +1,58 @@
+"""The train_baseline stage on tiny windows: every output, and one MLflow run."""
+
+import json
+
+import pandas as pd
+import pytest
+from helpers import write_params
+from mlflow import MlflowClient
+from stage_scripts import train_baseline
+
+from auvid.errors import run_stage
+from auvid.tracking import EXPERIMENT
+from auvid.training import load_checkpoint
+
+ARGS = ("data/windows", "data/prepared/scaler.json", "models/baseline.pt", "reports/train_baseline")
+REQUIRED = [
+    "val_mae",
+    "val_mse",
+    "val_rmse",
+    "test_mae",
+    "test_mse",
+    "test_rmse",
+    "val_mse_zero_change",
+    "val_mse_linear",
+    "noise_floor_mse",
+    "train_seconds",
+    "val_mse_position",
+    "val_mse_attitude_linear",
+    "test_rmse_u",
+]
+
+
+def test_train_baseline_writes_every_output_and_one_mlflow_run(built, mlflow_store):
+    assert run_stage(train_baseline.main, *ARGS) == 0
+    model, scaler = load_checkpoint(built / "models/baseline.pt")
+    assert model.config.label == "(16, 16, 32, 10)"
+    assert scaler.columns[:3] == ("x", "y", "z")
+    metrics = json.loads((built / "reports/train_baseline/metrics.json").read_text())
+    for key in REQUIRED:
+        assert isinstance(metrics[key], float), key
+    assert 0 < metrics["noise_floor_mse"] < metrics["val_mse_zero_change"]
+    loss = pd.read_csv(built / "reports/train_baseline/loss.csv")
+    assert list(loss.columns) == ["epoch", "train_loss", "val_loss"] and len(loss) == 2
+
+    client = MlflowClient(mlflow_store)
+    runs = client.search_runs([client.get_experiment_by_name(EXPERIMENT).experiment_id])
+    assert len(runs) == 1
+    run = runs[0]
+    assert run.data.params["n_n1"] == "16" and run.data.params["epochs"] == "2"
+    assert run.data.metrics["val_mse"] == pytest.approx(metrics["val_mse"])
+    assert [m.step for m in client.get_metric_history(run.info.run_id, "val_loss")] == [1, 2]
+
+
+def test_a_random_baseline_is_drawn_from_the_grid(built, mlflow_store):
+    write_params(built / "params.yaml", **{"train_baseline.config": "random", "train.epochs": 1})
+    assert run_stage(train_baseline.main, *ARGS) == 0
+    model, _ = load_checkpoint(built / "models/baseline.pt")
+    assert model.config.time_step in (5, 10) and model.config.n_n1 in (50, 100, 150, 200)

@@ -1,0 +1,103 @@
+"""The network, the trainer, checkpoints and the reference predictors."""
+
+import itertools
+
+import numpy as np
+import pytest
+import torch
+
+from auvid.model import IdentificationLSTM, LSTMConfig, random_config
+from auvid.reference import RidgeOneStep, zero_change
+from auvid.scaling import MinMaxScaler
+from auvid.training import (
+    TrainSettings,
+    load_checkpoint,
+    predict_windows,
+    save_checkpoint,
+    train_model,
+)
+
+
+def windows(n: int, seed: int = 0, length: int = 20) -> dict[str, np.ndarray]:
+    """Windows whose target is a smooth function of the last inputs, so there is something to
+    learn."""
+    rng = np.random.default_rng(seed)
+    inputs = rng.uniform(0, 1, (n, length, 12)).astype(np.float32)
+    targets = 0.1 * np.tanh(inputs[:, -1] - inputs[:, -2] + 0.5 * inputs[:, -3, ::-1])
+    return {"inputs": inputs, "targets": targets.astype(np.float32)}
+
+
+CORNERS = list(itertools.product([50, 200], [50, 200], [8, 64], [5, 20]))
+
+
+@pytest.mark.parametrize(("n1", "n2", "batch", "steps"), CORNERS)
+def test_every_corner_of_the_grid_maps_windows_to_12_changes(n1, n2, batch, steps):
+    model = IdentificationLSTM(LSTMConfig(n1, n2, batch, steps))
+    out = model(torch.zeros(batch, steps, 12))
+    assert out.shape == (batch, 12)
+    assert model.lstm1.hidden_size == n1 and model.lstm2.hidden_size == n2
+
+
+def test_the_model_overfits_a_tiny_data_set():
+    data = windows(16)
+    settings = TrainSettings(epochs=300, learning_rate=1e-2, patience=None, seed=0, device="cpu")
+    result = train_model(LSTMConfig(32, 32, 16, 5), data, data, settings)
+    assert result.train_loss[-1] < result.train_loss[0] / 100
+    assert result.best_epoch == 300
+
+
+def test_same_seed_same_losses_and_weights():
+    train, val = windows(64, 1), windows(32, 2)
+    settings = TrainSettings(epochs=3, learning_rate=1e-3, patience=None, seed=5, device="cpu")
+    a = train_model(LSTMConfig(16, 24, 8, 10), train, val, settings)
+    b = train_model(LSTMConfig(16, 24, 8, 10), train, val, settings)
+    assert a.train_loss == b.train_loss and a.val_loss == b.val_loss
+    weights_b = b.model.state_dict()
+    for name, weight in a.model.state_dict().items():
+        assert torch.equal(weight, weights_b[name]), name
+    c = train_model(LSTMConfig(16, 24, 8, 10), train, val, TrainSettings(3, 1e-3, None, 6, "cpu"))
+    assert c.train_loss != a.train_loss
+
+
+def test_early_stopping_keeps_the_best_validation_weights():
+    train = windows(128, 3)
+    val = windows(64, 4)
+    val["targets"] = np.random.default_rng(9).normal(0, 0.1, val["targets"].shape)  # unlearnable
+    val["targets"] = val["targets"].astype(np.float32)
+    settings = TrainSettings(epochs=50, learning_rate=1e-2, patience=2, seed=0, device="cpu")
+    result = train_model(LSTMConfig(16, 16, 16, 5), train, val, settings)
+    assert len(result.val_loss) < 50
+    assert len(result.val_loss) - result.best_epoch == 2
+    assert result.best_epoch == int(np.argmin(result.val_loss)) + 1
+    kept = np.mean((predict_windows(result.model, val) - val["targets"]) ** 2)
+    assert kept == pytest.approx(min(result.val_loss), rel=1e-5)
+
+
+def test_checkpoint_round_trips_weights_configuration_and_scaler(tmp_path):
+    model = IdentificationLSTM(LSTMConfig(20, 30, 8, 5))
+    scaler = MinMaxScaler(("a", "b"), np.array([0.0, -1.0]), np.array([2.0, 1.0]))
+    save_checkpoint(tmp_path / "m.pt", model, scaler)
+    loaded, loaded_scaler = load_checkpoint(tmp_path / "m.pt")
+    data = windows(10)
+    np.testing.assert_array_equal(predict_windows(loaded, data), predict_windows(model, data))
+    assert loaded.config == model.config
+    assert loaded_scaler.columns == scaler.columns
+    np.testing.assert_array_equal(loaded_scaler.minimum, scaler.minimum)
+    np.testing.assert_array_equal(loaded_scaler.maximum, scaler.maximum)
+
+
+def test_random_config_draws_from_the_grid():
+    grid = {"n_n1": [50, 100], "n_n2": [150], "batch_size": [8, 16], "time_step": [5, 20]}
+    config = random_config(grid, np.random.default_rng(0))
+    assert config.n_n2 == 150 and config.n_n1 in grid["n_n1"] and config.time_step in (5, 20)
+    assert config == random_config(grid, np.random.default_rng(0))
+
+
+def test_ridge_recovers_a_linear_map_and_zero_change_is_zero():
+    rng = np.random.default_rng(0)
+    inputs = rng.normal(size=(500, 5, 12))
+    weights = rng.normal(size=(60, 12))
+    targets = inputs.reshape(500, -1) @ weights + 0.3
+    ridge = RidgeOneStep(alpha=0.0).fit(inputs, targets)
+    np.testing.assert_allclose(ridge.predict(inputs), targets, rtol=1e-4, atol=1e-4)
+    assert not zero_change(inputs).any() and zero_change(inputs).shape == (500, 12)
