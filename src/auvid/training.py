@@ -75,6 +75,34 @@ def predict_windows(model: IdentificationLSTM, windows: dict[str, np.ndarray]) -
     return predict(model, inputs).cpu().numpy()
 
 
+def train_epoch(
+    model: IdentificationLSTM,
+    optimiser: torch.optim.Optimizer,
+    inputs: torch.Tensor,
+    targets: torch.Tensor,
+    batch_size: int,
+    shuffle: torch.Generator,
+) -> float:
+    """One pass over the training windows in seeded random order; returns the mean batch loss."""
+    model.train()
+    n = len(inputs)
+    order = torch.randperm(n, generator=shuffle).to(inputs.device)
+    total = torch.zeros((), device=inputs.device)
+    for i in range(0, n, batch_size):
+        idx = order[i : i + batch_size]
+        loss = F.mse_loss(model(inputs[idx]), targets[idx])
+        optimiser.zero_grad(set_to_none=True)
+        loss.backward()
+        optimiser.step()
+        total += loss.detach() * len(idx)
+    return total.item() / n
+
+
+def make_optimiser(model: IdentificationLSTM, learning_rate: float) -> torch.optim.Optimizer:
+    """Adam as one fused kernel rather than a loop of small ops per parameter."""
+    return torch.optim.Adam(model.parameters(), lr=learning_rate, fused=True)
+
+
 def train_model(
     config: LSTMConfig,
     train: dict[str, np.ndarray],
@@ -86,25 +114,16 @@ def train_model(
     device = pick_device(settings.device)
     torch.manual_seed(settings.seed)
     model = IdentificationLSTM(config).to(device)
-    optimiser = torch.optim.Adam(model.parameters(), lr=settings.learning_rate, fused=True)
+    optimiser = make_optimiser(model, settings.learning_rate)
     x_train, y_train = as_tensors(train, config.time_step, device)
     x_val, y_val = as_tensors(val, config.time_step, device)
     shuffle = torch.Generator().manual_seed(settings.seed)
     result, best, best_state = TrainResult(model), math.inf, None
-    n, batch = len(x_train), config.batch_size
     start = time.perf_counter()
     for epoch in range(1, settings.epochs + 1):
-        model.train()
-        order = torch.randperm(n, generator=shuffle).to(device)
-        total = torch.zeros((), device=device)
-        for i in range(0, n, batch):
-            idx = order[i : i + batch]
-            loss = F.mse_loss(model(x_train[idx]), y_train[idx])
-            optimiser.zero_grad(set_to_none=True)
-            loss.backward()
-            optimiser.step()
-            total += loss.detach() * len(idx)
-        result.train_loss.append(total.item() / n)
+        result.train_loss.append(
+            train_epoch(model, optimiser, x_train, y_train, config.batch_size, shuffle)
+        )
         result.val_loss.append(F.mse_loss(predict(model, x_val), y_val).item())
         if on_epoch is not None:
             on_epoch(epoch, result.train_loss[-1], result.val_loss[-1])
