@@ -19,6 +19,7 @@ import torch
 import torch.nn.functional as F
 
 from auvid.errors import AuvidError
+from auvid.metrics import error_metrics
 from auvid.model import IdentificationLSTM, LSTMConfig
 from auvid.scaling import MinMaxScaler
 
@@ -41,6 +42,7 @@ class TrainResult:
     val_loss: list[float] = field(default_factory=list)
     best_epoch: int = 0  # 1-based epoch whose weights the model holds
     seconds: float = 0.0
+    metrics: dict[str, float] = field(default_factory=dict)  # val_mae, val_mse, val_rmse
 
 
 def pick_device(name: str) -> torch.device:
@@ -138,6 +140,8 @@ def train_model(
     else:
         result.best_epoch = len(result.val_loss)  # fixed epochs: the model holds the last weights
     result.seconds = time.perf_counter() - start
+    scores = error_metrics(predict(model, x_val).cpu().numpy(), y_val.cpu().numpy())
+    result.metrics = {f"val_{name}": value for name, value in scores.items()}
     return result
 
 

@@ -71,6 +71,7 @@ def test_early_stopping_keeps_the_best_validation_weights():
     assert result.best_epoch == int(np.argmin(result.val_loss)) + 1
     kept = np.mean((predict_windows(result.model, val) - val["targets"]) ** 2)
     assert kept == pytest.approx(min(result.val_loss), rel=1e-5)
+    assert result.metrics["val_mse"] == pytest.approx(min(result.val_loss), rel=1e-5)
 
 
 def test_checkpoint_round_trips_weights_configuration_and_scaler(tmp_path):
