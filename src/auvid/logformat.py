@@ -82,6 +82,9 @@ def read_log(
     except pa.errors.SchemaErrors as exc:
         raise AuvidError(_first_bad_value(path, exc.failure_cases)) from None
     _require_orderable_time(path, table["t"])
+    empty = [c for c in LOG_COLUMNS if table[c].isna().all()]
+    if empty:
+        raise AuvidError(f"{path}: column '{empty[0]}' holds no values; fill it or drop the log")
     if angle_unit == "deg":
         table[list(ANGLE_COLUMNS)] = np.radians(table[list(ANGLE_COLUMNS)])
     if propeller_unit == "rps":

@@ -116,6 +116,8 @@ def _malformed(recorded: pd.DataFrame, case: str):
         return table.assign(t=1.0)
     if case == "non-numeric time":
         return table.astype({"t": object}).assign(t="noon")
+    if case == "empty column":
+        return table.assign(q=np.nan)
     if case == "degrees as radians":
         return table.assign(theta=np.degrees(table["theta"]) + 20.0)
     raise ValueError(case)
@@ -130,6 +132,7 @@ def _malformed(recorded: pd.DataFrame, case: str):
         ("too few rows", ["10 data rows", "prepare.min_rows"]),
         ("constant time", ["column 't' is constant", "cannot order the rows"]),
         ("non-numeric time", ["column 't'", "'noon' is not a number"]),
+        ("empty column", ["column 'q' holds no values"]),
         ("degrees as radians", ["column 'theta'", "prepare.angle_unit: deg"]),
     ],
 )
