@@ -5,12 +5,14 @@ stages:
     cmd: python stages/simulate.py data/raw
     deps:
       - stages/simulate.py
-      - src/auvid/vehicle.py
-      - src/auvid/kinematics.py
-      - src/auvid/simulation.py
+      - src/auvid/errors.py
       - src/auvid/faults.py
+      - src/auvid/kinematics.py
       - src/auvid/logformat.py
+      - src/auvid/outputs.py
       - src/auvid/params.py
+      - src/auvid/simulation.py
+      - src/auvid/vehicle.py
     params:
       - seed
       - simulate
@@ -24,11 +26,15 @@ stages:
       - stages/prepare.py
       - data/raw
       - data/external
-      - src/auvid/logformat.py
       - src/auvid/cleaning.py
-      - src/auvid/scaling.py
-      - src/auvid/windowing.py
+      - src/auvid/errors.py
+      - src/auvid/kinematics.py
+      - src/auvid/logformat.py
+      - src/auvid/outputs.py
       - src/auvid/params.py
+      - src/auvid/scaling.py
+      - src/auvid/vehicle.py
+      - src/auvid/windowing.py
     params:
       - prepare
       - window.n_train
@@ -46,9 +52,13 @@ stages:
     deps:
       - stages/window.py
       - data/prepared
-      - src/auvid/windowing.py
-      - src/auvid/scaling.py
+      - src/auvid/errors.py
+      - src/auvid/kinematics.py
+      - src/auvid/outputs.py
       - src/auvid/params.py
+      - src/auvid/scaling.py
+      - src/auvid/vehicle.py
+      - src/auvid/windowing.py
     params:
       - window
       - search.space.time_step
@@ -64,13 +74,18 @@ stages:
       - stages/train_baseline.py
       - data/windows
       - data/prepared/scaler.json
-      - src/auvid/model.py
-      - src/auvid/training.py
+      - src/auvid/errors.py
+      - src/auvid/kinematics.py
       - src/auvid/metrics.py
-      - src/auvid/reference.py
-      - src/auvid/tracking.py
-      - src/auvid/scaling.py
+      - src/auvid/model.py
+      - src/auvid/outputs.py
       - src/auvid/params.py
+      - src/auvid/reference.py
+      - src/auvid/scaling.py
+      - src/auvid/tracking.py
+      - src/auvid/training.py
+      - src/auvid/vehicle.py
+      - src/auvid/windowing.py
     params:
       - seed
       - train

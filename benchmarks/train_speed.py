@@ -22,6 +22,7 @@ from torch.utils.data import DataLoader, TensorDataset
 
 from auvid.model import IdentificationLSTM, LSTMConfig
 from auvid.training import as_tensors, make_optimiser, pick_device, train_epoch
+from auvid.windowing import load_windows
 
 CONFIGS = [
     LSTMConfig(50, 50, 64, 5),  # the cheapest corner
@@ -81,11 +82,11 @@ def profile(config: LSTMConfig, windows: dict, device: torch.device, steps: int 
     model = IdentificationLSTM(config).to(device)
     optimiser = make_optimiser(model, 1e-3)
     x, y = as_tensors(windows, config.time_step, device)
-    few = {"inputs": x[: steps * config.batch_size], "targets": y[: steps * config.batch_size]}
+    x, y = x[: steps * config.batch_size], y[: steps * config.batch_size]
     shuffle = torch.Generator().manual_seed(0)
-    train_epoch(model, optimiser, few["inputs"][:160], few["targets"][:160], 8, shuffle)  # warm
+    train_epoch(model, optimiser, x[:160], y[:160], config.batch_size, shuffle)  # warm up
     with torch_profile(activities=[ProfilerActivity.CPU]) as prof:
-        train_epoch(model, optimiser, few["inputs"], few["targets"], config.batch_size, shuffle)
+        train_epoch(model, optimiser, x, y, config.batch_size, shuffle)
     events = prof.key_averages()
     total = sum(e.self_cpu_time_total for e in events)
     print(f"\nwhere the time goes, {config.label}, {steps} steps (self CPU time):")
@@ -94,11 +95,10 @@ def profile(config: LSTMConfig, windows: dict, device: torch.device, steps: int 
         print(f"  {share:6.1%}  {e.self_cpu_time_total / steps / 1e3:7.3f} ms/step  {e.key}")
 
 
-def load_windows() -> tuple[dict, str]:
+def training_windows() -> tuple[dict, str]:
     path = Path("data/windows/train.npz")
     if path.exists():
-        with np.load(path) as data:
-            return {"inputs": data["inputs"], "targets": data["targets"]}, str(path)
+        return load_windows(path), str(path)
     rng = np.random.default_rng(0)
     inputs = rng.uniform(0, 1, (4000, 20, 12)).astype(np.float32)
     targets = (0.01 * rng.normal(size=(4000, 12))).astype(np.float32)
@@ -112,7 +112,7 @@ def main() -> None:
     parser.add_argument("--profile", action="store_true")
     args = parser.parse_args()
     device = pick_device(args.device)
-    windows, source = load_windows()
+    windows, source = training_windows()
     print(
         f"device {device}, {torch.get_num_threads()} threads, torch {torch.__version__}; "
         f"{len(windows['inputs'])} windows from {source}"

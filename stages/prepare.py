@@ -18,7 +18,7 @@ from auvid.outputs import staged_dir, write_json
 from auvid.params import load_params
 from auvid.scaling import MinMaxScaler
 from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
-from auvid.windowing import training_rows
+from auvid.windowing import training_rows, window_ends
 
 
 def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "params.yaml") -> None:
@@ -38,15 +38,16 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
     tables, metrics = {}, {}
     for name, path in sources.items():
         log = read_log(path, min_rows=cfg.min_rows, **options)
-        tables[name], counts = clean_log(log, cfg, cfg.dt)
+        tables[name], counts = clean_log(log, cfg)
         metrics |= {f"{name}_{reason}": n for reason, n in counts.items()}
     if "test" not in tables:
         tables["ident"], tables["test"] = hold_out_tail(tables["ident"], cfg.test_fraction)
     longest = max(params.search.space.time_step)
-    if len(tables["test"]) < longest + 2:
+    if len(window_ends(tables["test"]["segment"].to_numpy(), longest)) == 0:
         raise AuvidError(
-            f"{sources.get('test', sources['ident'])}: the test log keeps {len(tables['test'])} "
-            f"rows after cleaning, too few for one window at time step {longest}"
+            f"{sources.get('test', sources['ident'])}: after cleaning, the test log has no "
+            f"stretch of {longest + 1} rows without a gap, so no test window at time step "
+            f"{longest}; supply a longer test log (prepare.test_source or prepare.test_fraction)"
         )
     rows = training_rows(tables["ident"]["segment"].to_numpy(), longest, params.window.n_train)
     scaler = MinMaxScaler.fit(tables["ident"].iloc[:rows], STATE_NAMES + CONTROL_NAMES)

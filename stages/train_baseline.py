@@ -8,7 +8,9 @@ MLflow run in the project store.
 """
 
 import argparse
+import json
 import sys
+from contextlib import ExitStack
 from pathlib import Path
 
 import numpy as np
@@ -18,11 +20,11 @@ from tqdm import tqdm
 from auvid.errors import run_stage
 from auvid.metrics import noise_floor_mse, summarize
 from auvid.model import LSTMConfig, random_config
-from auvid.outputs import staged_file, write_json
+from auvid.outputs import staged_file
 from auvid.params import load_params
 from auvid.reference import reference_metrics
 from auvid.scaling import MinMaxScaler
-from auvid.tracking import log_epochs, mlflow_run
+from auvid.tracking import log_training
 from auvid.training import TrainSettings, predict_windows, save_checkpoint, train_model
 from auvid.windowing import TARGET_NAMES, load_windows
 
@@ -53,31 +55,34 @@ def main(
 
         result = train_model(config, splits["train"], splits["val"], settings, progress)
 
-    metrics = {}
-    for split in ("val", "test"):
-        predictions = predict_windows(result.model, splits[split])
-        metrics |= summarize(split, predictions, splits[split]["targets"], span)
+    metrics = summarize("val", result.val_predictions, splits["val"]["targets"], span)
+    test_predictions = predict_windows(result.model, splits["test"])
+    metrics |= summarize("test", test_predictions, splits["test"]["targets"], span)
     metrics |= reference_metrics(splits, config.time_step, cfg.ridge_alpha, span)
     if params.prepare.source == "simulated":
         metrics["noise_floor_mse"] = noise_floor_mse(params.simulate.noise.model_dump(), span)
         metrics["val_mse_over_noise_floor"] = metrics["val_mse"] / metrics["noise_floor_mse"]
     metrics |= {"train_seconds": result.seconds, "best_epoch": result.best_epoch}
 
-    with staged_file(model_path) as tmp:
-        save_checkpoint(tmp, result.model, scaler)
     losses = {"train_loss": result.train_loss, "val_loss": result.val_loss}
     epochs = pd.DataFrame({"epoch": range(1, len(result.train_loss) + 1), **losses})
-    with staged_file(Path(out_dir) / "loss.csv") as tmp:
-        epochs.to_csv(tmp, index=False)
-    write_json(Path(out_dir) / "metrics.json", metrics)
-
-    with mlflow_run("train_baseline", tags={"stage": "train_baseline"}) as run:
-        import mlflow
-
-        mlflow.log_params(config.as_dict() | train.model_dump() | {"seed": params.seed})
-        log_epochs(run.info.run_id, losses)
-        mlflow.log_metrics(metrics)
-        mlflow.log_artifact(model_path)
+    run_params = config.as_dict() | train.model_dump() | {"seed": params.seed}
+    with ExitStack() as outputs:  # all three replace the old ones, and only if MLflow succeeds
+        model_file, loss_file, metrics_file = (
+            outputs.enter_context(staged_file(path))
+            for path in [model_path, Path(out_dir) / "loss.csv", Path(out_dir) / "metrics.json"]
+        )
+        save_checkpoint(model_file, result.model, scaler)
+        epochs.to_csv(loss_file, index=False)
+        metrics_file.write_text(json.dumps(metrics, indent=2) + "\n")
+        log_training(
+            "train_baseline",
+            run_params,
+            losses,
+            metrics,
+            [model_file],
+            tags={"stage": "train_baseline"},
+        )
     print(
         f"train_baseline {config.label}: val MSE {metrics['val_mse']:.3g} (zero change "
         f"{metrics['val_mse_zero_change']:.3g}, linear {metrics['val_mse_linear']:.3g}), "

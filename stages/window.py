@@ -17,7 +17,7 @@ from auvid.errors import run_stage
 from auvid.outputs import staged_dir
 from auvid.params import load_params
 from auvid.scaling import MinMaxScaler
-from auvid.windowing import FEATURE_NAMES, TARGET_NAMES, make_windows, split, training_rows
+from auvid.windowing import FEATURE_NAMES, TARGET_NAMES, make_windows, split
 
 
 def main(prepared_dir: str, out_dir: str, params_path: str = "params.yaml") -> None:
@@ -26,7 +26,6 @@ def main(prepared_dir: str, out_dir: str, params_path: str = "params.yaml") -> N
     scaler = MinMaxScaler.load(prepared / "scaler.json")
     longest = max(params.search.space.time_step)
     ident = pd.read_csv(prepared / "ident.csv")
-    training_rows(ident["segment"].to_numpy(), longest, params.window.n_train)  # enough windows?
     train, val = split(make_windows(ident, scaler, longest), params.window.n_train)
     test = make_windows(pd.read_csv(prepared / "test.csv"), scaler, longest)
 

@@ -34,3 +34,8 @@ TINY = {
 def write_params(path: Path, **changes) -> Path:
     path.write_text(yaml.safe_dump(params_dict(**(TINY | changes)), sort_keys=False))
     return path
+
+
+def snapshot(*folders: Path) -> dict[str, bytes]:
+    """Every file below the folders, by path: to check that a failed stage changed nothing."""
+    return {str(p): p.read_bytes() for f in folders for p in Path(f).rglob("*") if p.is_file()}

@@ -17,11 +17,12 @@ from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
 ON_GRID = 0.25  # a sample within this fraction of dt of a grid time is a reading of that time
 
 
-def clean_log(log: pd.DataFrame, cfg: Prepare, dt: float) -> tuple[pd.DataFrame, dict[str, int]]:
+def clean_log(log: pd.DataFrame, cfg: Prepare) -> tuple[pd.DataFrame, dict[str, int]]:
     """Return (cleaned table with LOG_COLUMNS and a `segment` column, counts per reason)."""
+    dt = cfg.dt
     counts = {"rows_in": len(log)}
     log = order_rows(log, dt, counts)
-    sensors = blank_bad_readings(log, cfg, dt, counts)
+    sensors = blank_bad_readings(log, cfg, counts)
     t = log["t"].to_numpy()
     grid = t[0] + dt * np.arange(int(round((t[-1] - t[0]) / dt)) + 1)
     columns, filled, bridged = {"t": grid}, [], []
@@ -57,17 +58,17 @@ def order_rows(log: pd.DataFrame, dt: float, counts: dict[str, int]) -> pd.DataF
     return log
 
 
-def blank_bad_readings(
-    log: pd.DataFrame, cfg: Prepare, dt: float, counts: dict[str, int]
-) -> pd.DataFrame:
+def blank_bad_readings(log: pd.DataFrame, cfg: Prepare, counts: dict[str, int]) -> pd.DataFrame:
     """The sensor channels with the heading unwrapped and frozen readings and spikes set to NaN."""
     sensors = log[list(STATE_NAMES)].copy()
     psi = sensors["psi"]
     sensors.loc[psi.notna(), "psi"] = np.unwrap(psi.dropna().to_numpy())
     frozen = frozen_mask(sensors, cfg.frozen_samples)
     sensors = sensors.mask(frozen)
-    # Spikes are judged on the dt grid, so that a missing row is a gap to the filter, not a jump.
-    slot = np.round((log["t"].to_numpy() - log["t"].iloc[0]) / dt).astype(int)
+    # Spikes are judged on the log's own sampling grid, so that a missing row is a gap to the
+    # filter, not a jump.
+    t = log["t"].to_numpy()
+    slot = np.round((t - t[0]) / np.median(np.diff(t))).astype(int)
     on_grid = pd.DataFrame(np.nan, index=range(slot[-1] + 1), columns=sensors.columns)
     on_grid.iloc[slot] = sensors.to_numpy()
     spikes = spike_mask(on_grid, cfg.spike_window, cfg.spike_threshold).to_numpy()[slot]

@@ -16,4 +16,10 @@ def run_stage(main: Callable[..., object], *args: str) -> int:
     except AuvidError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
+    except FileNotFoundError as exc:  # an input an earlier stage should have written
+        print(
+            f"error: {exc.filename}: not found; run the stages before this one (dvc repro)",
+            file=sys.stderr,
+        )
+        return 1
     return 0

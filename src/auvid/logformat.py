@@ -27,25 +27,35 @@ ALIASES |= {"depth": "z", "rpm": "n", "rps": "n", "rudder": "delta_r", "elevator
 NUMERIC = pa.DataFrameSchema({c: pa.Column(float, coerce=True, nullable=True) for c in LOG_COLUMNS})
 
 
-def _below(limit: float, hint: str) -> pa.Check:
+def _at_most(limit: float, hint: str) -> pa.Check:
     # The 99th percentile, not the maximum, so that a few spikes do not look like a unit error.
     return pa.Check(lambda s: bool(s.abs().quantile(0.99) <= limit), error=hint)
 
 
+def _plausible(*checks: pa.Check) -> pa.Column:
+    return pa.Column(checks=list(checks), nullable=True)
+
+
 _DEG = "looks like degrees; set prepare.angle_unit: deg"
-_LIMITS = {  # column: (largest plausible |value| in SI units, what a larger one means)
-    "phi": (math.pi / 2, _DEG),
-    "theta": (math.pi / 2, _DEG),
-    "delta_r": (0.7, _DEG),
-    "delta_s": (0.7, _DEG),
-    "p": (math.pi, _DEG + " (deg/s)"),
-    "q": (math.pi, _DEG + " (deg/s)"),
-    "r": (math.pi, _DEG + " (deg/s)"),
-    "n": (1e4, "is not in rpm; set prepare.propeller_unit: rps"),
-    "u": (20.0, "is not in m/s"),
-}
-PLAUSIBLE = pa.DataFrameSchema(
-    {c: pa.Column(checks=_below(*limit), nullable=True) for c, limit in _LIMITS.items()}
+_RPS = pa.Check(  # a running propeller under 100 "rpm" is a log in rev/s
+    lambda s: bool(s.abs().max() == 0 or s.abs().quantile(0.99) >= 100),
+    error="looks like rev/s (under 100 rpm); set prepare.propeller_unit: rps",
+)
+PLAUSIBLE = pa.DataFrameSchema(  # limits in SI units, after the unit options are applied
+    {
+        "phi": _plausible(_at_most(math.pi / 2, _DEG)),
+        "theta": _plausible(_at_most(math.pi / 2, _DEG)),
+        "delta_r": _plausible(_at_most(0.7, _DEG)),
+        "delta_s": _plausible(_at_most(0.7, _DEG)),
+        "p": _plausible(_at_most(math.pi, _DEG + " (deg/s)")),
+        "q": _plausible(_at_most(math.pi, _DEG + " (deg/s)")),
+        "r": _plausible(_at_most(math.pi, _DEG + " (deg/s)")),
+        "u": _plausible(_at_most(20.0, "is not in m/s")),
+        "n": _plausible(
+            _at_most(1e4, "exceeds 10000 rpm; if it is in rpm, set prepare.propeller_unit: rpm"),
+            _RPS,
+        ),
+    }
 )
 
 

@@ -32,16 +32,16 @@ def staged_dir(final: str | Path) -> Iterator[Path]:
 
 @contextmanager
 def staged_file(final: str | Path) -> Iterator[Path]:
-    """Yield a temporary path beside `final`; what is written there replaces `final` on success."""
+    """Yield a temporary path with `final`'s name, beside it; what is written there replaces
+    `final` on success and is discarded on error."""
     final = Path(final)
     final.parent.mkdir(parents=True, exist_ok=True)
-    tmp = final.with_name(f".{final.name}.tmp")
+    folder = Path(tempfile.mkdtemp(prefix=f".{final.name}.", dir=final.parent))
     try:
-        yield tmp
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    os.replace(tmp, final)
+        yield folder / final.name
+        os.replace(folder / final.name, final)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 def write_json(path: str | Path, data: dict) -> None:

@@ -140,10 +140,10 @@ class Params(Section):
     @model_validator(mode="after")
     def _windows_fit(self) -> "Params":
         longest = max(self.search.space.time_step)
-        if self.prepare.source == "simulated" and self.simulate.test_samples < longest + 2:
+        if self.prepare.source == "simulated" and self.simulate.test_samples < longest + 1:
             raise ValueError(
                 f"simulate.test_samples = {self.simulate.test_samples} leaves no test window at "
-                f"time step {longest}; raise it to at least {longest + 2}"
+                f"time step {longest}; raise it to at least {longest + 1}"
             )
         config = self.train_baseline.config
         if config != "random" and config[3] > longest:

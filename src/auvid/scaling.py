@@ -45,18 +45,23 @@ class MinMaxScaler:
     def unscale_change(self, change: np.ndarray) -> np.ndarray:
         return change * self.span
 
-    def save(self, path: str | Path) -> None:
-        data = {
+    def to_dict(self) -> dict[str, dict[str, float]]:
+        return {
             c: {"min": float(lo), "max": float(hi)}
             for c, lo, hi in zip(self.columns, self.minimum, self.maximum, strict=True)
         }
-        Path(path).write_text(json.dumps(data, indent=2) + "\n")
 
     @classmethod
-    def load(cls, path: str | Path) -> "MinMaxScaler":
-        data = json.loads(Path(path).read_text())
+    def from_dict(cls, data: dict[str, dict[str, float]]) -> "MinMaxScaler":
         return cls(
             tuple(data),
             np.array([v["min"] for v in data.values()]),
             np.array([v["max"] for v in data.values()]),
         )
+
+    def save(self, path: str | Path) -> None:
+        Path(path).write_text(json.dumps(self.to_dict(), indent=2) + "\n")
+
+    @classmethod
+    def load(cls, path: str | Path) -> "MinMaxScaler":
+        return cls.from_dict(json.loads(Path(path).read_text()))

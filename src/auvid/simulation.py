@@ -86,9 +86,6 @@ def simulate(
     Returns the states at the N sample times (N, 15) and the commands actually applied (N, 3),
     which include the depth-hold correction and are clipped to the actuator limits.
     """
-    c = model.c
-    limits_lo = np.array([0.0, -c.delta_max_rad, -c.delta_max_rad])
-    limits_hi = np.array([c.n_max_rpm, c.delta_max_rad, c.delta_max_rad])
     states = np.empty((len(commands), 15))
     applied = np.empty_like(commands, dtype=float)
     state = np.asarray(initial, dtype=float).copy()
@@ -99,7 +96,7 @@ def simulate(
         command = np.array(commands[k], dtype=float)
         if depth_hold is not None:
             command[2] += depth_hold.stern_correction(state)
-        command = np.clip(command, limits_lo, limits_hi)
+        command = model.saturate(command)
         applied[k] = command
         for _ in range(substeps):
             state = rk4_step(model.derivatives, state, command, h)

@@ -7,9 +7,12 @@ run starts, because it takes seconds to import.
 """
 
 import os
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
+
+from auvid.errors import AuvidError
 
 EXPERIMENT = "auvid"
 
@@ -49,8 +52,6 @@ def mlflow_run(run_name: str, tags: dict[str, str] | None = None) -> Iterator[ob
 
 def log_epochs(run_id: str, series: dict[str, list[float]]) -> None:
     """Per-epoch series (e.g. train_loss, val_loss) in one batch call: one SQLite write."""
-    import time
-
     from mlflow import MlflowClient
     from mlflow.entities import Metric
 
@@ -61,3 +62,30 @@ def log_epochs(run_id: str, series: dict[str, list[float]]) -> None:
         for step, value in enumerate(values, start=1)
     ]
     MlflowClient().log_batch(run_id, metrics=metrics)
+
+
+def log_training(
+    run_name: str,
+    params: dict,
+    series: dict[str, list[float]],
+    metrics: dict[str, float],
+    artifacts: list[Path],
+    tags: dict[str, str] | None = None,
+) -> str:
+    """One complete run: parameters, per-epoch series, final metrics and files. Returns the run
+    id; any failure of the store becomes an AuvidError naming it."""
+    try:
+        import mlflow
+
+        with mlflow_run(run_name, tags) as run:
+            mlflow.log_params(params)
+            log_epochs(run.info.run_id, series)
+            mlflow.log_metrics(metrics)
+            for path in artifacts:
+                mlflow.log_artifact(str(path))
+            return run.info.run_id
+    except Exception as exc:  # the store is outside our control: report it, do not crash
+        raise AuvidError(
+            f"MLflow store {tracking_uri()}: {type(exc).__name__}: {exc}; check "
+            "MLFLOW_TRACKING_URI and that the store is writable"
+        ) from None

@@ -42,6 +42,7 @@ class TrainResult:
     val_loss: list[float] = field(default_factory=list)
     best_epoch: int = 0  # 1-based epoch whose weights the model holds
     seconds: float = 0.0
+    val_predictions: np.ndarray | None = None  # of the weights the model holds
     metrics: dict[str, float] = field(default_factory=dict)  # val_mae, val_mse, val_rmse
 
 
@@ -54,6 +55,9 @@ def pick_device(name: str) -> torch.device:
         name = "cuda" if torch.cuda.is_available() else "cpu"
     if name == "cpu":
         torch.set_num_threads(max(1, min(len(os.sched_getaffinity(0)), 8)))
+    else:  # same seed, same numbers on a GPU too, at some cost in speed
+        torch.backends.cudnn.deterministic = True
+        torch.backends.cudnn.benchmark = False
     return torch.device(name)
 
 
@@ -140,7 +144,8 @@ def train_model(
     else:
         result.best_epoch = len(result.val_loss)  # fixed epochs: the model holds the last weights
     result.seconds = time.perf_counter() - start
-    scores = error_metrics(predict(model, x_val).cpu().numpy(), y_val.cpu().numpy())
+    result.val_predictions = predict(model, x_val).cpu().numpy()
+    scores = error_metrics(result.val_predictions, val["targets"])
     result.metrics = {f"val_{name}": value for name, value in scores.items()}
     return result
 
@@ -151,11 +156,7 @@ def save_checkpoint(path: str | Path, model: IdentificationLSTM, scaler: MinMaxS
         {
             "state_dict": {k: v.cpu() for k, v in model.state_dict().items()},
             "config": model.config.as_dict(),
-            "scaler": {
-                "columns": list(scaler.columns),
-                "min": scaler.minimum.tolist(),
-                "max": scaler.maximum.tolist(),
-            },
+            "scaler": scaler.to_dict(),
         },
         path,
     )
@@ -165,5 +166,4 @@ def load_checkpoint(path: str | Path) -> tuple[IdentificationLSTM, MinMaxScaler]
     data = torch.load(path, map_location="cpu", weights_only=True)
     model = IdentificationLSTM(LSTMConfig(**data["config"]))
     model.load_state_dict(data["state_dict"])
-    s = data["scaler"]
-    return model, MinMaxScaler(tuple(s["columns"]), np.array(s["min"]), np.array(s["max"]))
+    return model, MinMaxScaler.from_dict(data["scaler"])

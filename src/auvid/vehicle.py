@@ -118,6 +118,7 @@ class VehicleModel:
         dx = c.length_m / c.crossflow_strips
         self.strip_x = np.linspace(-c.length_m / 2, c.length_m / 2, c.crossflow_strips + 1)
         self.strip_coeff = 0.5 * c.rho_kgm3 * c.diameter_m * c.cd_crossflow_2d * dx
+        self.actuator_lags = np.array([c.t_n_s, c.t_delta_s, c.t_delta_s])
 
     def kinetic_energy(self, nu: np.ndarray) -> np.ndarray:
         """0.5 nu^T M nu for one or many body-velocity vectors (..., 6)."""
@@ -200,19 +201,24 @@ class VehicleModel:
         tau[4] -= self.righting_nm * math.sin(theta)
         return tau
 
-    def derivatives(self, state: np.ndarray, command: np.ndarray) -> np.ndarray:
-        """Time derivative of the 15-number state under a held command (n, delta_r, delta_s)."""
+    def saturate(self, command: np.ndarray) -> np.ndarray:
+        """The command the actuators can follow: rpm in [0, n_max], fins within +-delta_max."""
         c = self.c
+        return np.clip(
+            command,
+            [0.0, -c.delta_max_rad, -c.delta_max_rad],
+            [c.n_max_rpm, c.delta_max_rad, c.delta_max_rad],
+        )
+
+    def derivatives(self, state: np.ndarray, command: np.ndarray) -> np.ndarray:
+        """Time derivative of the 15-number state under a held, already saturated command
+        (n, delta_r, delta_s); the actuators follow it with first-order lags."""
         values = state.tolist()  # Python floats: far cheaper than numpy scalars in this hot path
         eta, nu, act = values[:6], values[6:12], values[12:]
         phi, theta, psi = eta[3:6]
-        n_cmd, dr_cmd, ds_cmd = command.tolist()
-        limit = c.delta_max_rad
         out = np.empty(15)
         out[:3] = body_to_ned(phi, theta, psi) @ state[6:9]
         out[3:6] = euler_rate_matrix(phi, theta) @ state[9:12]
         out[6:12] = self.mass_inv @ (self.forces(nu, eta, act) - self.coriolis_force(nu))
-        out[12] = (min(max(n_cmd, 0.0), c.n_max_rpm) - act[0]) / c.t_n_s
-        out[13] = (min(max(dr_cmd, -limit), limit) - act[1]) / c.t_delta_s
-        out[14] = (min(max(ds_cmd, -limit), limit) - act[2]) / c.t_delta_s
+        out[12:] = (command - state[12:]) / self.actuator_lags
         return out

@@ -64,8 +64,8 @@ def training_rows(segment: np.ndarray, length: int, n_train: int) -> int:
     ends = window_ends(segment, length)
     if len(ends) <= n_train:
         raise AuvidError(
-            f"window.n_train = {n_train}, but the identification log gives only {len(ends)} "
-            f"windows at time step {length}, leaving none to validate; lower window.n_train"
+            f"window.n_train = {n_train}, but the identification log gives {len(ends)} windows "
+            f"at time step {length}; lower window.n_train below that so that some validate"
         )
     return int(ends[n_train - 1]) + 2
 

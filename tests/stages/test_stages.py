@@ -1,13 +1,12 @@
 """Each stage's main() on tiny inputs: outputs written, and clear errors that keep old outputs."""
 
 import json
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
-from helpers import write_params
-from stage_scripts import prepare, simulate
+from helpers import snapshot, write_params
+from stage_scripts import prepare, simulate, window
 
 from auvid.errors import run_stage
 from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
@@ -51,10 +50,6 @@ def test_a_field_log_is_cleaned_and_its_tail_held_out(built):
     assert len(test) == pytest.approx(0.2 * 400, abs=1)
 
 
-def snapshot(folder: Path) -> dict[str, bytes]:
-    return {str(p.relative_to(folder)): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
-
-
 @pytest.mark.parametrize(
     ("changes", "log", "message"),
     [
@@ -64,7 +59,7 @@ def snapshot(folder: Path) -> dict[str, bytes]:
     ],
 )
 def test_a_failing_prepare_leaves_earlier_outputs_intact(built, capsys, changes, log, message):
-    before = snapshot(built / "data/prepared") | snapshot(built / "reports")
+    before = snapshot(built / "data/prepared", built / "reports")
     if log is not None:
         (built / "data/external").mkdir(parents=True, exist_ok=True)
         (built / "data/external/trial.csv").write_text(log)
@@ -72,7 +67,7 @@ def test_a_failing_prepare_leaves_earlier_outputs_intact(built, capsys, changes,
     assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 1
     error = capsys.readouterr().err
     assert error.startswith("error: ") and message in error and error.count("\n") == 1
-    assert snapshot(built / "data/prepared") | snapshot(built / "reports") == before
+    assert snapshot(built / "data/prepared", built / "reports") == before
 
 
 def test_leaving_the_envelope_is_a_clear_error(tmp_path, monkeypatch, capsys):
@@ -82,3 +77,13 @@ def test_leaving_the_envelope_is_a_clear_error(tmp_path, monkeypatch, capsys):
     error = capsys.readouterr().err
     assert "ident trajectory: pitch reached" in error and "simulate.envelope.max_pitch_deg" in error
     assert not (tmp_path / "data/raw").exists()
+
+
+def test_a_missing_input_is_one_clear_line(tmp_path, tiny_params, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert run_stage(window.main, "data/prepared", "data/windows") == 1
+    error = capsys.readouterr().err
+    assert (
+        error == "error: data/prepared/scaler.json: not found; run the stages before this one "
+        "(dvc repro)\n"
+    )

@@ -4,7 +4,7 @@ import json
 
 import pandas as pd
 import pytest
-from helpers import write_params
+from helpers import snapshot, write_params
 from mlflow import MlflowClient
 from stage_scripts import train_baseline
 
@@ -56,3 +56,16 @@ def test_a_random_baseline_is_drawn_from_the_grid(built, mlflow_store):
     assert run_stage(train_baseline.main, *ARGS) == 0
     model, _ = load_checkpoint(built / "models/baseline.pt")
     assert model.config.time_step in (5, 10) and model.config.n_n1 in (50, 100, 150, 200)
+
+
+def test_a_failing_mlflow_store_keeps_the_earlier_outputs(built, mlflow_store, monkeypatch, capsys):
+    assert run_stage(train_baseline.main, *ARGS) == 0
+    before = snapshot(built / "models", built / "reports/train_baseline")
+    write_params(built / "params.yaml", **{"train.epochs": 1})
+    (built / "a_file").write_text("not a folder")
+    monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{built}/a_file/mlflow.db")
+    capsys.readouterr()
+    assert run_stage(train_baseline.main, *ARGS) == 1
+    last = capsys.readouterr().err.splitlines()[-1]  # after the training's progress bar
+    assert last.startswith("error: MLflow store sqlite:///") and "MLFLOW_TRACKING_URI" in last
+    assert snapshot(built / "models", built / "reports/train_baseline") == before

@@ -28,7 +28,7 @@ def logs():
 
 def test_clean_log_passes_a_good_log_through_unchanged(logs):
     _, recorded, _, _ = logs
-    cleaned, counts = clean_log(recorded, PARAMS.prepare, PARAMS.prepare.dt)
+    cleaned, counts = clean_log(recorded, PARAMS.prepare)
     assert counts["rows_out"] == counts["rows_in"] == len(recorded)
     assert counts["segments"] == 1
     assert all(counts[k] == 0 for k in counts if k not in ("rows_in", "rows_out", "segments"))
@@ -38,7 +38,7 @@ def test_clean_log_passes_a_good_log_through_unchanged(logs):
 def test_every_injected_fault_is_counted_and_the_result_matches_the_truth(logs):
     truth, _, faulty, record = logs
     injected = record["counts"]
-    cleaned, counts = clean_log(faulty, PARAMS.prepare, PARAMS.prepare.dt)
+    cleaned, counts = clean_log(faulty, PARAMS.prepare)
     assert injected["dropout"] > 0 and injected["spike"] > 0 and injected["duplicate"] > 0
     assert counts["nan_rows"] == injected["dropout"]
     assert counts["spike_cells"] == injected["spike"]
@@ -58,7 +58,7 @@ def test_spikes_and_frozen_readings_are_found_where_they_were_injected(logs):
     _, _, faulty, record = logs
     counts = {}
     log = order_rows(faulty, PARAMS.prepare.dt, counts)
-    cleaned = blank_bad_readings(log, PARAMS.prepare, PARAMS.prepare.dt, counts)
+    cleaned = blank_bad_readings(log, PARAMS.prepare, counts)
     blanked = cleaned.isna() & log[list(STATE_NAMES)].notna()
     found = {(round(t, 1), c) for c in STATE_NAMES for t in log["t"][blanked[c]]}
     cells = [f for f in record["faults"] if f["kind"] in ("spike", "frozen")]
@@ -69,7 +69,7 @@ def test_spikes_and_frozen_readings_are_found_where_they_were_injected(logs):
 def test_a_long_gap_splits_the_log_instead_of_being_interpolated(logs):
     _, recorded, _, _ = logs
     gapped = recorded.drop(index=range(500, 530))  # 3 s missing
-    cleaned, counts = clean_log(gapped, PARAMS.prepare, PARAMS.prepare.dt)
+    cleaned, counts = clean_log(gapped, PARAMS.prepare)
     assert counts["segments"] == 2
     assert counts["gap_rows"] == 30
     assert not np.any(np.isin(np.round(cleaned["t"], 6), np.round(recorded["t"][500:530], 6)))
@@ -116,6 +116,8 @@ def _malformed(recorded: pd.DataFrame, case: str):
         return table.assign(t=1.0)
     if case == "non-numeric time":
         return table.astype({"t": object}).assign(t="noon")
+    if case == "rev/s as rpm":
+        return table.assign(n=table["n"] / 60.0)
     if case == "empty column":
         return table.assign(q=np.nan)
     if case == "degrees as radians":
@@ -133,6 +135,7 @@ def _malformed(recorded: pd.DataFrame, case: str):
         ("constant time", ["column 't' is constant", "cannot order the rows"]),
         ("non-numeric time", ["column 't'", "'noon' is not a number"]),
         ("empty column", ["column 'q' holds no values"]),
+        ("rev/s as rpm", ["column 'n' looks like rev/s", "prepare.propeller_unit: rps"]),
         ("degrees as radians", ["column 'theta'", "prepare.angle_unit: deg"]),
     ],
 )
@@ -144,3 +147,24 @@ def test_malformed_logs_get_one_clear_error(logs, tmp_path, case, expected):
     assert message.startswith(path) and "\n" not in message
     for part in expected:
         assert part in message
+
+
+def test_an_rpm_log_declared_as_rev_per_second_is_caught(logs, tmp_path):
+    path = _write(tmp_path, logs[1].iloc[:200])
+    with pytest.raises(AuvidError, match="exceeds 10000 rpm.*propeller_unit: rpm"):
+        read_log(path, propeller_unit="rps")
+
+
+def test_a_log_sampled_faster_than_dt_is_resampled_and_its_spikes_found(logs):
+    truth = logs[0]
+    fast_t = np.arange(0.0, truth["t"].iloc[-1] + 1e-9, 0.05)  # 20 Hz into the 10 Hz grid
+    fast = pd.DataFrame({c: np.interp(fast_t, truth["t"], truth[c]) for c in LOG_COLUMNS})
+    rng = np.random.default_rng(3)
+    for group, names in STATE_GROUPS.items():
+        sigma = getattr(PARAMS.simulate.noise, group)
+        fast[list(names)] += rng.normal(0, sigma, (len(fast), len(names)))
+    fast.loc[801, "u"] += 1.0
+    cleaned, counts = clean_log(fast, PARAMS.prepare)
+    assert counts["spike_cells"] == 1
+    assert counts["rows_out"] == len(truth)
+    np.testing.assert_allclose(cleaned["t"], truth["t"], atol=1e-9)
