@@ -35,8 +35,6 @@ def mlflow_run(run_name: str, tags: dict[str, str] | None = None) -> Iterator[ob
     import mlflow
 
     uri = tracking_uri()
-    if uri.startswith("sqlite:///") and "MLFLOW_TRACKING_URI" not in os.environ:
-        (project_root() / ".mlflow/artifacts").mkdir(parents=True, exist_ok=True)
     mlflow.set_tracking_uri(uri)
     experiment = mlflow.get_experiment_by_name(EXPERIMENT)
     if experiment is None:
