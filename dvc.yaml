@@ -105,8 +105,62 @@ stages:
           cache: false
           persist: true
 
+  search:
+    cmd: >-
+      python stages/search.py data/windows data/prepared/scaler.json
+      models/best.pt reports/search
+    deps:
+      - stages/search.py
+      - data/windows
+      - data/prepared/scaler.json
+      - src/auvid/errors.py
+      - src/auvid/kinematics.py
+      - src/auvid/metrics.py
+      - src/auvid/model.py
+      - src/auvid/outputs.py
+      - src/auvid/params.py
+      - src/auvid/qlearning.py
+      - src/auvid/scaling.py
+      - src/auvid/search.py
+      - src/auvid/tracking.py
+      - src/auvid/training.py
+      - src/auvid/trialcache.py
+      - src/auvid/vehicle.py
+      - src/auvid/windowing.py
+    params:
+      - seed
+      - train
+      - search
+    outs:
+      - models/best.pt:
+          persist: true
+      - reports/search/trials.csv:
+          cache: false
+          persist: true
+      - reports/search/losses.csv:
+          cache: false
+          persist: true
+      - reports/search/q_table.csv:
+          cache: false
+          persist: true
+      - reports/search/best.json:
+          cache: false
+          persist: true
+    metrics:
+      - reports/search/metrics.json:
+          cache: false
+          persist: true
+    plots:
+      - reports/search/episodes.csv:
+          cache: false
+          persist: true
+
 plots:
   - reports/train_baseline/loss.csv:
       x: epoch
       y: [train_loss, val_loss]
       title: Baseline LSTM loss (paper Fig. 7)
+  - reports/search/episodes.csv:
+      x: episode
+      y: val_mse
+      title: Best validation MSE so far, per episode (paper Table 4)

@@ -53,7 +53,7 @@ window:
   n_train: 4000            # first windows of the identification log train; the rest validate
 
 train:                     # settings shared by every LSTM training
-  epochs: 20               # the paper trains 100
+  epochs: 10               # the paper trains 100; 10 keeps `dvc repro` near 15 min
   learning_rate: 0.001     # Adam
   patience: null           # stop after this many epochs without a better val loss; null: fixed
   device: auto             # auto (CUDA when present) | cpu | cuda
@@ -68,3 +68,12 @@ search:
     n_n2: [50, 100, 150, 200]
     batch_size: [8, 16, 32, 64]
     time_step: [5, 10, 15, 20]
+  actions: neighbour       # neighbour: one hyperparameter one grid step, or stay | any: jump anywhere
+  start: best              # best: every episode after the first starts at the best so far | random
+  max_trainings: 30        # budget: distinct configurations trained (the paper: 100 episodes)
+  max_episodes: 100        # caps the steps too, should the agent only revisit
+  steps_per_episode: 3     # moves per episode (the paper's `any` reading: 1)
+  alpha: 0.5               # Q learning rate (Eq. 27)
+  gamma: 0.5               # discount (Eq. 27)
+  epsilon: {start: 1.0, end: 0.1, decay: 0.7}  # falls linearly over this share of max_trainings
+  replay: 0                # stored transitions replayed after each step (they cost no training)

@@ -22,4 +22,7 @@ def run_stage(main: Callable[..., object], *args: str) -> int:
             file=sys.stderr,
         )
         return 1
+    except KeyboardInterrupt:
+        print("interrupted; the outputs of this stage are unchanged", file=sys.stderr)
+        return 130
     return 0

@@ -123,9 +123,33 @@ class Space(Section):
     batch_size: Grid
     time_step: Grid
 
+    @field_validator("n_n1", "n_n2", "batch_size", "time_step")
+    @classmethod
+    def _distinct(cls, value: list[int]) -> list[int]:
+        if len(set(value)) != len(value):
+            raise ValueError(
+                f"lists a value twice; give each candidate once, e.g. {sorted(set(value))}"
+            )
+        return value
+
+
+class Epsilon(Section):
+    start: Annotated[float, Field(ge=0, le=1)]
+    end: Annotated[float, Field(ge=0, le=1)]
+    decay: Annotated[float, Field(gt=0, le=1)]  # share of the training budget
+
 
 class Search(Section):
     space: Space
+    actions: Literal["neighbour", "any"]
+    start: Literal["best", "random"]
+    max_trainings: Annotated[int, Field(ge=2)]
+    max_episodes: Annotated[int, Field(ge=1)]
+    steps_per_episode: Annotated[int, Field(ge=1)]
+    alpha: Annotated[float, Field(gt=0, le=1)]
+    gamma: Annotated[float, Field(ge=0, lt=1)]
+    epsilon: Epsilon
+    replay: Annotated[int, Field(ge=0)]
 
 
 class Params(Section):

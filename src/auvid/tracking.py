@@ -29,37 +29,49 @@ def tracking_uri() -> str:
 
 
 @contextmanager
-def mlflow_run(run_name: str, tags: dict[str, str] | None = None) -> Iterator[object]:
-    """Start a run in the project's experiment (created on first use, with its artifacts in the
-    project store unless MLFLOW_TRACKING_URI points elsewhere)."""
+def store_errors() -> Iterator[None]:
+    """Any failure of the store (outside our control) becomes one AuvidError naming it."""
+    try:
+        yield
+    except Exception as exc:
+        raise AuvidError(
+            f"MLflow store {tracking_uri()}: {type(exc).__name__}: {exc}; check "
+            "MLFLOW_TRACKING_URI and that the store is writable"
+        ) from None
+
+
+def experiment_id() -> str:
+    """The project's experiment, created on first use with its artifacts beside the database
+    (unless MLFLOW_TRACKING_URI points elsewhere)."""
     import mlflow
 
     uri = tracking_uri()
     mlflow.set_tracking_uri(uri)
     experiment = mlflow.get_experiment_by_name(EXPERIMENT)
-    if experiment is None:
-        artifacts = None
-        if uri.startswith("sqlite:///"):
-            artifacts = (Path(uri.removeprefix("sqlite:///")).parent / "artifacts").as_uri()
-        experiment_id = mlflow.create_experiment(EXPERIMENT, artifact_location=artifacts)
-    else:
-        experiment_id = experiment.experiment_id
-    with mlflow.start_run(run_name=run_name, experiment_id=experiment_id, tags=tags) as run:
-        yield run
+    if experiment is not None:
+        return experiment.experiment_id
+    artifacts = None
+    if uri.startswith("sqlite:///"):
+        artifacts = (Path(uri.removeprefix("sqlite:///")).parent / "artifacts").as_uri()
+    return mlflow.create_experiment(EXPERIMENT, artifact_location=artifacts)
 
 
 def log_epochs(run_id: str, series: dict[str, list[float]]) -> None:
     """Per-epoch series (e.g. train_loss, val_loss) in one batch call: one SQLite write."""
+    log_metrics(
+        run_id,
+        [(key, v, step) for key, values in series.items() for step, v in enumerate(values, 1)],
+    )
+
+
+def log_metrics(run_id: str, points: list[tuple[str, float, int]]) -> None:
+    """(key, value, step) points in one batch call."""
     from mlflow import MlflowClient
     from mlflow.entities import Metric
 
     now = int(time.time() * 1000)
-    metrics = [
-        Metric(key, float(value), now, step)
-        for key, values in series.items()
-        for step, value in enumerate(values, start=1)
-    ]
-    MlflowClient().log_batch(run_id, metrics=metrics)
+    metrics = [Metric(key, float(value), now, step) for key, value, step in points]
+    MlflowClient(tracking_uri()).log_batch(run_id, metrics=metrics)
 
 
 def log_training(
@@ -69,21 +81,50 @@ def log_training(
     metrics: dict[str, float],
     artifacts: list[Path],
     tags: dict[str, str] | None = None,
+    parent_run_id: str | None = None,
 ) -> str:
-    """One complete run: parameters, per-epoch series, final metrics and files. Returns the run
-    id; any failure of the store becomes an AuvidError naming it."""
-    try:
+    """One complete run (nested under `parent_run_id` if given): parameters, per-epoch series,
+    final metrics and files. Returns the run id."""
+    with store_errors():
         import mlflow
 
-        with mlflow_run(run_name, tags) as run:
+        with mlflow.start_run(
+            run_name=run_name, experiment_id=experiment_id(), tags=tags, parent_run_id=parent_run_id
+        ) as run:
             mlflow.log_params(params)
             log_epochs(run.info.run_id, series)
             mlflow.log_metrics(metrics)
             for path in artifacts:
                 mlflow.log_artifact(str(path))
             return run.info.run_id
-    except Exception as exc:  # the store is outside our control: report it, do not crash
-        raise AuvidError(
-            f"MLflow store {tracking_uri()}: {type(exc).__name__}: {exc}; check "
-            "MLFLOW_TRACKING_URI and that the store is writable"
-        ) from None
+
+
+def open_parent(run_name: str, params: dict, resume_run_id: str | None = None) -> str:
+    """A parent run for a search (or the one it resumes, set running again); returns its id.
+    It stays open while the children are logged; `close_parent` ends it."""
+    with store_errors():
+        from mlflow import MlflowClient
+
+        client = MlflowClient(tracking_uri())
+        if resume_run_id is not None:
+            client.update_run(resume_run_id, status="RUNNING")
+            return resume_run_id
+        run = client.create_run(experiment_id(), run_name=run_name, tags={"stage": run_name})
+        for key, value in params.items():
+            client.log_param(run.info.run_id, key, value)
+        return run.info.run_id
+
+
+def log_step(run_id: str, step: int, metrics: dict[str, float]) -> None:
+    with store_errors():
+        log_metrics(run_id, [(key, value, step) for key, value in metrics.items()])
+
+
+def close_parent(run_id: str, artifacts: list[Path], status: str = "FINISHED") -> None:
+    with store_errors():
+        from mlflow import MlflowClient
+
+        client = MlflowClient(tracking_uri())
+        for path in artifacts:
+            client.log_artifact(run_id, str(path))
+        client.set_terminated(run_id, status=status)

@@ -55,7 +55,7 @@ def test_a_random_baseline_is_drawn_from_the_grid(built, mlflow_store):
     write_params(built / "params.yaml", **{"train_baseline.config": "random", "train.epochs": 1})
     assert run_stage(train_baseline.main, *ARGS) == 0
     model, _ = load_checkpoint(built / "models/baseline.pt")
-    assert model.config.time_step in (5, 10) and model.config.n_n1 in (50, 100, 150, 200)
+    assert model.config.time_step in (5, 10) and model.config.n_n1 in (8, 16)
 
 
 def test_a_failing_mlflow_store_keeps_the_earlier_outputs(built, mlflow_store, monkeypatch, capsys):

@@ -1,0 +1,237 @@
+"""The paper's improved Q-learning hyperparameter search (Sec. 3.3, Eq. 26-27), as a pure state
+machine: no torch, no MLflow. It moves through a grid of configurations and asks a callback for
+the validation MSE of each configuration it reaches the first time; everything it knows (Q table,
+random generator, evaluations, position) is one JSON-able dict, so a search can stop after any
+step and resume exactly.
+
+- State: a configuration, as its flat index into the grid.
+- Actions: `any` (the paper's literal reading: the action space is the state space, an action
+  moves to that configuration) or `neighbour` (stay, or move one hyperparameter one grid step).
+- Reward: -MSE of the configuration moved to, divided by the first configuration's MSE (Eq. 26).
+- Q update (Eq. 27): Q(s,a) += alpha (r + gamma max_a' Q(s',a') - Q(s,a)); Q starts at zero.
+- Epsilon-greedy with random tie-breaking; epsilon falls linearly with the share of the training
+  budget used.
+- The improvement: the first episode starts at a random configuration, every later one at the
+  best found so far (`start: best`; `start: random` is plain Q-learning). An episode that found
+  nothing new makes the next one start at a random configuration not yet evaluated.
+"""
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+STAY = 0
+
+
+@dataclass(frozen=True)
+class AgentSettings:
+    actions: str  # any | neighbour
+    start: str  # best | random
+    alpha: float
+    gamma: float
+    epsilon_start: float
+    epsilon_end: float
+    epsilon_decay: float  # share of max_trainings over which epsilon falls to epsilon_end
+    steps_per_episode: int
+    max_trainings: int  # budget: distinct configurations evaluated
+    max_episodes: int  # also caps the steps of an agent that only revisits
+    replay: int  # stored transitions replayed after every step
+
+
+class Grid:
+    """The search space: hyperparameter name -> candidate values (sorted, so that a neighbour
+    move is one step up or down)."""
+
+    def __init__(self, space: dict[str, list[int]]):
+        self.names = tuple(space)
+        self.values = tuple(tuple(sorted(v)) for v in space.values())
+        self.shape = tuple(len(v) for v in self.values)
+        self.size = int(np.prod(self.shape))
+
+    def config(self, state: int) -> dict[str, int]:
+        index = np.unravel_index(state, self.shape)
+        return {n: v[i] for n, v, i in zip(self.names, self.values, index, strict=True)}
+
+    def state(self, config: dict[str, int]) -> int:
+        index = [v.index(config[n]) for n, v in zip(self.names, self.values, strict=True)]
+        return int(np.ravel_multi_index(index, self.shape))
+
+    def label(self, state: int) -> str:
+        return "(" + ", ".join(str(v) for v in self.config(state).values()) + ")"
+
+
+@dataclass(frozen=True)
+class Step:
+    """One row of the search: a move (or the first episode's start, action None)."""
+
+    episode: int
+    step: int  # within the episode; 0 is the start
+    state: int | None  # where the agent was
+    action: int | None
+    next_state: int  # the configuration evaluated or revisited
+    mse: float
+    reward: float
+    epsilon: float
+    new: bool  # first evaluation of next_state in this search
+    best_state: int
+    best_mse: float
+
+
+class QSearch:
+    def __init__(self, grid: Grid, settings: AgentSettings, seed: int):
+        if settings.actions not in ("any", "neighbour") or settings.start not in ("best", "random"):
+            raise ValueError(f"unknown actions/start in {settings}")
+        self.grid, self.settings = grid, settings
+        self.rng = np.random.default_rng(seed)
+        self.q: dict[tuple[int, int], float] = {}
+        self.mse: dict[int, float] = {}  # every configuration evaluated, in order
+        self.transitions: list[tuple[int, int, float, int]] = []
+        self.episode, self.step, self.steps = 0, 0, 0
+        self.state: int | None = None
+        self.found_new = False  # in the current episode
+        self.scale = 1.0  # the first configuration's MSE
+
+    # -- the budget --------------------------------------------------------------------------
+    @property
+    def evaluations(self) -> int:
+        return len(self.mse)
+
+    def epsilon(self) -> float:
+        s = self.settings
+        used = min(1.0, self.evaluations / (s.max_trainings * s.epsilon_decay))
+        return s.epsilon_start + (s.epsilon_end - s.epsilon_start) * used
+
+    def done(self) -> bool:
+        s = self.settings
+        episodes_over = self.episode >= s.max_episodes and self.step >= s.steps_per_episode
+        return self.evaluations >= min(s.max_trainings, self.grid.size) or episodes_over
+
+    @property
+    def best(self) -> int:
+        return min(self.mse, key=lambda state: (self.mse[state], state))
+
+    # -- actions -----------------------------------------------------------------------------
+    def actions(self, state: int) -> np.ndarray:
+        """Valid actions in `state`: every configuration (`any`), or stay and the on-grid moves
+        (`neighbour`: action 2i+1 lowers hyperparameter i by one grid step, 2i+2 raises it)."""
+        if self.settings.actions == "any":
+            return np.arange(self.grid.size)
+        index = np.unravel_index(state, self.grid.shape)
+        valid = [STAY]
+        for i, (k, n) in enumerate(zip(index, self.grid.shape, strict=True)):
+            valid += ([2 * i + 1] if k > 0 else []) + ([2 * i + 2] if k < n - 1 else [])
+        return np.array(valid)
+
+    def move(self, state: int, action: int) -> int:
+        if self.settings.actions == "any":
+            return action
+        if action == STAY:
+            return state
+        index = list(np.unravel_index(state, self.grid.shape))
+        dim, up = divmod(action - 1, 2)
+        index[dim] += 1 if up else -1
+        return int(np.ravel_multi_index(index, self.grid.shape))
+
+    def describe(self, state: int | None, action: int | None) -> str:
+        """`start`, `stay`, `n_n1+1`, `batch_size-1`, or (for `any`) the target label."""
+        if action is None:
+            return "start"
+        if self.settings.actions == "any":
+            return self.grid.label(action)
+        if action == STAY:
+            return "stay"
+        dim, up = divmod(action - 1, 2)
+        return f"{self.grid.names[dim]}{'+1' if up else '-1'}"
+
+    def q_value(self, state: int, actions: np.ndarray) -> np.ndarray:
+        return np.array([self.q.get((state, int(a)), 0.0) for a in actions])
+
+    def choose(self, state: int, epsilon: float) -> int:
+        """Epsilon-greedy; ties among the greedy actions are broken at random."""
+        actions = self.actions(state)
+        if self.rng.random() < epsilon:
+            return int(self.rng.choice(actions))
+        values = self.q_value(state, actions)
+        return int(self.rng.choice(actions[values == values.max()]))
+
+    def update(self, state: int, action: int, reward: float, next_state: int) -> None:
+        """Eq. 27."""
+        future = self.q_value(next_state, self.actions(next_state)).max()
+        old = self.q.get((state, action), 0.0)
+        self.q[(state, action)] = old + self.settings.alpha * (
+            reward + self.settings.gamma * future - old
+        )
+
+    # -- one step ----------------------------------------------------------------------------
+    def start_episode(self) -> None:
+        self.episode, self.step = self.episode + 1, 0
+        unvisited = [s for s in range(self.grid.size) if s not in self.mse]
+        if self.episode == 1 or self.settings.start == "random":
+            self.state = int(self.rng.integers(self.grid.size))
+        elif not self.found_new and unvisited:  # stuck: the best start leads nowhere new
+            self.state = int(self.rng.choice(unvisited))
+        else:
+            self.state = self.best
+        self.found_new = False
+
+    def advance(self, evaluate: Callable[[int], float]) -> Step:
+        """Make one move (starting an episode first when the last one is over) and return it;
+        `evaluate(state)` is called only for a configuration not evaluated before."""
+        if self.state is None or self.step >= self.settings.steps_per_episode:
+            self.start_episode()
+            if self.episode == 1:  # the first configuration sets the reward scale
+                self.scale = self.mse[self.state] = float(evaluate(self.state))
+                return self._record(None, None, self.state, float("nan"), True)
+        epsilon = self.epsilon()
+        state = self.state
+        action = self.choose(state, epsilon)
+        next_state = self.move(state, action)
+        new = next_state not in self.mse
+        self.step, self.steps = self.step + 1, self.steps + 1  # (numbered before evaluating)
+        if new:
+            self.mse[next_state] = float(evaluate(next_state))
+            self.found_new = True
+        reward = -self.mse[next_state] / self.scale
+        self.update(state, action, reward, next_state)
+        self.transitions.append((state, action, reward, next_state))
+        for _ in range(self.settings.replay):  # rewards are cached, so replay costs no training
+            self.update(*self.transitions[int(self.rng.integers(len(self.transitions)))])
+        self.state = next_state
+        return self._record(state, action, next_state, epsilon, new)
+
+    def _record(self, state, action, next_state, epsilon, new) -> Step:
+        mse = self.mse[next_state]
+        best = self.best
+        return Step(
+            self.episode,
+            self.step,
+            state,
+            action,
+            next_state,
+            mse,
+            -mse / self.scale,
+            epsilon,
+            new,
+            best,
+            self.mse[best],
+        )
+
+    # -- checkpoints -------------------------------------------------------------------------
+    def state_dict(self) -> dict:
+        return {
+            "rng": self.rng.bit_generator.state,
+            "q": [[s, a, v] for (s, a), v in self.q.items()],
+            "mse": [[s, v] for s, v in self.mse.items()],
+            "transitions": self.transitions,
+            "position": [self.episode, self.step, self.steps, self.state, self.found_new],
+            "scale": self.scale,
+        }
+
+    def load_state_dict(self, data: dict) -> None:
+        self.rng.bit_generator.state = data["rng"]
+        self.q = {(s, a): v for s, a, v in data["q"]}
+        self.mse = {s: v for s, v in data["mse"]}
+        self.transitions = [tuple(t) for t in data["transitions"]]
+        self.episode, self.step, self.steps, self.state, self.found_new = data["position"]
+        self.scale = data["scale"]

@@ -1,0 +1,259 @@
+"""The hyperparameter search (PIPELINE.md `search`): the Q-learning agent of `qlearning` driven by
+real trainings, with the trial cache, a checkpoint after every step, and MLflow runs (one parent
+per search, a nested child per training).
+
+A search is identified by its params (search, train, seed) and data fingerprint. Its checkpoint
+`<state>/searches/<key>.json` holds the agent, the rows so far and the parent run; running the
+same search again after a kill continues from it, with every finished training a cache hit, and
+ends exactly where an uninterrupted run ends.
+"""
+
+import json
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from tqdm import tqdm
+
+from auvid.errors import AuvidError
+from auvid.model import LSTMConfig
+from auvid.outputs import write_json
+from auvid.params import Params, Search
+from auvid.qlearning import AgentSettings, Grid, QSearch, Step
+from auvid.scaling import MinMaxScaler
+from auvid.tracking import close_parent, log_step, log_training, open_parent
+from auvid.training import TrainSettings, pick_device, save_checkpoint, train_model
+from auvid.trialcache import Trial, TrialCache, data_fingerprint, digest, state_folder
+
+
+@dataclass
+class SearchOutcome:
+    agent: QSearch
+    rows: list[dict]  # one per agent step: trials.csv
+    trials: dict[int, Trial]  # every configuration evaluated, by state
+    cache: TrialCache
+    checkpoint: Path
+    parent_run_id: str
+    seconds: float  # wall time over every execution of this search
+    trained_now: int  # trainings done by this execution
+
+
+def agent_settings(search: Search) -> AgentSettings:
+    return AgentSettings(
+        search.actions,
+        search.start,
+        search.alpha,
+        search.gamma,
+        search.epsilon.start,
+        search.epsilon.end,
+        search.epsilon.decay,
+        search.steps_per_episode,
+        search.max_trainings,
+        search.max_episodes,
+        search.replay,
+    )
+
+
+def run_search(
+    params: Params,
+    splits: dict[str, dict[str, np.ndarray]],
+    scaler: MinMaxScaler,
+    state_dir: Path | None = None,
+) -> SearchOutcome:
+    """Run (or resume) the search of `params` on the train/val windows until its budget is spent."""
+    train = params.train
+    settings = TrainSettings(
+        train.epochs, train.learning_rate, train.patience, params.seed, train.device
+    )
+    context = train.model_dump() | {"seed": params.seed, "device": pick_device(train.device).type}
+    fingerprint = data_fingerprint(splits["train"], splits["val"])
+    state_dir = Path(state_dir or state_folder())
+    cache = TrialCache(state_dir / "trials", fingerprint, context)
+    key = digest({"search": params.search.model_dump(), "data": fingerprint, **context})
+    checkpoint = state_dir / "searches" / f"{key}.json"
+
+    grid = Grid(params.search.space.model_dump())
+    agent = QSearch(grid, agent_settings(params.search), params.seed)
+    saved = json.loads(checkpoint.read_text()) if checkpoint.exists() else None
+    rows: list[dict] = saved["rows"] if saved else []
+    if saved:
+        agent.load_state_dict(saved["agent"])
+    trials = {state: _cached(cache, grid, state, checkpoint) for state in agent.mse}
+    run_params = {"seed": params.seed} | _flatten(params.search.model_dump())
+    parent = open_parent("search", run_params, saved and saved["parent_run_id"])
+    budget = min(params.search.max_trainings, grid.size)
+    bar = tqdm(total=budget, initial=agent.evaluations, desc="search", unit="training")
+    trained_now, start, earlier = 0, time.perf_counter(), saved["seconds"] if saved else 0.0
+
+    def evaluate(state: int) -> float:
+        nonlocal trained_now
+        config = LSTMConfig(**grid.config(state))
+        trial = cache.get(config)
+        if trial is None:
+
+            def progress(epoch: int, train_loss: float, val_loss: float) -> None:
+                bar.set_postfix_str(f"{config.label} epoch {epoch}/{train.epochs}")
+
+            result = train_model(config, splits["train"], splits["val"], settings, progress)
+            save_checkpoint(cache.model_path(config), result.model, scaler)
+            run_id = log_training(
+                config.label,
+                config.as_dict() | context,
+                {"train_loss": result.train_loss, "val_loss": result.val_loss},
+                result.metrics,
+                [],
+                tags={"episode": str(agent.episode), "step": str(agent.step), "stage": "search"},
+                parent_run_id=parent,
+            )
+            trial = Trial(
+                config.as_dict(),
+                result.train_loss,
+                result.val_loss,
+                result.metrics,
+                result.best_epoch,
+                result.seconds,
+                run_id,
+                parent,
+            )
+            cache.put(config, trial)
+            trained_now += 1
+        trials[state] = trial
+        return trial.metrics["val_mse"]
+
+    try:
+        while not agent.done():
+            step = agent.advance(evaluate)
+            rows.append(trial_row(agent, step, trials[step.next_state], parent))
+            log_step(parent, agent.steps, {"reward": step.reward, "best_mse": step.best_mse})
+            seconds = earlier + time.perf_counter() - start
+            write_json(
+                checkpoint,
+                {
+                    "parent_run_id": parent,
+                    "agent": agent.state_dict(),
+                    "rows": rows,
+                    "seconds": seconds,
+                },
+            )
+            bar.update(int(step.new))
+            bar.set_postfix_str(f"episode {step.episode} step {step.step} best {step.best_mse:.3g}")
+    except KeyboardInterrupt:
+        bar.close()
+        close_parent(parent, [], status="KILLED")
+        print(
+            f"search interrupted after {agent.steps} steps and {agent.evaluations} "
+            f"configurations, checkpointed in {checkpoint}; run it again to resume",
+            file=sys.stderr,
+        )
+        raise
+    bar.close()
+    seconds = earlier + time.perf_counter() - start
+    return SearchOutcome(agent, rows, trials, cache, checkpoint, parent, seconds, trained_now)
+
+
+def finish(outcome: SearchOutcome, artifacts: list[Path]) -> None:
+    """Log the outputs on the parent run, end it, and drop the checkpoint: the search is done."""
+    close_parent(outcome.parent_run_id, artifacts)
+    outcome.checkpoint.unlink(missing_ok=True)
+
+
+def _cached(cache: TrialCache, grid: Grid, state: int, checkpoint: Path) -> Trial:
+    trial = cache.get(LSTMConfig(**grid.config(state)))
+    if trial is None:
+        raise AuvidError(
+            f"{checkpoint}: resumes a search whose trained configuration {grid.label(state)} is "
+            f"no longer in the trial cache {cache.folder}; delete the checkpoint to start over"
+        )
+    return trial
+
+
+def _flatten(data: dict, prefix: str = "") -> dict:
+    out = {}
+    for key, value in data.items():
+        if isinstance(value, dict):
+            out |= _flatten(value, f"{prefix}{key}.")
+        else:
+            out[f"{prefix}{key}"] = value
+    return out
+
+
+# -- the tables of reports/search --------------------------------------------------------------
+def trial_row(agent: QSearch, step: Step, trial: Trial, parent_run_id: str) -> dict:
+    grid = agent.grid
+    if not step.new:
+        source = "revisit"
+    else:
+        source = "trained" if trial.parent_run_id == parent_run_id else "cached"
+    return {
+        "episode": step.episode,
+        "step": step.step,
+        "state": "" if step.state is None else grid.label(step.state),
+        "action": agent.describe(step.state, step.action),
+        "configuration": grid.label(step.next_state),
+        **grid.config(step.next_state),
+        "val_mse": step.mse,
+        "reward": step.reward,
+        "epsilon": step.epsilon,
+        "best_configuration": grid.label(step.best_state),
+        "best_mse": step.best_mse,
+        "source": source,
+        "run_id": trial.run_id,
+    }
+
+
+def episodes_table(outcome: SearchOutcome) -> pd.DataFrame:
+    """Per episode, the best configuration so far and its metrics (paper Table 4)."""
+    trials = pd.DataFrame(outcome.rows)
+    trials["evaluated"] = (trials["source"] != "revisit").cumsum()
+    trials["steps"] = np.arange(len(trials))
+    by_label = {outcome.agent.grid.label(s): t for s, t in outcome.trials.items()}
+    rows = []
+    for episode, group in trials.groupby("episode", sort=True):
+        last = group.iloc[-1]
+        best = by_label[last["best_configuration"]]
+        rows.append(
+            {
+                "episode": episode,
+                "steps": int(last["steps"]),
+                "trainings": int(last["evaluated"]),
+                "configuration": last["best_configuration"],
+                **best.config,
+                "val_mae": best.metrics["val_mae"],
+                "val_mse": best.metrics["val_mse"],
+                "val_rmse": best.metrics["val_rmse"],
+                "run_id": best.run_id,
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def q_table(agent: QSearch) -> pd.DataFrame:
+    rows = [
+        {
+            "state": agent.grid.label(s),
+            "action": agent.describe(s, a),
+            "next_configuration": agent.grid.label(agent.move(s, a)),
+            "q": q,
+        }
+        for (s, a), q in sorted(agent.q.items())
+    ]
+    return pd.DataFrame(rows, columns=["state", "action", "next_configuration", "q"])
+
+
+def loss_table(outcome: SearchOutcome) -> pd.DataFrame:
+    """Per-epoch losses of every configuration evaluated (the curves of paper Fig. 8)."""
+    frames = [
+        pd.DataFrame(
+            {
+                "configuration": outcome.agent.grid.label(s),
+                "epoch": np.arange(1, len(t.train_loss) + 1),
+                "train_loss": t.train_loss,
+                "val_loss": t.val_loss,
+            }
+        )
+        for s, t in outcome.trials.items()
+    ]
+    return pd.concat(frames, ignore_index=True)

@@ -1,0 +1,76 @@
+"""The trial cache (PIPELINE.md "Reproducibility and cost"): a configuration is trained once per
+(configuration, data fingerprint, training settings, seed) and kept outside the DVC outputs, so a
+revisit, a re-run, a resumed search or an edited grid reuses it.
+
+An entry is `<folder>/<key>/`: `model.pt` (the checkpoint) and `trial.json` (losses, metrics and
+the MLflow run that trained it), written last, so that an entry cut short by a kill is retrained.
+"""
+
+import hashlib
+import json
+import os
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from auvid.model import LSTMConfig
+from auvid.outputs import write_json
+from auvid.tracking import project_root
+
+
+def state_folder() -> Path:
+    """Where searches keep their cache and checkpoints: `<project>/.auvid`, or $AUVID_STATE."""
+    return Path(os.environ.get("AUVID_STATE") or project_root() / ".auvid")
+
+
+def digest(data: object) -> str:
+    return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:20]
+
+
+def data_fingerprint(*splits: dict[str, np.ndarray]) -> str:
+    """A hash of the windows' inputs and targets: the data a training sees."""
+    sha = hashlib.sha256()
+    for windows in splits:
+        for key in ("inputs", "targets"):
+            sha.update(np.ascontiguousarray(windows[key]).tobytes())
+    return sha.hexdigest()[:20]
+
+
+@dataclass(frozen=True)
+class Trial:
+    config: dict[str, int]
+    train_loss: list[float]
+    val_loss: list[float]
+    metrics: dict[str, float]  # val_mae, val_mse, val_rmse
+    best_epoch: int
+    seconds: float
+    run_id: str  # the MLflow run that trained it
+    parent_run_id: str | None  # the search it was trained in
+
+
+class TrialCache:
+    def __init__(self, folder: Path, fingerprint: str, settings: dict):
+        """`settings`: everything besides the configuration and data that changes a training's
+        result (epochs, learning rate, patience, seed, device type)."""
+        self.folder, self.context = Path(folder), {"data": fingerprint, **settings}
+
+    def entry(self, config: LSTMConfig) -> Path:
+        return self.folder / digest({"config": config.as_dict(), **self.context})
+
+    def get(self, config: LSTMConfig) -> Trial | None:
+        path = self.entry(config) / "trial.json"
+        if not path.exists():
+            return None
+        data = json.loads(path.read_text())
+        data.pop("context")  # written for a reader of the cache
+        return Trial(**data)
+
+    def model_path(self, config: LSTMConfig) -> Path:
+        """Where the checkpoint of `config` goes (write it before `put`)."""
+        folder = self.entry(config)
+        folder.mkdir(parents=True, exist_ok=True)
+        return folder / "model.pt"
+
+    def put(self, config: LSTMConfig, trial: Trial) -> None:
+        write_json(self.entry(config) / "trial.json", asdict(trial) | {"context": self.context})

@@ -1,0 +1,87 @@
+"""Search the LSTM hyperparameters with improved Q-learning (paper Sec. 3.3, Tables 2-4).
+
+Reads params.yaml (seed, train, search), WINDOWS_DIR/{train,val}.npz and SCALER. Writes MODEL
+(models/best.pt, the best configuration's checkpoint) and OUT_DIR (reports/search/): trials.csv
+(one row per agent step), episodes.csv (the best so far per episode: Table 4), losses.csv
+(per-epoch losses of every configuration: Fig. 8), q_table.csv, best.json and metrics.json; and
+MLflow runs: a parent for the search, a nested child per training. Trainings are cached in
+.auvid/ (or $AUVID_STATE) and the search checkpoints every step: run it again after a kill and it
+resumes.
+"""
+
+import argparse
+import json
+import shutil
+import sys
+from contextlib import ExitStack
+from pathlib import Path
+
+import pandas as pd
+
+from auvid.errors import run_stage
+from auvid.model import LSTMConfig
+from auvid.outputs import staged_file
+from auvid.params import load_params
+from auvid.scaling import MinMaxScaler
+from auvid.search import episodes_table, finish, loss_table, q_table, run_search
+from auvid.windowing import load_windows
+
+TABLES = ["trials.csv", "episodes.csv", "losses.csv", "q_table.csv", "best.json", "metrics.json"]
+
+
+def main(
+    windows_dir: str, scaler_path: str, model_path: str, out_dir: str, params_path="params.yaml"
+) -> None:
+    params = load_params(params_path)
+    splits = {name: load_windows(Path(windows_dir) / f"{name}.npz") for name in ("train", "val")}
+    outcome = run_search(params, splits, MinMaxScaler.load(scaler_path))
+
+    agent = outcome.agent
+    best = outcome.trials[agent.best]
+    sources = [row["source"] for row in outcome.rows]
+    label = agent.grid.label(agent.best)
+    first_found = next(r for r in outcome.rows if r["configuration"] == label)
+    summary = {
+        "configuration": best.config,
+        "label": label,
+        **best.metrics,
+        "episode": first_found["episode"],
+        "step": first_found["step"],
+        "run_id": best.run_id,
+    }
+    metrics = {f"best_{k}": v for k, v in best.metrics.items()} | {
+        "configurations": agent.evaluations,
+        "trained": sources.count("trained"),
+        "cached": sources.count("cached"),
+        "revisits": sources.count("revisit"),
+        "steps": agent.steps,
+        "episodes": agent.episode,
+        "grid_size": agent.grid.size,
+        "search_seconds": outcome.seconds,
+    }
+
+    with ExitStack() as stack:  # every output replaces the old one, and only when all are written
+        model_file = stack.enter_context(staged_file(model_path))
+        files = {name: stack.enter_context(staged_file(Path(out_dir) / name)) for name in TABLES}
+        shutil.copyfile(outcome.cache.model_path(LSTMConfig(**best.config)), model_file)
+        pd.DataFrame(outcome.rows).to_csv(files["trials.csv"], index=False)
+        episodes_table(outcome).to_csv(files["episodes.csv"], index=False)
+        loss_table(outcome).to_csv(files["losses.csv"], index=False)
+        q_table(agent).to_csv(files["q_table.csv"], index=False)
+        files["best.json"].write_text(json.dumps(summary, indent=2) + "\n")
+        files["metrics.json"].write_text(json.dumps(metrics, indent=2) + "\n")
+        finish(outcome, [*files.values(), model_file])
+    print(
+        f"search: {agent.evaluations} configurations in {agent.episode} episodes and "
+        f"{agent.steps} steps ({outcome.trained_now} trained now, {metrics['cached']} from the "
+        f"cache, {metrics['revisits']} revisits), {outcome.seconds:.0f} s; best "
+        f"{summary['label']} val MSE {best.metrics['val_mse']:.3g} -> {model_path}"
+    )
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    for name in ["windows_dir", "scaler", "model", "out_dir"]:
+        parser.add_argument(name)
+    args = parser.parse_args()
+    sys.exit(run_stage(main, args.windows_dir, args.scaler, args.model, args.out_dir))

@@ -1,0 +1,138 @@
+"""The search stage on tiny windows: outputs, MLflow runs, the trial cache, resume, edited grids."""
+
+import json
+import shutil
+
+import pandas as pd
+import pytest
+from helpers import snapshot, write_params
+from mlflow import MlflowClient
+from stage_scripts import search
+
+import auvid.search
+from auvid.errors import run_stage
+from auvid.tracking import EXPERIMENT
+from auvid.training import load_checkpoint
+
+ARGS = ("data/windows", "data/prepared/scaler.json", "models/best.pt", "reports/search")
+
+
+def runs(uri: str) -> list:
+    client = MlflowClient(uri)
+    return client.search_runs([client.get_experiment_by_name(EXPERIMENT).experiment_id])
+
+
+def trials(folder) -> pd.DataFrame:
+    return pd.read_csv(folder / "reports/search/trials.csv")
+
+
+def test_search_writes_every_output_and_a_run_per_training(built, mlflow_store):
+    assert run_stage(search.main, *ARGS) == 0
+    table = trials(built)
+    metrics = json.loads((built / "reports/search/metrics.json").read_text())
+    best = json.loads((built / "reports/search/best.json").read_text())
+    assert metrics["configurations"] == 5 and metrics["trained"] == 5 and metrics["cached"] == 0
+    assert table["configuration"].nunique() == 5 and len(table) == metrics["steps"] + 1
+    assert table["best_mse"].is_monotonic_decreasing
+    assert best["val_mse"] == table["val_mse"].min() == metrics["best_val_mse"]
+    model, _ = load_checkpoint(built / "models/best.pt")
+    assert model.config.as_dict() == best["configuration"]
+
+    episodes = pd.read_csv(built / "reports/search/episodes.csv")
+    assert list(episodes["episode"]) == sorted(table["episode"].unique())
+    assert episodes["val_mse"].is_monotonic_decreasing
+    assert episodes["val_mse"].iloc[-1] == best["val_mse"]
+    losses = pd.read_csv(built / "reports/search/losses.csv")
+    assert len(losses) == 5 * 2 and set(losses["configuration"]) == set(table["configuration"])
+    assert not pd.read_csv(built / "reports/search/q_table.csv").empty
+
+    all_runs = runs(mlflow_store)
+    (parent,) = [r for r in all_runs if r.info.run_name == "search"]
+    children = [r for r in all_runs if r.data.tags.get("mlflow.parentRunId") == parent.info.run_id]
+    assert len(children) == len(all_runs) - 1 == 5
+    assert set(table["run_id"]) == {c.info.run_id for c in children}
+    child = children[0]
+    assert {"episode", "step"} <= set(child.data.tags) and child.data.params["epochs"] == "2"
+    assert len(MlflowClient(mlflow_store).get_metric_history(child.info.run_id, "val_loss")) == 2
+    assert parent.info.status == "FINISHED"
+    history = MlflowClient(mlflow_store).get_metric_history(parent.info.run_id, "best_mse")
+    assert [m.step for m in history] == list(range(len(table)))
+    artifacts = {a.path for a in MlflowClient(mlflow_store).list_artifacts(parent.info.run_id)}
+    assert {"trials.csv", "q_table.csv", "best.pt"} <= artifacts
+
+
+def test_a_rerun_trains_nothing(built, mlflow_store):
+    assert run_stage(search.main, *ARGS) == 0
+    first = trials(built)
+    assert run_stage(search.main, *ARGS) == 0
+    again = trials(built)
+    assert set(again["source"]) <= {"cached", "revisit"}
+    assert again.drop(columns="source").equals(first.drop(columns="source"))
+    assert len(runs(mlflow_store)) == 2 + 5  # two parents, the children of the first only
+
+
+def test_an_interrupted_search_resumes_to_the_uninterrupted_result(
+    built, mlflow_store, mlflow_template, monkeypatch, tmp_path
+):
+    # The reference: an uninterrupted run with its own cache and store.
+    reference_store = tmp_path / "reference.db"
+    shutil.copy(mlflow_template, reference_store)
+    monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{reference_store}")
+    monkeypatch.setenv("AUVID_STATE", str(tmp_path / "reference_state"))
+    assert run_stage(search.main, *ARGS) == 0
+    reference = trials(built).drop(columns="run_id")
+    shutil.rmtree(built / "reports/search")
+    (built / "models/best.pt").unlink()
+
+    monkeypatch.setenv("MLFLOW_TRACKING_URI", mlflow_store)
+    monkeypatch.setenv("AUVID_STATE", str(tmp_path / "state"))
+    train_model, calls = auvid.search.train_model, []
+
+    def interrupted_on_the_third(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 3:
+            raise KeyboardInterrupt  # as Ctrl-C in the middle of a training
+        return train_model(*args, **kwargs)
+
+    monkeypatch.setattr(auvid.search, "train_model", interrupted_on_the_third)
+    assert run_stage(search.main, *ARGS) == 130
+    assert not (built / "reports/search").exists()
+    assert len(list((tmp_path / "state/searches").glob("*.json"))) == 1
+    assert run_stage(search.main, *ARGS) == 0
+    assert len(calls) == 3 + 3  # two trained before the stop, three after it: none twice
+    assert trials(built).drop(columns="run_id").equals(reference)
+    parents = [r for r in runs(mlflow_store) if r.info.run_name == "search"]
+    assert len(parents) == 1 and parents[0].info.status == "FINISHED"
+    assert len(runs(mlflow_store)) == 1 + 5
+    assert not list((tmp_path / "state/searches").glob("*.json"))  # done: checkpoint dropped
+
+
+def test_an_edited_grid_trains_only_new_configurations(built, mlflow_store):
+    assert run_stage(search.main, *ARGS) == 0
+    before = set(trials(built)["configuration"])
+    write_params(
+        built / "params.yaml", **{"search.space.n_n1": [8, 16, 24], "search.max_trainings": 9}
+    )
+    assert run_stage(search.main, *ARGS) == 0
+    after = trials(built)
+    new = after[after["source"] != "revisit"]
+    assert set(new.loc[new["source"] == "trained", "configuration"]).isdisjoint(before)
+    assert set(new.loc[new["source"] == "cached", "configuration"]) <= before
+    assert len(runs(mlflow_store)) == 2 + 5 + (new["source"] == "trained").sum()
+
+
+def test_invalid_grid_fails_cleanly_and_keeps_outputs(built, mlflow_store, capsys):
+    assert run_stage(search.main, *ARGS) == 0
+    before = snapshot(built / "models", built / "reports/search")
+    write_params(built / "params.yaml", **{"search.space.batch_size": [32, 32]})
+    assert run_stage(search.main, *ARGS) == 1
+    err = capsys.readouterr().err
+    assert "search.space.batch_size" in err and "twice" in err
+    assert snapshot(built / "models", built / "reports/search") == before
+
+
+@pytest.mark.parametrize("bad", [{"search.actions": "jump"}, {"search.epsilon": {"start": 1}}])
+def test_bad_search_params_name_the_key(built, bad, capsys):
+    write_params(built / "params.yaml", **bad)
+    assert run_stage(search.main, *ARGS) == 1
+    assert "error: params.yaml: search." in capsys.readouterr().err
