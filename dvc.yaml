@@ -155,6 +155,119 @@ stages:
           cache: false
           persist: true
 
+  evaluate:
+    cmd: >-
+      python stages/evaluate.py data/windows data/prepared models/baseline.pt models/best.pt
+      reports/evaluate
+    deps:
+      - stages/evaluate.py
+      - data/windows
+      - data/prepared
+      - models/baseline.pt
+      - models/best.pt
+      - src/auvid/errors.py
+      - src/auvid/evaluation.py
+      - src/auvid/kinematics.py
+      - src/auvid/metrics.py
+      - src/auvid/model.py
+      - src/auvid/outputs.py
+      - src/auvid/params.py
+      - src/auvid/rollout.py
+      - src/auvid/scaling.py
+      - src/auvid/training.py
+      - src/auvid/vehicle.py
+      - src/auvid/windowing.py
+    params:
+      - evaluate
+    outs:
+      - reports/evaluate/details.json:
+          cache: false
+          persist: true
+      - reports/evaluate/series.csv:
+          cache: false
+          persist: true
+    metrics:
+      - reports/evaluate/metrics.json:
+          cache: false
+          persist: true
+    plots:
+      - reports/evaluate/multistep.csv:
+          cache: false
+          persist: true
+
+  compare:
+    cmd: python stages/compare.py data/windows data/prepared reports/compare
+    deps:
+      - stages/compare.py
+      - data/windows
+      - data/prepared
+      - src/auvid/deadreckoning.py
+      - src/auvid/errors.py
+      - src/auvid/evaluation.py
+      - src/auvid/kinematics.py
+      - src/auvid/metrics.py
+      - src/auvid/outputs.py
+      - src/auvid/params.py
+      - src/auvid/rollout.py
+      - src/auvid/scaling.py
+      - src/auvid/vehicle.py
+      - src/auvid/windowing.py
+    params:
+      - prepare.dt
+      - evaluate
+    outs:
+      - reports/compare/details.json:
+          cache: false
+          persist: true
+      - reports/compare/series.csv:
+          cache: false
+          persist: true
+    metrics:
+      - reports/compare/metrics.json:
+          cache: false
+          persist: true
+    plots:
+      - reports/compare/multistep.csv:
+          cache: false
+          persist: true
+
+  report:
+    cmd: python stages/report.py reports reports/REPORT.md reports/figures
+    deps:
+      - stages/report.py
+      - reports/train_baseline/loss.csv
+      - reports/train_baseline/metrics.json
+      - reports/search/episodes.csv
+      - reports/search/losses.csv
+      - reports/search/metrics.json
+      - reports/evaluate/details.json
+      - reports/evaluate/multistep.csv
+      - reports/evaluate/series.csv
+      - reports/compare/details.json
+      - reports/compare/multistep.csv
+      - reports/compare/series.csv
+      - src/auvid/errors.py
+      - src/auvid/outputs.py
+      - src/auvid/params.py
+      - src/auvid/reporting.py
+    params:
+      - seed
+      - simulate.noise
+      - prepare
+      - window
+      - train
+      - train_baseline
+      - search
+      - evaluate
+      - report
+    outs:
+      - reports/REPORT.md:
+          cache: false
+          persist: true
+      - reports/figures:
+          cache: false
+          persist: true
+
 plots:
   - reports/train_baseline/loss.csv:
       x: epoch
@@ -164,3 +277,11 @@ plots:
       x: episode
       y: val_mse
       title: Best validation MSE so far, per episode (paper Table 4)
+  - reports/evaluate/multistep.csv:
+      x: horizon
+      y: position_error_m
+      title: Position error against horizon, networks (test and val)
+  - reports/compare/multistep.csv:
+      x: horizon
+      y: position_error_m
+      title: Position error against horizon, dead reckoning

@@ -77,3 +77,9 @@ search:
   gamma: 0.5               # discount (Eq. 27)
   epsilon: {start: 1.0, end: 0.1, decay: 0.7}  # falls linearly over this share of max_trainings
   replay: 0                # stored transitions replayed after each step (they cost no training)
+
+evaluate:
+  horizons: [1, 5, 10, 20, 50, 100]  # multi-step rollout lengths (steps of prepare.dt), Eq. 25
+
+report:
+  stretch_s: [0.0, 60.0]   # part of the test trajectory drawn in Figures 10-13, s from its start

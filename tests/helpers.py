@@ -31,6 +31,7 @@ TINY = {
     "search.max_trainings": 5,
     "search.max_episodes": 4,
     "search.steps_per_episode": 2,
+    "evaluate.horizons": [1, 5, 20],
     "prepare.min_rows": 50,
     "train.epochs": 2,
     "train_baseline.config": [16, 16, 32, 10],

@@ -152,6 +152,16 @@ class Search(Section):
     replay: Annotated[int, Field(ge=0)]
 
 
+class Evaluate(Section):
+    horizons: Annotated[list[Annotated[int, Field(ge=1)]], Field(min_length=1)]
+
+
+class Report(Section):
+    stretch_s: Range  # [start, end] of the test trajectory shown in Figures 10-13
+
+    _check = field_validator("stretch_s")(_ascending)
+
+
 class Params(Section):
     seed: Annotated[int, Field(ge=0)]
     simulate: Simulate
@@ -160,6 +170,8 @@ class Params(Section):
     train: Train
     train_baseline: TrainBaseline
     search: Search
+    evaluate: Evaluate
+    report: Report
 
     @model_validator(mode="after")
     def _windows_fit(self) -> "Params":

@@ -81,6 +81,17 @@ def predict_windows(model: IdentificationLSTM, windows: dict[str, np.ndarray]) -
     return predict(model, inputs).cpu().numpy()
 
 
+def predictor(model: IdentificationLSTM):
+    """The model as a `rollout` predictor: normalised windows (n, T, 12) -> changes (n, 12)."""
+    device = next(model.parameters()).device
+
+    def predict_changes(windows: np.ndarray, states: np.ndarray) -> np.ndarray:
+        inputs = torch.from_numpy(np.ascontiguousarray(windows, dtype=np.float32)).to(device)
+        return predict(model, inputs).cpu().numpy().astype(np.float64)
+
+    return predict_changes
+
+
 def train_epoch(
     model: IdentificationLSTM,
     optimiser: torch.optim.Optimizer,

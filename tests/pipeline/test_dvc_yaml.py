@@ -13,6 +13,8 @@ def auvid_imports(path: Path) -> set[str]:
     for node in ast.walk(ast.parse(path.read_text())):
         names = [node.module] if isinstance(node, ast.ImportFrom) and node.module else []
         names += [a.name for a in node.names] if isinstance(node, ast.Import) else []
+        if isinstance(node, ast.ImportFrom) and node.module == "auvid":  # from auvid import x
+            names += [f"auvid.{a.name}" for a in node.names]
         found |= {n.split(".")[1] for n in names if n.startswith("auvid.")}
     return found
 

@@ -1,0 +1,68 @@
+"""Scoring a predictor the same way for every method of Tables 5-6: one-step metrics on a split's
+windows, multi-step rollouts from the split's rows, and the one-step predicted series of the
+fitting figures (10-13)."""
+
+import numpy as np
+import pandas as pd
+
+from auvid.errors import AuvidError
+from auvid.metrics import summarize
+from auvid.rollout import Predictor, multistep_errors, rollout, start_rows
+from auvid.scaling import MinMaxScaler
+from auvid.vehicle import STATE_NAMES
+from auvid.windowing import FEATURE_NAMES, TARGET_NAMES
+
+HEADLINE = ("mae", "mse", "rmse")
+
+
+def score(
+    name: str,
+    predict: Predictor,
+    time_step: int,
+    windows: dict[str, dict[str, np.ndarray]],
+    tables: dict[str, pd.DataFrame],
+    scaler: MinMaxScaler,
+    horizons: list[int],
+) -> tuple[dict, list[dict], pd.DataFrame]:
+    """(metrics by split, multi-step rows, one-step predicted test states) of one method.
+    Rollouts start at the split's window ends that leave room for the longest horizon, so every
+    method and horizon is scored from the same start points."""
+    span = scaler.select(TARGET_NAMES).span
+    details, rows = {}, []
+    for split, win in windows.items():
+        states = scaler.select(FEATURE_NAMES).inverse(win["inputs"][:, -1].astype(float))
+        last = np.concatenate([np.zeros((len(states), 3)), states[:, :9]], axis=1)
+        pred = predict(win["inputs"][:, -time_step:].astype(float), last)
+        details |= summarize(split, pred, win["targets"], span)
+        longest, window_length = max(horizons), win["inputs"].shape[1]
+        starts = start_rows(tables[split], win["t"], longest, window_length)
+        if len(starts) == 0:
+            raise AuvidError(
+                f"evaluate.horizons: no {split} window leaves room for {longest} steps ahead "
+                f"({len(tables[split])} rows); shorten the longest horizon"
+            )
+        path, changes = rollout(predict, tables[split], scaler, starts, longest, time_step)
+        for row in multistep_errors(path, changes, tables[split], scaler, starts, horizons):
+            rows.append({"method": name, "split": split, **row})
+    test = tables["test"]
+    starts = start_rows(test, windows["test"]["t"], 1, windows["test"]["inputs"].shape[1])
+    path, _ = rollout(predict, test, scaler, starts, 1, time_step)
+    series = pd.DataFrame(path[:, 1], columns=[f"{s}_{name}" for s in STATE_NAMES])
+    series.insert(0, "t", test["t"].to_numpy()[starts + 1])
+    return details, rows, series
+
+
+def headline(details: dict, rows: list[dict]) -> dict:
+    """The metrics `dvc metrics show` lists: overall one-step errors and the longest rollout."""
+    out = {k: v for k, v in details.items() if k.split("_", 1)[1] in HEADLINE}
+    for row in rows:
+        if row["horizon"] == max(r["horizon"] for r in rows):
+            out[f"{row['split']}_m_h{row['horizon']}"] = row["m_h"]
+            out[f"{row['split']}_position_error_m_h{row['horizon']}"] = row["position_error_m"]
+    return out
+
+
+def true_series(test: pd.DataFrame, series: pd.DataFrame) -> pd.DataFrame:
+    """The recorded test states at the times of a predicted series."""
+    true = test.set_index("t").loc[series["t"], list(STATE_NAMES)].reset_index(drop=True)
+    return pd.concat([series[["t"]], true.add_suffix("_true")], axis=1)

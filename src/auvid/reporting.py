@@ -1,0 +1,314 @@
+"""The report in the paper's format (Sec. 4): Tables 4-6 as Markdown with the paper's own numbers
+beside ours, the improvement sentence computed from the table, and Figures 7-13 as PNG files
+(matplotlib, so that they show offline and on GitHub)."""
+
+import math
+from pathlib import Path
+
+import pandas as pd
+
+# The paper's published numbers (Tables 4-6), shown beside the reproduction.
+PAPER_TABLE4 = [
+    (0, "(50, 50, 8, 10)", 0.001784, 7.167763e-6, 0.002677),
+    (25, "(100, 100, 32, 15)", 0.001693, 7.037789e-6, 0.002652),
+    (50, "(100, 150, 8, 20)", 0.001503, 6.737789e-6, 0.002302),
+    (75, "(150, 50, 32, 15)", 0.001304, 6.397751e-6, 0.002129),
+    (100, "(50, 100, 8, 10)", 0.001277, 4.396948e-6, 0.002096),
+]
+PAPER_TABLE5 = {
+    "Unoptimized": (0.001784, 7.167763e-6, 0.002677),
+    "DR": (0.001802, 7.203546e-6, 0.002825),
+    "Optimized method": (0.001277, 4.396948e-6, 0.002096),
+}
+PAPER_TABLE6 = {
+    "Proposed method": (6.250734, 206.830181, 23.469771),
+    "DR": (17.808035, 550.071027, 37.705304),
+}
+METRICS = ("mae", "mse", "rmse")
+STATE_FIGURES = {  # figure number: (title, states, unit)
+    10: ("position", ("x", "y", "z"), "m"),
+    11: ("linear velocity", ("u", "v", "w"), "m/s"),
+    12: ("angular velocity", ("p", "q", "r"), "rad/s"),
+    13: ("attitude", ("phi", "theta", "psi"), "rad"),
+}
+METHOD_STYLE = {
+    "true": ("k", "-"),
+    "unoptimized": ("tab:orange", "--"),
+    "optimized": ("tab:blue", "-"),
+    "dr": ("tab:green", ":"),
+}
+
+
+def fmt(value: float) -> str:
+    return f"{value:.6f}" if abs(value) >= 1e-3 else f"{value:.6e}"
+
+
+def markdown(frame: pd.DataFrame) -> str:
+    head = "| " + " | ".join(frame.columns) + " |"
+    rule = "|" + "|".join("---" for _ in frame.columns) + "|"
+    rows = ["| " + " | ".join(str(v) for v in row) + " |" for row in frame.itertuples(index=False)]
+    return "\n".join([head, rule, *rows])
+
+
+def stage_episodes(episodes: pd.DataFrame) -> pd.DataFrame:
+    """The rows of Table 4: the first episode and those at 25, 50, 75 and 100 % of the run (the
+    best configuration so far at each)."""
+    last = int(episodes["episode"].max())
+    wanted = [1] + [max(1, math.ceil(f * last)) for f in (0.25, 0.5, 0.75, 1.0)]
+    by_episode = episodes.set_index("episode")
+    return by_episode.loc[wanted].reset_index()
+
+
+def table4(stages: pd.DataFrame) -> str:
+    rows = []
+    for (_, ours), paper in zip(stages.iterrows(), PAPER_TABLE4, strict=True):
+        rows.append(
+            [
+                int(ours["episode"]),
+                ours["configuration"],
+                *(fmt(ours[f"val_{m}"]) for m in METRICS),
+                paper[0],
+                paper[1],
+                *(fmt(v) for v in paper[2:]),
+            ]
+        )
+    columns = [
+        "Episode",
+        "Hyperparameter Combination",
+        "MAE",
+        "MSE",
+        "RMSE",
+        "Paper: Episode",
+        "Paper: Combination",
+        "Paper: MAE",
+        "Paper: MSE",
+        "Paper: RMSE",
+    ]
+    return markdown(pd.DataFrame(rows, columns=columns))
+
+
+def method_table(values: dict[str, dict[str, float]], paper: dict | None) -> str:
+    """Method | MAE | MSE | RMSE, with the paper's row beside each when given."""
+    rows = []
+    for method, ours in values.items():
+        row = [method, *(fmt(ours[m]) for m in METRICS)]
+        if paper is not None:
+            row += [fmt(v) for v in paper[method]]
+        rows.append(row)
+    columns = ["Method", "MAE", "MSE", "RMSE"]
+    if paper is not None:
+        columns += ["Paper: MAE", "Paper: MSE", "Paper: RMSE"]
+    return markdown(pd.DataFrame(rows, columns=columns))
+
+
+def reduction(ours: float, other: float) -> float:
+    """How much smaller `ours` is than `other`, in % of `other` (negative: larger)."""
+    return 100.0 * (other - ours) / other
+
+
+def improvement_sentence(
+    values: dict[str, dict[str, float]], method: str, others: list[str]
+) -> str:
+    """The paper's sentence, with the percentages computed from the table's printed values."""
+    parts = []
+    for m in METRICS:
+        shown = {k: float(fmt(v[m])) for k, v in values.items()}  # as printed in the table
+        pcts = ", ".join(f"{reduction(shown[method], shown[o]):.2f}%" for o in others)
+        parts.append(f"{m.upper()} ({pcts})")
+    against = " and ".join("the unoptimized approach" if o == "Unoptimized" else o for o in others)
+    return (
+        f"Compared with {against}, the {method.lower()} shows less "
+        f"{', '.join(parts[:-1])}, and {parts[-1]} (a negative percentage means more error)."
+    )
+
+
+# -- figures ---------------------------------------------------------------------------------
+def _figure(path: Path, draw, size=(7.0, 4.0)) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=size, dpi=110)
+    draw(fig)
+    fig.tight_layout()
+    fig.savefig(path, metadata={"Software": None})
+    plt.close(fig)
+
+
+def loss_figure(path: Path, loss: pd.DataFrame, title: str) -> None:
+    def draw(fig):
+        ax = fig.add_subplot()
+        ax.semilogy(loss["epoch"], loss["train_loss"], label="train")
+        ax.semilogy(loss["epoch"], loss["val_loss"], label="validation")
+        ax.set(xlabel="epoch", ylabel="MSE loss (normalised)", title=title)
+        ax.legend()
+
+    _figure(path, draw)
+
+
+def stage_loss_figure(path: Path, stages: pd.DataFrame, losses: pd.DataFrame) -> None:
+    def draw(fig):
+        ax = fig.add_subplot()
+        for i, (_, row) in enumerate(stages.iterrows(), start=1):
+            curve = losses[losses["configuration"] == row["configuration"]]
+            ax.semilogy(
+                curve["epoch"],
+                curve["train_loss"],
+                label=f"proc{i} (episode {row['episode']}) {row['configuration']}",
+            )
+        ax.set(
+            xlabel="epoch",
+            ylabel="training loss (normalised MSE)",
+            title="Loss curves of the five stage models (paper Fig. 8)",
+        )
+        ax.legend(fontsize=8)
+
+    _figure(path, draw)
+
+
+def stage_error_figure(path: Path, stages: pd.DataFrame) -> None:
+    def draw(fig):
+        ax = fig.add_subplot()
+        x = [f"proc{i}\nep. {e}" for i, e in enumerate(stages["episode"], start=1)]
+        ax.plot(x, stages["val_mae"], "o-", label="MAE")
+        ax.plot(x, stages["val_mse"] * 1000, "s-", label="MSE x 1000")
+        ax.plot(x, stages["val_rmse"], "^-", label="RMSE")
+        ax.set(ylabel="validation error (normalised)", title="Errors at the five stages (Fig. 9)")
+        ax.legend()
+
+    _figure(path, draw)
+
+
+def state_figure(path: Path, number: int, series: pd.DataFrame, methods: list[str]) -> None:
+    title, states, unit = STATE_FIGURES[number]
+
+    def draw(fig):
+        for j, state in enumerate(states, start=1):
+            ax = fig.add_subplot(len(states), 1, j)
+            for method in ["true", *methods]:
+                color, style = METHOD_STYLE[method]
+                ax.plot(
+                    series["t"],
+                    series[f"{state}_{method}"],
+                    style,
+                    color=color,
+                    lw=1.2,
+                    label=method,
+                )
+            ax.set_ylabel(f"{state} ({unit})")
+        ax.set_xlabel("time on the test trajectory (s)")
+        fig.axes[0].set_title(f"One-step predicted {title}, test trajectory (paper Fig. {number})")
+        fig.axes[0].legend(fontsize=8, ncol=4)
+
+    _figure(path, draw, size=(8.0, 6.5))
+
+
+def multistep_figure(path: Path, multistep: pd.DataFrame, split: str) -> None:
+    def draw(fig):
+        rows = multistep[multistep["split"] == split]
+        for j, (column, label) in enumerate(
+            [("position_error_m", "position error at H (m)"), ("m_h", "M^H (Eq. 25)")], start=1
+        ):
+            ax = fig.add_subplot(1, 2, j)
+            for method, group in rows.groupby("method", sort=False):
+                color, style = METHOD_STYLE[method]
+                ax.loglog(group["horizon"], group[column], "o" + style, color=color, label=method)
+            ax.set(xlabel="horizon H (steps)", ylabel=label)
+        fig.axes[0].legend()
+        fig.suptitle(f"Multi-step error against horizon ({split})")
+
+    _figure(path, draw, size=(9.0, 4.0))
+
+
+# -- text ------------------------------------------------------------------------------------
+def intro(params, field: bool) -> str:
+    data = (
+        f"the field log `{params.prepare.source}`"
+        if field
+        else "the simulated Sailfish-210 (6-DOF model, sensor noise)"
+    )
+    return (
+        f"Reproduction of Tables 4-6 and Figures 7-13 of the paper on {data}. Errors are in the "
+        "normalised units of Eq. 23-24 (the paper's scale), over all 12 state changes. The "
+        "paper's numbers come from its own vehicle data and noise, so their size is not "
+        "comparable one to one; the trends and ratios are."
+    )
+
+
+def table4_note(search: dict) -> str:
+    return (
+        f"Episodes are this run's ({search['episodes']} in all, {search['configurations']} "
+        f"configurations of {search['grid_size']}, {search['steps']} agent steps); each row is "
+        "the best configuration found by the end of that episode. The paper ran 100 episodes."
+    )
+
+
+def field_label(source: str) -> str:
+    if Path(source).parts[:2] == ("data", "raw"):
+        return (
+            f"Data: `{source}`, the simulator's faulty field-like log (dropouts, spikes, frozen "
+            "readings, duplicated and out-of-order rows). It is synthetic, not a sea trial."
+        )
+    return f"Data: the field log `{source}`."
+
+
+def multistep_table(multistep: pd.DataFrame, split: str) -> str:
+    rows = multistep[multistep["split"] == split]
+    wide = rows.pivot(index="horizon", columns="method", values=["m_h", "position_error_m"])
+    methods = [m for m in ("unoptimized", "optimized", "dr") if m in rows["method"].values]
+    table = pd.DataFrame({"Horizon H": wide.index})
+    for m in methods:
+        table[f"M^H {m}"] = [fmt(v) for v in wide[("m_h", m)]]
+    for m in methods:
+        table[f"position error (m) {m}"] = [f"{v:.3f}" for v in wide[("position_error_m", m)]]
+    starts = int(rows["starts"].iloc[0])
+    return markdown(table) + (
+        f"\n\nFrom {starts} start points; M^H is Eq. 25 (mean over h of half the squared "
+        "normalised change error, each change predicted from fed-back states); the position "
+        "error is the distance from the recorded position after H steps."
+    )
+
+
+def state_figure_name(number: int) -> str:
+    return f"fig{number}_{STATE_FIGURES[number][0].replace(' ', '_')}.png"
+
+
+def figure_links(field: bool) -> list[str]:
+    names = [
+        ("fig07_baseline_loss.png", "Figure 7: training loss of the unoptimised network"),
+        ("fig08_stage_losses.png", "Figure 8: loss curves of the five stage models of Table 4"),
+        ("fig09_stage_errors.png", "Figure 9: MAE, MSE x 1000 and RMSE at the five stages"),
+        *[(state_figure_name(n), f"Figure {n}: {STATE_FIGURES[n][0]}") for n in STATE_FIGURES],
+        ("multistep.png", "Multi-step error against horizon, networks and DR"),
+    ]
+    return [f"### {title}\n\n![{title}](figures/{name})\n" for name, title in names]
+
+
+def settings(params, baseline: dict, search: dict, details: dict) -> str:
+    train = params.train
+    items = [
+        f"seed {params.seed}; data: `{params.prepare.source}`, dt {params.prepare.dt} s",
+        f"windows: {params.window.n_train} train, the rest of the identification log validate; "
+        f"longest time step {max(params.search.space.time_step)}",
+        f"training: {train.epochs} epochs, Adam lr {train.learning_rate}, "
+        f"patience {train.patience}",
+        f"unoptimised network {details['unoptimized']['configuration']}: "
+        f"{baseline['train_seconds']:.0f} s of training",
+        f"search: actions `{params.search.actions}`, start `{params.search.start}`, "
+        f"{params.search.steps_per_episode} steps per episode, budget "
+        f"{params.search.max_trainings} trainings; {search['trained']} trained, "
+        f"{search['cached']} from the trial cache, {search['revisits']} revisits; "
+        f"{search['search_seconds']:.0f} s",
+        f"optimised network {details['optimized']['configuration']}",
+        f"multi-step horizons {params.evaluate.horizons}; figures show "
+        f"{params.report.stretch_s[0]:g}-{params.report.stretch_s[1]:g} s of the test trajectory",
+    ]
+    if "noise_floor_mse" in baseline:
+        items.append(
+            f"noise floor (smallest one-step MSE the sensor noise allows): "
+            f"{fmt(baseline['noise_floor_mse'])}"
+        )
+    return "\n".join(f"- {item}" for item in items) + (
+        "\n\nReproduce: `make run` (or `dvc repro`) with this params.yaml:"
+    )

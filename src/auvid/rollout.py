@@ -1,0 +1,89 @@
+"""Multi-step prediction (paper Eq. 25, PIPELINE.md "Multi-step error").
+
+From a start row k, a predictor is rolled forward H steps with the recorded controls and its own
+predicted states: the window is refilled with the predicted 9 input states (phi..r), positions
+are accumulated from the predicted changes. Every start point runs at once, as a batch.
+
+A predictor maps (windows (n, T, 12) of normalised features, current states (n, 12) in physical
+units) to the normalised one-step changes (n, 12); the LSTM reads the windows, dead reckoning the
+states. Errors: M^H (Eq. 25) is the mean over h = 1..H of 0.5 ||change error||^2 in normalised
+units, where the change at h is predicted from fed-back inputs (at H = 1 it is 6 times the
+one-step MSE over 12 states); beside it the normalised state MSE and the position error (m) at H.
+"""
+
+from collections.abc import Callable
+
+import numpy as np
+import pandas as pd
+
+from auvid.scaling import MinMaxScaler
+from auvid.vehicle import STATE_NAMES
+from auvid.windowing import FEATURE_NAMES, TARGET_NAMES, state_changes
+
+Predictor = Callable[[np.ndarray, np.ndarray], np.ndarray]
+N_INPUT_STATES = 9  # phi..r: the states among the features
+
+
+def start_rows(table: pd.DataFrame, times: np.ndarray, horizon: int, time_step: int) -> np.ndarray:
+    """Rows k of `table` at the given window-end times whose window and next `horizon` rows all
+    lie in one segment."""
+    k = np.flatnonzero(np.isin(table["t"].to_numpy(), times))
+    segment = table["segment"].to_numpy()
+    k = k[(k - time_step + 1 >= 0) & (k + horizon < len(table))]
+    return k[(segment[k - time_step + 1] == segment[k]) & (segment[k] == segment[k + horizon])]
+
+
+def rollout(
+    predict: Predictor,
+    table: pd.DataFrame,
+    scaler: MinMaxScaler,
+    starts: np.ndarray,
+    horizon: int,
+    time_step: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Predicted states (n, horizon + 1, 12), physical, [:, 0] the recorded start state, and the
+    predicted normalised changes (n, horizon, 12)."""
+    features, targets = scaler.select(FEATURE_NAMES), scaler.select(TARGET_NAMES)
+    raw_features = table[list(FEATURE_NAMES)].to_numpy(dtype=float)
+    window = features.transform(raw_features[starts[:, None] + np.arange(1 - time_step, 1)])
+    state = table[list(STATE_NAMES)].to_numpy(dtype=float)[starts]
+    states, changes = [state], []
+    for h in range(1, horizon + 1):
+        change = predict(window, state)
+        state = state + targets.unscale_change(change)
+        states.append(state)
+        changes.append(change)
+        row = np.concatenate(
+            [state[:, 3:], raw_features[starts + h, N_INPUT_STATES:]], axis=1
+        )  # the predicted states with the recorded controls of row k + h
+        window = np.concatenate([window[:, 1:], features.transform(row)[:, None]], axis=1)
+    return np.stack(states, axis=1), np.stack(changes, axis=1)
+
+
+def multistep_errors(
+    states: np.ndarray,
+    changes: np.ndarray,
+    table: pd.DataFrame,
+    scaler: MinMaxScaler,
+    starts: np.ndarray,
+    horizons: list[int],
+) -> list[dict[str, float]]:
+    """Per horizon H: m_h (Eq. 25), state_mse_at_h (normalised) and position_error_m at H."""
+    targets = scaler.select(TARGET_NAMES)
+    recorded = table[list(STATE_NAMES)].to_numpy(dtype=float)
+    steps = starts[:, None] + np.arange(states.shape[1])
+    true_states = recorded[steps]
+    true_changes = targets.scale_change(state_changes(recorded))[steps[:, :-1]]
+    half_sq = 0.5 * ((changes - true_changes) ** 2).sum(axis=-1)  # (n, H)
+    state_error = targets.scale_change(states - true_states)
+    position = np.linalg.norm(states[:, :, :3] - true_states[:, :, :3], axis=-1)
+    return [
+        {
+            "horizon": h,
+            "m_h": float(half_sq[:, :h].mean()),
+            "state_mse_at_h": float((state_error[:, h] ** 2).mean()),
+            "position_error_m": float(position[:, h].mean()),
+            "starts": len(starts),
+        }
+        for h in horizons
+    ]

@@ -1,0 +1,76 @@
+"""Score the unoptimised and optimised networks one step and many steps ahead (paper Eq. 24-25).
+
+Reads params.yaml (evaluate.horizons), WINDOWS_DIR/{val,test}.npz, PREPARED_DIR/{ident,test}.csv,
+BASELINE and BEST (models/baseline.pt, models/best.pt). Writes OUT_DIR (reports/evaluate/):
+metrics.json (headline: overall one-step MAE, MSE, RMSE and the longest rollout, per model and
+split), details.json (also per state group and per state in physical units), multistep.csv
+(method, split, horizon, m_h, state_mse_at_h, position_error_m, starts) and series.csv (the
+recorded and one-step predicted test states, for Figures 10-13).
+"""
+
+import argparse
+import json
+import sys
+from contextlib import ExitStack
+from pathlib import Path
+
+import pandas as pd
+
+from auvid.errors import run_stage
+from auvid.evaluation import headline, score, true_series
+from auvid.outputs import staged_file
+from auvid.params import load_params
+from auvid.training import load_checkpoint, predictor
+from auvid.windowing import load_windows
+
+FILES = ["metrics.json", "details.json", "multistep.csv", "series.csv"]
+
+
+def main(
+    windows_dir: str,
+    prepared_dir: str,
+    baseline_path: str,
+    best_path: str,
+    out_dir: str,
+    params_path: str = "params.yaml",
+) -> None:
+    params = load_params(params_path)
+    windows = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in ("val", "test")}
+    tables = {
+        "val": pd.read_csv(Path(prepared_dir) / "ident.csv"),
+        "test": pd.read_csv(Path(prepared_dir) / "test.csv"),
+    }
+    metrics, details, rows, series = {}, {}, [], []
+    for name, path in [("unoptimized", baseline_path), ("optimized", best_path)]:
+        model, scaler = load_checkpoint(path)
+        one_step, multi, predicted = score(
+            name, predictor(model), model.config.time_step, windows, tables, scaler,
+            params.evaluate.horizons,
+        )  # fmt: skip
+        details[name] = one_step | {"configuration": model.config.label}
+        metrics[name] = headline(one_step, multi)
+        rows += multi
+        series.append(predicted)
+        print(
+            f"evaluate {name} {model.config.label}: val MSE {one_step['val_mse']:.3g}, test MSE "
+            f"{one_step['test_mse']:.3g}, position error after {multi[-1]['horizon']} steps "
+            f"{multi[-1]['position_error_m']:.2f} m (test)"
+        )
+    series = pd.concat(
+        [true_series(tables["test"], series[0])] + [s.iloc[:, 1:] for s in series], axis=1
+    )
+
+    with ExitStack() as stack:  # all four replace the old ones together
+        files = {name: stack.enter_context(staged_file(Path(out_dir) / name)) for name in FILES}
+        files["metrics.json"].write_text(json.dumps(metrics, indent=2) + "\n")
+        files["details.json"].write_text(json.dumps(details, indent=2) + "\n")
+        pd.DataFrame(rows).to_csv(files["multistep.csv"], index=False)
+        series.to_csv(files["series.csv"], index=False)
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    for name in ["windows_dir", "prepared_dir", "baseline", "best", "out_dir"]:
+        parser.add_argument(name)
+    a = parser.parse_args()
+    sys.exit(run_stage(main, a.windows_dir, a.prepared_dir, a.baseline, a.best, a.out_dir))

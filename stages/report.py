@@ -1,0 +1,103 @@
+"""Render reports/REPORT.md and reports/figures/*.png in the paper's format (Sec. 4).
+
+Reads params.yaml and REPORTS_DIR: train_baseline/ (loss.csv, metrics.json), search/
+(episodes.csv, losses.csv, metrics.json), evaluate/ and compare/ (details.json, multistep.csv,
+series.csv). Writes REPORT (Tables 4, 5 and, for a field log, 6, each beside the paper's numbers;
+the multi-step table; the run's settings) and FIGURES_DIR (Figures 7-13 and the multi-step
+error against horizon).
+"""
+
+import argparse
+import json
+import sys
+from contextlib import ExitStack
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+from auvid import reporting as rp
+from auvid.errors import run_stage
+from auvid.outputs import staged_dir, staged_file
+from auvid.params import load_params
+
+METHODS = {"Unoptimized": "unoptimized", "DR": "dr", "Optimized method": "optimized"}
+
+
+def main(reports_dir: str, report_path: str, figures_dir: str, params_path="params.yaml") -> None:
+    params = load_params(params_path)
+    r = Path(reports_dir)
+    read = lambda name: json.loads((r / name).read_text())  # noqa: E731
+    episodes = pd.read_csv(r / "search/episodes.csv")
+    stages = rp.stage_episodes(episodes)
+    details = read("evaluate/details.json") | read("compare/details.json")
+    multistep = pd.concat([pd.read_csv(r / f"{s}/multistep.csv") for s in ("evaluate", "compare")])
+    series = pd.read_csv(r / "evaluate/series.csv").merge(pd.read_csv(r / "compare/series.csv"))
+    start, end = params.report.stretch_s
+    t0 = series["t"].iloc[0]
+    stretch = series[(series["t"] >= t0 + start) & (series["t"] <= t0 + end)]
+    baseline, search = read("train_baseline/metrics.json"), read("search/metrics.json")
+
+    def table(split: str) -> dict:
+        return {
+            m: {k: details[key][f"{split}_{k}"] for k in rp.METRICS} for m, key in METHODS.items()
+        }
+
+    field = params.prepare.source != "simulated"
+    lines = ["# auvid report", "", rp.intro(params, field), ""]
+    lines += ["## Table 4. Results of LSTM hyperparameter optimization (validation)", ""]
+    lines += [rp.table4(stages), "", rp.table4_note(search), ""]
+    for split, title in [
+        ("val", "validation split (as the paper)"),
+        ("test", "independent test trajectory"),
+    ]:
+        values = table(split)
+        lines += [f"## Table 5. Error comparison of different methods: {title}", ""]
+        lines += [rp.method_table(values, rp.PAPER_TABLE5 if split == "val" else None), ""]
+        lines += [rp.improvement_sentence(values, "Optimized method", ["Unoptimized", "DR"]), ""]
+    if field:
+        values = {"Proposed method": table("val")["Optimized method"], "DR": table("val")["DR"]}
+        lines += ["## Table 6. Error comparison on the field log (validation)", ""]
+        lines += [rp.field_label(params.prepare.source), ""]
+        lines += [rp.method_table(values, rp.PAPER_TABLE6), ""]
+        lines += [rp.improvement_sentence(values, "Proposed method", ["DR"]), ""]
+    lines += [
+        "## Multi-step error (test trajectory)",
+        "",
+        rp.multistep_table(multistep, "test"),
+        "",
+    ]
+    lines += ["## Figures", "", *rp.figure_links(field), ""]
+    lines += ["## Settings of this run", "", rp.settings(params, baseline, search, details), ""]
+    lines += ["```yaml", yaml.safe_dump(params.model_dump(), sort_keys=False).strip(), "```", ""]
+
+    with ExitStack() as stack:
+        figures = stack.enter_context(staged_dir(figures_dir))
+        report = stack.enter_context(staged_file(report_path))
+        rp.loss_figure(
+            figures / "fig07_baseline_loss.png",
+            pd.read_csv(r / "train_baseline/loss.csv"),
+            f"Baseline {details['unoptimized']['configuration']} loss (paper Fig. 7)",
+        )
+        rp.stage_loss_figure(
+            figures / "fig08_stage_losses.png", stages, pd.read_csv(r / "search/losses.csv")
+        )
+        rp.stage_error_figure(figures / "fig09_stage_errors.png", stages)
+        for number in rp.STATE_FIGURES:
+            rp.state_figure(
+                figures / rp.state_figure_name(number),
+                number,
+                stretch,
+                ["unoptimized", "optimized", "dr"],
+            )
+        rp.multistep_figure(figures / "multistep.png", multistep, "test")
+        report.write_text("\n".join(lines))
+    print(f"report: {report_path} and {len(list(Path(figures_dir).glob('*.png')))} figures")
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    for name in ["reports_dir", "report", "figures_dir"]:
+        parser.add_argument(name)
+    a = parser.parse_args()
+    sys.exit(run_stage(main, a.reports_dir, a.report, a.figures_dir))

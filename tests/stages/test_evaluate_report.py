@@ -1,0 +1,138 @@
+"""evaluate, compare and report on tiny inputs: every output, the tables in the paper's format
+with percentages that follow from the table, every figure, and Table 6 for a field log."""
+
+import json
+import re
+
+import pandas as pd
+import pytest
+from helpers import write_params
+from stage_scripts import compare, evaluate, prepare, report, search, train_baseline, window
+
+from auvid.errors import run_stage
+from auvid.reporting import STATE_FIGURES, reduction
+
+FIGURES = {
+    "fig07_baseline_loss.png",
+    "fig08_stage_losses.png",
+    "fig09_stage_errors.png",
+    "fig10_position.png",
+    "fig11_linear_velocity.png",
+    "fig12_angular_velocity.png",
+    "fig13_attitude.png",
+    "multistep.png",
+}
+
+
+def run_after_window(folder) -> None:
+    steps = [
+        (
+            train_baseline.main,
+            "data/windows",
+            "data/prepared/scaler.json",
+            "models/baseline.pt",
+            "reports/train_baseline",
+        ),
+        (
+            search.main,
+            "data/windows",
+            "data/prepared/scaler.json",
+            "models/best.pt",
+            "reports/search",
+        ),
+        (
+            evaluate.main,
+            "data/windows",
+            "data/prepared",
+            "models/baseline.pt",
+            "models/best.pt",
+            "reports/evaluate",
+        ),
+        (compare.main, "data/windows", "data/prepared", "reports/compare"),
+        (report.main, "reports", "reports/REPORT.md", "reports/figures"),
+    ]
+    for main, *args in steps:
+        assert run_stage(main, *args) == 0, main.__module__
+
+
+@pytest.fixture
+def reported(built, mlflow_store):
+    run_after_window(built)
+    return built
+
+
+def table_after(text: str, heading: str) -> pd.DataFrame:
+    """The Markdown table that follows a heading, as strings."""
+    rows = []
+    for line in text.split(heading, 1)[1].splitlines()[1:]:
+        if line.startswith("|"):
+            rows.append(line)
+        elif rows:
+            break
+    cells = [[c.strip() for c in row.strip("|").split("|")] for row in rows]
+    return pd.DataFrame(cells[2:], columns=cells[0])
+
+
+def test_evaluate_and_compare_score_the_same_targets(reported):
+    metrics = json.loads((reported / "reports/evaluate/metrics.json").read_text())
+    assert set(metrics) == {"unoptimized", "optimized"}
+    assert {"val_mse", "test_mse", "test_m_h20", "test_position_error_m_h20"} <= set(
+        metrics["optimized"]
+    )
+    baseline = json.loads((reported / "reports/train_baseline/metrics.json").read_text())
+    assert metrics["unoptimized"]["val_mse"] == pytest.approx(baseline["val_mse"], rel=1e-5)
+    multi = pd.concat(
+        [pd.read_csv(reported / f"reports/{s}/multistep.csv") for s in ("evaluate", "compare")]
+    )
+    assert set(multi["method"]) == {"unoptimized", "optimized", "dr"}
+    assert multi.groupby(["split"])["starts"].nunique().eq(1).all()  # same start points
+    series = pd.read_csv(reported / "reports/evaluate/series.csv")
+    assert {"x_true", "x_unoptimized", "r_optimized"} <= set(series.columns)
+    dr = pd.read_csv(reported / "reports/compare/series.csv")
+    assert list(dr["t"]) == list(series["t"])
+
+
+def test_report_renders_the_paper_tables_and_every_figure(reported):
+    text = (reported / "reports/REPORT.md").read_text()
+    assert {p.name for p in (reported / "reports/figures").glob("*.png")} == FIGURES
+    assert len(STATE_FIGURES) == 4
+    for name in FIGURES:
+        assert f"figures/{name}" in text
+
+    t4 = table_after(text, "## Table 4.")
+    assert list(t4.columns[:5]) == ["Episode", "Hyperparameter Combination", "MAE", "MSE", "RMSE"]
+    assert len(t4) == 5 and t4["Paper: Combination"].iloc[0] == "(50, 50, 8, 10)"
+    assert t4["Episode"].iloc[0] == "1"
+
+    t5 = table_after(text, "## Table 5. Error comparison of different methods: validation")
+    assert list(t5["Method"]) == ["Unoptimized", "DR", "Optimized method"]
+    assert list(t5.columns[1:4]) == ["MAE", "MSE", "RMSE"] and "Paper: MSE" in t5.columns
+    values = t5.set_index("Method")[["MAE", "MSE", "RMSE"]].astype(float)
+    sentence = text.split("## Table 5. Error comparison of different methods: validation", 1)[1]
+    found = re.search(
+        r"MAE \((.+?)%, (.+?)%\), MSE \((.+?)%, (.+?)%\), and RMSE \((.+?)%, (.+?)%\)", sentence
+    )
+    for k, metric in enumerate(["MAE", "MSE", "RMSE"]):
+        for j, other in enumerate(["Unoptimized", "DR"]):
+            expected = reduction(values.loc["Optimized method", metric], values.loc[other, metric])
+            assert float(found.group(2 * k + j + 1)) == pytest.approx(expected, abs=0.01)
+    assert "## Table 6" not in text and "independent test trajectory" in text
+    assert "seed 2022" in text
+
+
+def test_a_field_log_gets_table_6_labelled_synthetic(built, mlflow_store):
+    write_params(built / "params.yaml", **{"prepare.source": "data/raw/ident_faulty.csv"})
+    assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 0
+    assert run_stage(window.main, "data/prepared", "data/windows") == 0
+    run_after_window(built)
+    text = (built / "reports/REPORT.md").read_text()
+    t6 = table_after(text, "## Table 6.")
+    assert list(t6["Method"]) == ["Proposed method", "DR"] and "Paper: MSE" in t6.columns
+    assert "synthetic, not a sea trial" in text
+
+
+def test_a_horizon_longer_than_the_test_log_is_a_clear_error(reported, capsys):
+    write_params(reported / "params.yaml", **{"evaluate.horizons": [1, 500]})
+    args = ("data/windows", "data/prepared", "reports/compare")
+    assert run_stage(compare.main, *args) == 1
+    assert "evaluate.horizons" in capsys.readouterr().err
