@@ -32,7 +32,16 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     sh("dvc", "init", "-q", cwd=project)
 
     first = sh("dvc", "repro", cwd=project)
-    for stage in ["simulate", "prepare", "window", "train_baseline"]:
+    for stage in [
+        "simulate",
+        "prepare",
+        "window",
+        "train_baseline",
+        "search",
+        "evaluate",
+        "compare",
+        "report",
+    ]:
         assert f"Running stage '{stage}'" in first
     for name in ["ident_truth", "ident_recorded", "test_truth", "test_recorded", "ident_faulty"]:
         assert (project / "data/raw" / f"{name}.csv").is_file()
@@ -44,6 +53,12 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     assert (project / "models/baseline.pt").is_file()
     assert "val_mse" in json.loads((project / "reports/train_baseline/metrics.json").read_text())
     assert not (project / ".mlflow").exists()  # the test's store, never the project's
+    assert (project / "models/best.pt").is_file() and (project / ".auvid/trials").is_dir()
+    assert "## Table 5." in (project / "reports/REPORT.md").read_text()
+    shown = sh("dvc", "metrics", "show", cwd=project)
+    for name in ["prepare", "train_baseline", "search", "evaluate", "compare"]:
+        assert f"reports/{name}/metrics.json" in shown
+    assert "optimized.val_mse" in shown and "best_val_mse" in shown and "dr.test_m_h20" in shown
 
     second = sh("dvc", "repro", cwd=project)
     assert "Running stage" not in second
