@@ -9,21 +9,14 @@ recorded and one-step predicted test states, for Figures 10-13).
 """
 
 import argparse
-import json
 import sys
-from contextlib import ExitStack
-from pathlib import Path
 
 import pandas as pd
 
 from auvid.errors import run_stage
-from auvid.evaluation import headline, score, true_series
-from auvid.outputs import staged_file
+from auvid.evaluation import headline, load_inputs, score, true_series, write_scores
 from auvid.params import load_params
 from auvid.training import load_checkpoint, predictor
-from auvid.windowing import load_windows
-
-FILES = ["metrics.json", "details.json", "multistep.csv", "series.csv"]
 
 
 def main(
@@ -35,18 +28,19 @@ def main(
     params_path: str = "params.yaml",
 ) -> None:
     params = load_params(params_path)
-    windows = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in ("val", "test")}
-    tables = {
-        "val": pd.read_csv(Path(prepared_dir) / "ident.csv"),
-        "test": pd.read_csv(Path(prepared_dir) / "test.csv"),
-    }
+    windows, tables = load_inputs(windows_dir, prepared_dir)
     metrics, details, rows, series = {}, {}, [], []
     for name, path in [("unoptimized", baseline_path), ("optimized", best_path)]:
         model, scaler = load_checkpoint(path)
         one_step, multi, predicted = score(
-            name, predictor(model), model.config.time_step, windows, tables, scaler,
+            name,
+            predictor(model),
+            model.config.time_step,
+            windows,
+            tables,
+            scaler,
             params.evaluate.horizons,
-        )  # fmt: skip
+        )
         details[name] = one_step | {"configuration": model.config.label}
         metrics[name] = headline(one_step, multi)
         rows += multi
@@ -59,13 +53,7 @@ def main(
     series = pd.concat(
         [true_series(tables["test"], series[0])] + [s.iloc[:, 1:] for s in series], axis=1
     )
-
-    with ExitStack() as stack:  # all four replace the old ones together
-        files = {name: stack.enter_context(staged_file(Path(out_dir) / name)) for name in FILES}
-        files["metrics.json"].write_text(json.dumps(metrics, indent=2) + "\n")
-        files["details.json"].write_text(json.dumps(details, indent=2) + "\n")
-        pd.DataFrame(rows).to_csv(files["multistep.csv"], index=False)
-        series.to_csv(files["series.csv"], index=False)
+    write_scores(out_dir, metrics, details, rows, series)
 
 
 if __name__ == "__main__":

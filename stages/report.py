@@ -17,7 +17,7 @@ import pandas as pd
 import yaml
 
 from auvid import reporting as rp
-from auvid.errors import run_stage
+from auvid.errors import AuvidError, run_stage
 from auvid.outputs import staged_dir, staged_file
 from auvid.params import load_params
 
@@ -36,6 +36,11 @@ def main(reports_dir: str, report_path: str, figures_dir: str, params_path="para
     start, end = params.report.stretch_s
     t0 = series["t"].iloc[0]
     stretch = series[(series["t"] >= t0 + start) & (series["t"] <= t0 + end)]
+    if len(stretch) < 2:
+        raise AuvidError(
+            f"report.stretch_s: {params.report.stretch_s} s leaves under two samples of the test "
+            f"trajectory ({series['t'].iloc[-1] - t0:.1f} s long); choose a part of it"
+        )
     baseline, search = read("train_baseline/metrics.json"), read("search/metrics.json")
 
     def table(split: str) -> dict:
@@ -59,7 +64,7 @@ def main(reports_dir: str, report_path: str, figures_dir: str, params_path="para
         values = {"Proposed method": table("val")["Optimized method"], "DR": table("val")["DR"]}
         lines += ["## Table 6. Error comparison on the field log (validation)", ""]
         lines += [rp.field_label(params.prepare.source), ""]
-        lines += [rp.method_table(values, rp.PAPER_TABLE6), ""]
+        lines += [rp.method_table(values, rp.PAPER_TABLE6), "", rp.PAPER_TABLE6_NOTE, ""]
         lines += [rp.improvement_sentence(values, "Proposed method", ["DR"]), ""]
     lines += [
         "## Multi-step error (test trajectory)",

@@ -70,7 +70,7 @@ def main(
         q_table(agent).to_csv(files["q_table.csv"], index=False)
         files["best.json"].write_text(json.dumps(summary, indent=2) + "\n")
         files["metrics.json"].write_text(json.dumps(metrics, indent=2) + "\n")
-        finish(outcome, [*files.values(), model_file])
+    finish(outcome, [Path(out_dir) / name for name in TABLES] + [Path(model_path)])
     print(
         f"search: {agent.evaluations} configurations in {agent.episode} episodes and "
         f"{agent.steps} steps ({outcome.trained_now} trained now, {metrics['cached']} from the "

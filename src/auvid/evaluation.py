@@ -1,18 +1,43 @@
 """Scoring a predictor the same way for every method of Tables 5-6: one-step metrics on a split's
 windows, multi-step rollouts from the split's rows, and the one-step predicted series of the
-fitting figures (10-13)."""
+fitting figures (10-13). The evaluate and compare stages read and write through here, so that
+their outputs share one format."""
+
+import json
+from contextlib import ExitStack
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from auvid.errors import AuvidError
 from auvid.metrics import summarize
+from auvid.outputs import staged_file
 from auvid.rollout import Predictor, multistep_errors, rollout, start_rows
 from auvid.scaling import MinMaxScaler
 from auvid.vehicle import STATE_NAMES
-from auvid.windowing import FEATURE_NAMES, TARGET_NAMES
+from auvid.windowing import FEATURE_NAMES, TARGET_NAMES, load_windows
 
 HEADLINE = ("mae", "mse", "rmse")
+FILES = ("metrics.json", "details.json", "multistep.csv", "series.csv")
+SPLITS = {"val": "ident.csv", "test": "test.csv"}  # split: the prepared log its windows come from
+
+
+def load_inputs(windows_dir: str, prepared_dir: str) -> tuple[dict, dict]:
+    """The val and test windows and the prepared logs they were cut from."""
+    windows = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in SPLITS}
+    tables = {s: pd.read_csv(Path(prepared_dir) / name) for s, name in SPLITS.items()}
+    return windows, tables
+
+
+def write_scores(out_dir: str, metrics: dict, details: dict, rows: list, series) -> None:
+    """The four outputs, replacing the old ones together."""
+    with ExitStack() as stack:
+        files = {name: stack.enter_context(staged_file(Path(out_dir) / name)) for name in FILES}
+        files["metrics.json"].write_text(json.dumps(metrics, indent=2) + "\n")
+        files["details.json"].write_text(json.dumps(details, indent=2) + "\n")
+        pd.DataFrame(rows).to_csv(files["multistep.csv"], index=False)
+        series.to_csv(files["series.csv"], index=False)
 
 
 def score(
@@ -35,6 +60,11 @@ def score(
         pred = predict(win["inputs"][:, -time_step:].astype(float), last)
         details |= summarize(split, pred, win["targets"], span)
         longest, window_length = max(horizons), win["inputs"].shape[1]
+        if len(start_rows(tables[split], win["t"], 0, window_length)) != len(win["t"]):
+            raise AuvidError(
+                f"the {split} windows do not match the prepared log they should come from; "
+                "rebuild both (dvc repro)"
+            )
         starts = start_rows(tables[split], win["t"], longest, window_length)
         if len(starts) == 0:
             raise AuvidError(
@@ -55,8 +85,9 @@ def score(
 def headline(details: dict, rows: list[dict]) -> dict:
     """The metrics `dvc metrics show` lists: overall one-step errors and the longest rollout."""
     out = {k: v for k, v in details.items() if k.split("_", 1)[1] in HEADLINE}
+    longest = max(r["horizon"] for r in rows)
     for row in rows:
-        if row["horizon"] == max(r["horizon"] for r in rows):
+        if row["horizon"] == longest:
             out[f"{row['split']}_m_h{row['horizon']}"] = row["m_h"]
             out[f"{row['split']}_position_error_m_h{row['horizon']}"] = row["position_error_m"]
     return out

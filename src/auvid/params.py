@@ -155,6 +155,13 @@ class Search(Section):
 class Evaluate(Section):
     horizons: Annotated[list[Annotated[int, Field(ge=1)]], Field(min_length=1)]
 
+    @field_validator("horizons")
+    @classmethod
+    def _increasing(cls, value: list[int]) -> list[int]:
+        if any(a >= b for a, b in zip(value, value[1:], strict=False)):
+            raise ValueError(f"must be distinct and increasing, e.g. {sorted(set(value))}")
+        return value
+
 
 class Report(Section):
     stretch_s: Range  # [start, end] of the test trajectory shown in Figures 10-13

@@ -99,7 +99,8 @@ class QSearch:
 
     def epsilon(self) -> float:
         s = self.settings
-        used = min(1.0, self.evaluations / (s.max_trainings * s.epsilon_decay))
+        budget = min(s.max_trainings, self.grid.size)
+        used = min(1.0, self.evaluations / (budget * s.epsilon_decay))
         return s.epsilon_start + (s.epsilon_end - s.epsilon_start) * used
 
     def done(self) -> bool:
@@ -133,7 +134,7 @@ class QSearch:
         index[dim] += 1 if up else -1
         return int(np.ravel_multi_index(index, self.grid.shape))
 
-    def describe(self, state: int | None, action: int | None) -> str:
+    def describe(self, action: int | None) -> str:
         """`start`, `stay`, `n_n1+1`, `batch_size-1`, or (for `any`) the target label."""
         if action is None:
             return "start"
@@ -181,7 +182,9 @@ class QSearch:
         if self.state is None or self.step >= self.settings.steps_per_episode:
             self.start_episode()
             if self.episode == 1:  # the first configuration sets the reward scale
-                self.scale = self.mse[self.state] = float(evaluate(self.state))
+                self.mse[self.state] = float(evaluate(self.state))
+                self.scale = self.mse[self.state] or 1.0  # (a zero MSE would divide by zero)
+                self.found_new = True
                 return self._record(None, None, self.state, float("nan"), True)
         epsilon = self.epsilon()
         state = self.state

@@ -24,6 +24,11 @@ PAPER_TABLE6 = {
     "Proposed method": (6.250734, 206.830181, 23.469771),
     "DR": (17.808035, 550.071027, 37.705304),
 }
+PAPER_TABLE6_NOTE = (
+    "The paper's Table 6 is printed as above, but its text gives the proposed method's MSE as "
+    "550.830181, and its RMSE 23.469771 is not the root of either MSE: one of its entries is "
+    "likely misplaced."
+)
 METRICS = ("mae", "mse", "rmse")
 STATE_FIGURES = {  # figure number: (title, states, unit)
     10: ("position", ("x", "y", "z"), "m"),

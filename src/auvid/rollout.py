@@ -7,8 +7,8 @@ are accumulated from the predicted changes. Every start point runs at once, as a
 A predictor maps (windows (n, T, 12) of normalised features, current states (n, 12) in physical
 units) to the normalised one-step changes (n, 12); the LSTM reads the windows, dead reckoning the
 states. Errors: M^H (Eq. 25) is the mean over h = 1..H of 0.5 ||change error||^2 in normalised
-units, where the change at h is predicted from fed-back inputs (at H = 1 it is 6 times the
-one-step MSE over 12 states); beside it the normalised state MSE and the position error (m) at H.
+units, where the change at h is predicted from fed-back inputs (at H = 1, 6 times the one-step
+MSE over the same start rows); beside it the normalised state MSE and the position error (m) at H.
 """
 
 from collections.abc import Callable

@@ -8,6 +8,7 @@ same search again after a kill continues from it, with every finished training a
 ends exactly where an uninterrupted run ends.
 """
 
+import contextlib
 import json
 import sys
 import time
@@ -26,7 +27,14 @@ from auvid.qlearning import AgentSettings, Grid, QSearch, Step
 from auvid.scaling import MinMaxScaler
 from auvid.tracking import close_parent, log_step, log_training, open_parent
 from auvid.training import TrainSettings, pick_device, save_checkpoint, train_model
-from auvid.trialcache import Trial, TrialCache, data_fingerprint, digest, state_folder
+from auvid.trialcache import (
+    Trial,
+    TrialCache,
+    code_fingerprint,
+    data_fingerprint,
+    digest,
+    state_folder,
+)
 
 
 @dataclass
@@ -68,7 +76,11 @@ def run_search(
     settings = TrainSettings(
         train.epochs, train.learning_rate, train.patience, params.seed, train.device
     )
-    context = train.model_dump() | {"seed": params.seed, "device": pick_device(train.device).type}
+    context = train.model_dump() | {
+        "seed": params.seed,
+        "device": pick_device(train.device).type,
+        "code": code_fingerprint(),
+    }
     fingerprint = data_fingerprint(splits["train"], splits["val"])
     state_dir = Path(state_dir or state_folder())
     cache = TrialCache(state_dir / "trials", fingerprint, context)
@@ -140,12 +152,13 @@ def run_search(
             )
             bar.update(int(step.new))
             bar.set_postfix_str(f"episode {step.episode} step {step.step} best {step.best_mse:.3g}")
-    except KeyboardInterrupt:
+    except BaseException as exc:  # Ctrl-C, a kill signal Python sees, or an error
         bar.close()
-        close_parent(parent, [], status="KILLED")
+        with contextlib.suppress(AuvidError):  # keep the first error, not the store's
+            close_parent(parent, [], "KILLED" if isinstance(exc, KeyboardInterrupt) else "FAILED")
         print(
-            f"search interrupted after {agent.steps} steps and {agent.evaluations} "
-            f"configurations, checkpointed in {checkpoint}; run it again to resume",
+            f"search stopped after {agent.steps} steps and {agent.evaluations} configurations, "
+            f"checkpointed in {checkpoint}; run it again to resume",
             file=sys.stderr,
         )
         raise
@@ -191,7 +204,7 @@ def trial_row(agent: QSearch, step: Step, trial: Trial, parent_run_id: str) -> d
         "episode": step.episode,
         "step": step.step,
         "state": "" if step.state is None else grid.label(step.state),
-        "action": agent.describe(step.state, step.action),
+        "action": agent.describe(step.action),
         "configuration": grid.label(step.next_state),
         **grid.config(step.next_state),
         "val_mse": step.mse,
@@ -234,7 +247,7 @@ def q_table(agent: QSearch) -> pd.DataFrame:
     rows = [
         {
             "state": agent.grid.label(s),
-            "action": agent.describe(s, a),
+            "action": agent.describe(a),
             "next_configuration": agent.grid.label(agent.move(s, a)),
             "q": q,
         }

@@ -109,9 +109,11 @@ def open_parent(run_name: str, params: dict, resume_run_id: str | None = None) -
         if resume_run_id is not None:
             client.update_run(resume_run_id, status="RUNNING")
             return resume_run_id
+        from mlflow.entities import Param
+
         run = client.create_run(experiment_id(), run_name=run_name, tags={"stage": run_name})
-        for key, value in params.items():
-            client.log_param(run.info.run_id, key, value)
+        batch = [Param(key, str(value)) for key, value in params.items()]
+        client.log_batch(run.info.run_id, params=batch)
         return run.info.run_id
 
 

@@ -13,7 +13,9 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
+import torch
 
+from auvid import model, training
 from auvid.model import LSTMConfig
 from auvid.outputs import write_json
 from auvid.tracking import project_root
@@ -33,8 +35,16 @@ def data_fingerprint(*splits: dict[str, np.ndarray]) -> str:
     sha = hashlib.sha256()
     for windows in splits:
         for key in ("inputs", "targets"):
-            sha.update(np.ascontiguousarray(windows[key]).tobytes())
+            array = np.ascontiguousarray(windows[key])
+            sha.update(f"{key}{array.shape}{array.dtype}".encode() + array.tobytes())
     return sha.hexdigest()[:20]
+
+
+def code_fingerprint() -> str:
+    """A hash of the network and trainer code and the torch version: a change to either makes
+    every cached training stale."""
+    sources = [Path(module.__file__).read_bytes() for module in (model, training)]
+    return hashlib.sha256(b"".join(sources) + torch.__version__.encode()).hexdigest()[:20]
 
 
 @dataclass(frozen=True)
@@ -52,7 +62,7 @@ class Trial:
 class TrialCache:
     def __init__(self, folder: Path, fingerprint: str, settings: dict):
         """`settings`: everything besides the configuration and data that changes a training's
-        result (epochs, learning rate, patience, seed, device type)."""
+        result (epochs, learning rate, patience, seed, device type, code)."""
         self.folder, self.context = Path(folder), {"data": fingerprint, **settings}
 
     def entry(self, config: LSTMConfig) -> Path:

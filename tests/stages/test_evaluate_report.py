@@ -136,3 +136,20 @@ def test_a_horizon_longer_than_the_test_log_is_a_clear_error(reported, capsys):
     args = ("data/windows", "data/prepared", "reports/compare")
     assert run_stage(compare.main, *args) == 1
     assert "evaluate.horizons" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("stage", "change", "key"),
+    [
+        ("compare", {"evaluate.horizons": [10, 10]}, "evaluate.horizons"),
+        ("report", {"report.stretch_s": [500.0, 600.0]}, "report.stretch_s"),
+    ],
+)
+def test_bad_evaluate_and_report_params_are_clear_errors(reported, capsys, stage, change, key):
+    write_params(reported / "params.yaml", **change)
+    main, args = {
+        "compare": (compare.main, ("data/windows", "data/prepared", "reports/compare")),
+        "report": (report.main, ("reports", "reports/REPORT.md", "reports/figures")),
+    }[stage]
+    assert run_stage(main, *args) == 1
+    assert key in capsys.readouterr().err

@@ -136,3 +136,21 @@ def test_bad_search_params_name_the_key(built, bad, capsys):
     write_params(built / "params.yaml", **bad)
     assert run_stage(search.main, *ARGS) == 1
     assert "error: params.yaml: search." in capsys.readouterr().err
+
+
+def test_changed_network_code_makes_the_cache_stale(built, mlflow_store, monkeypatch):
+    assert run_stage(search.main, *ARGS) == 0
+    monkeypatch.setattr(auvid.search, "code_fingerprint", lambda: "edited model.py")
+    assert run_stage(search.main, *ARGS) == 0
+    assert set(trials(built)["source"]) == {"trained", "revisit"}
+
+
+def test_a_failing_training_marks_the_parent_run_failed(built, mlflow_store, monkeypatch):
+    def broken(*args, **kwargs):
+        raise RuntimeError("out of memory")
+
+    monkeypatch.setattr(auvid.search, "train_model", broken)
+    with pytest.raises(RuntimeError):
+        run_stage(search.main, *ARGS)
+    (parent,) = runs(mlflow_store)
+    assert parent.info.run_name == "search" and parent.info.status == "FAILED"

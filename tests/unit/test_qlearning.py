@@ -78,7 +78,7 @@ def test_neighbour_actions_stay_on_the_grid():
         moved = GRID.config(agent.move(inner, int(action)))
         changed = [n for n in GRID.names if moved[n] != GRID.config(inner)[n]]
         assert len(changed) == (0 if action == STAY else 1)
-    assert agent.describe(inner, 3) == "n_n2-1"
+    assert agent.describe(3) == "n_n2-1"
 
 
 def test_any_actions_are_the_state_space():
