@@ -12,6 +12,7 @@ resumes.
 import argparse
 import json
 import shutil
+import signal
 import sys
 from contextlib import ExitStack
 from pathlib import Path
@@ -29,10 +30,15 @@ from auvid.windowing import load_windows
 TABLES = ["trials.csv", "episodes.csv", "losses.csv", "q_table.csv", "best.json", "metrics.json"]
 
 
+def interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt  # a termination request (kill, a job queue) ends the run as Ctrl-C does
+
+
 def main(
     windows_dir: str, scaler_path: str, model_path: str, out_dir: str, params_path="params.yaml"
 ) -> None:
     params = load_params(params_path)
+    signal.signal(signal.SIGTERM, interrupt)
     splits = {name: load_windows(Path(windows_dir) / f"{name}.npz") for name in ("train", "val")}
     outcome = run_search(params, splits, MinMaxScaler.load(scaler_path))
 
