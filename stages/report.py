@@ -27,7 +27,10 @@ METHODS = {"Unoptimized": "unoptimized", "DR": "dr", "Optimized method": "optimi
 def main(reports_dir: str, report_path: str, figures_dir: str, params_path="params.yaml") -> None:
     params = load_params(params_path)
     r = Path(reports_dir)
-    read = lambda name: json.loads((r / name).read_text())  # noqa: E731
+
+    def read(name: str) -> dict:
+        return json.loads((r / name).read_text())
+
     episodes = pd.read_csv(r / "search/episodes.csv")
     stages = rp.stage_episodes(episodes)
     details = read("evaluate/details.json") | read("compare/details.json")
