@@ -5,12 +5,10 @@ Reads params.yaml (prepare.dt, evaluate.horizons), WINDOWS_DIR/{val,test}.npz an
 details.json, multistep.csv and series.csv, in the formats of the evaluate stage (method `dr`).
 """
 
-import argparse
-import sys
 from pathlib import Path
 
 from auvid.deadreckoning import dr_predictor
-from auvid.errors import run_stage
+from auvid.errors import stage_cli
 from auvid.evaluation import headline, load_inputs, score, write_scores
 from auvid.params import load_params
 from auvid.scaling import MinMaxScaler
@@ -32,8 +30,4 @@ def main(windows_dir: str, prepared_dir: str, out_dir: str, params_path="params.
 
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    for name in ["windows_dir", "prepared_dir", "out_dir"]:
-        parser.add_argument(name)
-    a = parser.parse_args()
-    sys.exit(run_stage(main, a.windows_dir, a.prepared_dir, a.out_dir))
+    stage_cli(main, __doc__, "windows_dir", "prepared_dir", "out_dir")

@@ -8,12 +8,9 @@ split), details.json (also per state group and per state in physical units), mul
 recorded and one-step predicted test states, for Figures 10-13).
 """
 
-import argparse
-import sys
-
 import pandas as pd
 
-from auvid.errors import run_stage
+from auvid.errors import stage_cli
 from auvid.evaluation import headline, load_inputs, score, true_series, write_scores
 from auvid.params import load_params
 from auvid.training import load_checkpoint, predictor
@@ -57,8 +54,4 @@ def main(
 
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    for name in ["windows_dir", "prepared_dir", "baseline", "best", "out_dir"]:
-        parser.add_argument(name)
-    a = parser.parse_args()
-    sys.exit(run_stage(main, a.windows_dir, a.prepared_dir, a.baseline, a.best, a.out_dir))
+    stage_cli(main, __doc__, "windows_dir", "prepared_dir", "baseline", "best", "out_dir")

@@ -7,12 +7,10 @@ column) and scaler.json (min-max, fitted on the training part only); METRICS: ro
 per cleaning reason, per log.
 """
 
-import argparse
-import sys
 from pathlib import Path
 
 from auvid.cleaning import clean_log, hold_out_tail
-from auvid.errors import AuvidError, run_stage
+from auvid.errors import AuvidError, stage_cli
 from auvid.logformat import read_log, write_log
 from auvid.outputs import staged_dir, write_json
 from auvid.params import load_params
@@ -66,8 +64,4 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
 
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    for name in ["raw_dir", "out_dir", "metrics"]:
-        parser.add_argument(name)
-    args = parser.parse_args()
-    sys.exit(run_stage(main, args.raw_dir, args.out_dir, args.metrics))
+    stage_cli(main, __doc__, "raw_dir", "out_dir", "metrics")

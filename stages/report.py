@@ -7,9 +7,7 @@ the multi-step table; the run's settings) and FIGURES_DIR (Figures 7-13 and the 
 error against horizon).
 """
 
-import argparse
 import json
-import sys
 from contextlib import ExitStack
 from pathlib import Path
 
@@ -17,7 +15,7 @@ import pandas as pd
 import yaml
 
 from auvid import reporting as rp
-from auvid.errors import AuvidError, run_stage
+from auvid.errors import AuvidError, stage_cli
 from auvid.outputs import staged_dir, staged_file
 from auvid.params import load_params
 
@@ -104,8 +102,4 @@ def main(reports_dir: str, report_path: str, figures_dir: str, params_path="para
 
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    for name in ["reports_dir", "report", "figures_dir"]:
-        parser.add_argument(name)
-    a = parser.parse_args()
-    sys.exit(run_stage(main, a.reports_dir, a.report, a.figures_dir))
+    stage_cli(main, __doc__, "reports_dir", "report", "figures_dir")

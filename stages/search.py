@@ -9,19 +9,16 @@ MLflow runs: a parent for the search, a nested child per training. Trainings are
 resumes.
 """
 
-import argparse
 import json
 import shutil
 import signal
-import sys
-from contextlib import ExitStack
 from pathlib import Path
 
 import pandas as pd
 
-from auvid.errors import run_stage
+from auvid.errors import stage_cli
 from auvid.model import LSTMConfig
-from auvid.outputs import staged_file
+from auvid.outputs import staged_files
 from auvid.params import load_params
 from auvid.scaling import MinMaxScaler
 from auvid.search import episodes_table, finish, loss_table, q_table, run_search
@@ -66,9 +63,8 @@ def main(
         "search_seconds": outcome.seconds,
     }
 
-    with ExitStack() as stack:  # every output replaces the old one, and only when all are written
-        model_file = stack.enter_context(staged_file(model_path))
-        files = {name: stack.enter_context(staged_file(Path(out_dir) / name)) for name in TABLES}
+    with staged_files(model_path, *(Path(out_dir) / name for name in TABLES)) as staged:
+        model_file, files = staged[0], dict(zip(TABLES, staged[1:], strict=True))
         shutil.copyfile(outcome.cache.model_path(LSTMConfig(**best.config)), model_file)
         pd.DataFrame(outcome.rows).to_csv(files["trials.csv"], index=False)
         episodes_table(outcome).to_csv(files["episodes.csv"], index=False)
@@ -86,8 +82,4 @@ def main(
 
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    for name in ["windows_dir", "scaler", "model", "out_dir"]:
-        parser.add_argument(name)
-    args = parser.parse_args()
-    sys.exit(run_stage(main, args.windows_dir, args.scaler, args.model, args.out_dir))
+    stage_cli(main, __doc__, "windows_dir", "scaler", "model", "out_dir")

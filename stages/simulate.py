@@ -6,12 +6,9 @@ Reads params.yaml (seed, simulate). Writes to OUT_DIR (data/raw/):
   ident_faulty.csv, ident_faulty.json  a faulty field-like copy of ident_recorded and its faults
 """
 
-import argparse
-import sys
-
 import numpy as np
 
-from auvid.errors import run_stage
+from auvid.errors import stage_cli
 from auvid.faults import inject_faults
 from auvid.logformat import write_log
 from auvid.outputs import staged_dir, write_json
@@ -48,6 +45,4 @@ def main(out_dir: str, params_path: str = "params.yaml") -> None:
 
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("out_dir", help="output folder, e.g. data/raw")
-    sys.exit(run_stage(main, parser.parse_args().out_dir))
+    stage_cli(main, __doc__, "out_dir")

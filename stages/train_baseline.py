@@ -7,20 +7,17 @@ SCALER. Writes MODEL (models/baseline.pt: state dict, configuration, scaler), OU
 MLflow run in the project store.
 """
 
-import argparse
 import json
-import sys
-from contextlib import ExitStack
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 from tqdm import tqdm
 
-from auvid.errors import run_stage
+from auvid.errors import stage_cli
 from auvid.metrics import noise_floor_mse, summarize
 from auvid.model import LSTMConfig, random_config
-from auvid.outputs import staged_file
+from auvid.outputs import staged_files
 from auvid.params import load_params
 from auvid.reference import reference_metrics
 from auvid.scaling import MinMaxScaler
@@ -67,11 +64,8 @@ def main(
     losses = {"train_loss": result.train_loss, "val_loss": result.val_loss}
     epochs = pd.DataFrame({"epoch": range(1, len(result.train_loss) + 1), **losses})
     run_params = config.as_dict() | train.model_dump() | {"seed": params.seed}
-    with ExitStack() as outputs:  # all three replace the old ones, and only if MLflow succeeds
-        model_file, loss_file, metrics_file = (
-            outputs.enter_context(staged_file(path))
-            for path in [model_path, Path(out_dir) / "loss.csv", Path(out_dir) / "metrics.json"]
-        )
+    outputs = [model_path, Path(out_dir) / "loss.csv", Path(out_dir) / "metrics.json"]
+    with staged_files(*outputs) as (model_file, loss_file, metrics_file):  # only if MLflow succeeds
         save_checkpoint(model_file, result.model, scaler)
         epochs.to_csv(loss_file, index=False)
         metrics_file.write_text(json.dumps(metrics, indent=2) + "\n")
@@ -91,8 +85,4 @@ def main(
 
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    for name in ["windows_dir", "scaler", "model", "out_dir"]:
-        parser.add_argument(name)
-    args = parser.parse_args()
-    sys.exit(run_stage(main, args.windows_dir, args.scaler, args.model, args.out_dir))
+    stage_cli(main, __doc__, "windows_dir", "scaler", "model", "out_dir")

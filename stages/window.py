@@ -6,14 +6,12 @@ chronological window.n_train / rest split of the identification log) and test.np
 each with `inputs` (n, T_max, 12), `targets` (n, 12), `t` and the feature and target names.
 """
 
-import argparse
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from auvid.errors import run_stage
+from auvid.errors import stage_cli
 from auvid.outputs import staged_dir
 from auvid.params import load_params
 from auvid.scaling import MinMaxScaler
@@ -40,8 +38,4 @@ def main(prepared_dir: str, out_dir: str, params_path: str = "params.yaml") -> N
 
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("prepared_dir")
-    parser.add_argument("out_dir")
-    args = parser.parse_args()
-    sys.exit(run_stage(main, args.prepared_dir, args.out_dir))
+    stage_cli(main, __doc__, "prepared_dir", "out_dir")

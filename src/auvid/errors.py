@@ -1,6 +1,7 @@
 """One exception type for every problem a user can fix, and the wrapper that turns it into a
 one-line message and a non-zero exit in the stage scripts."""
 
+import argparse
 import sys
 from collections.abc import Callable
 
@@ -26,3 +27,12 @@ def run_stage(main: Callable[..., object], *args: str) -> int:
         print("interrupted; the outputs of this stage are unchanged", file=sys.stderr)
         return 130
     return 0
+
+
+def stage_cli(main: Callable[..., object], doc: str, *names: str) -> None:
+    """A stage script's command line: positional paths `names`, passed to `main` in order."""
+    parser = argparse.ArgumentParser(description=doc.splitlines()[0])
+    for name in names:
+        parser.add_argument(name)
+    args = parser.parse_args()
+    sys.exit(run_stage(main, *(getattr(args, name) for name in names)))

@@ -4,7 +4,6 @@ fitting figures (10-13). The evaluate and compare stages read and write through 
 their outputs share one format."""
 
 import json
-from contextlib import ExitStack
 from pathlib import Path
 
 import numpy as np
@@ -12,7 +11,7 @@ import pandas as pd
 
 from auvid.errors import AuvidError
 from auvid.metrics import summarize
-from auvid.outputs import staged_file
+from auvid.outputs import staged_files
 from auvid.rollout import Predictor, multistep_errors, rollout, start_rows
 from auvid.scaling import MinMaxScaler
 from auvid.vehicle import STATE_NAMES
@@ -32,8 +31,8 @@ def load_inputs(windows_dir: str, prepared_dir: str) -> tuple[dict, dict]:
 
 def write_scores(out_dir: str, metrics: dict, details: dict, rows: list, series) -> None:
     """The four outputs, replacing the old ones together."""
-    with ExitStack() as stack:
-        files = {name: stack.enter_context(staged_file(Path(out_dir) / name)) for name in FILES}
+    with staged_files(*(Path(out_dir) / name for name in FILES)) as staged:
+        files = dict(zip(FILES, staged, strict=True))
         files["metrics.json"].write_text(json.dumps(metrics, indent=2) + "\n")
         files["details.json"].write_text(json.dumps(details, indent=2) + "\n")
         pd.DataFrame(rows).to_csv(files["multistep.csv"], index=False)

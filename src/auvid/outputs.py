@@ -5,7 +5,7 @@ import os
 import shutil
 import tempfile
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 from pathlib import Path
 
 
@@ -42,6 +42,13 @@ def staged_file(final: str | Path) -> Iterator[Path]:
         os.replace(folder / final.name, final)
     finally:
         shutil.rmtree(folder, ignore_errors=True)
+
+
+@contextmanager
+def staged_files(*finals: str | Path) -> Iterator[list[Path]]:
+    """`staged_file` for several outputs: all of them replace the old ones, or none do."""
+    with ExitStack() as stack:
+        yield [stack.enter_context(staged_file(final)) for final in finals]
 
 
 def write_json(path: str | Path, data: dict) -> None:

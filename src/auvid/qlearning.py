@@ -167,10 +167,10 @@ class QSearch:
     # -- one step ----------------------------------------------------------------------------
     def start_episode(self) -> None:
         self.episode, self.step = self.episode + 1, 0
-        unvisited = [s for s in range(self.grid.size) if s not in self.mse]
         if self.episode == 1 or self.settings.start == "random":
             self.state = int(self.rng.integers(self.grid.size))
-        elif not self.found_new and unvisited:  # stuck: the best start leads nowhere new
+        elif not self.found_new and self.evaluations < self.grid.size:  # stuck: start elsewhere
+            unvisited = [s for s in range(self.grid.size) if s not in self.mse]
             self.state = int(self.rng.choice(unvisited))
         else:
             self.state = self.best
