@@ -124,10 +124,6 @@ class VehicleModel:
         """0.5 nu^T M nu for one or many body-velocity vectors (..., 6)."""
         return 0.5 * np.einsum("...i,ij,...j->...", nu, self.mass, nu)
 
-    def potential_energy(self, phi, theta):
-        """Energy stored in the roll/pitch righting moment (W = B, CG below CB)."""
-        return self.righting_nm * (1 - np.cos(phi) * np.cos(theta))
-
     def coriolis_force(self, nu: list[float]) -> np.ndarray:
         """C(nu) nu: rigid body (Kirchhoff form) plus added mass with the Munk-moment couplings
         between surge and heave/sway and pitch/yaw removed (VEHICLE.md)."""
