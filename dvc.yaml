@@ -75,12 +75,15 @@ stages:
       - data/windows
       - data/prepared/scaler.json
       - src/auvid/errors.py
+      - src/auvid/families.py
+      - src/auvid/hybrid.py
       - src/auvid/kinematics.py
       - src/auvid/metrics.py
       - src/auvid/model.py
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/reference.py
+      - src/auvid/rollout.py
       - src/auvid/scaling.py
       - src/auvid/tracking.py
       - src/auvid/training.py
@@ -93,6 +96,7 @@ stages:
       - search.space
       - simulate.noise
       - prepare.source
+      - prepare.dt
     outs:
       - models/baseline.pt:
           persist: true
@@ -114,12 +118,16 @@ stages:
       - data/windows
       - data/prepared/scaler.json
       - src/auvid/errors.py
+      - src/auvid/families.py
+      - src/auvid/hybrid.py
       - src/auvid/kinematics.py
       - src/auvid/metrics.py
       - src/auvid/model.py
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/qlearning.py
+      - src/auvid/reference.py
+      - src/auvid/rollout.py
       - src/auvid/scaling.py
       - src/auvid/search.py
       - src/auvid/tracking.py
@@ -131,6 +139,7 @@ stages:
       - seed
       - train
       - search
+      - prepare.dt
     outs:
       - models/best.pt:
           persist: true
@@ -155,23 +164,69 @@ stages:
           cache: false
           persist: true
 
+  train_hybrid:
+    cmd: >-
+      python stages/train_hybrid.py data/windows data/prepared/scaler.json
+      reports/search/best.json models/hybrid.pt reports/train_hybrid
+    deps:
+      - stages/train_hybrid.py
+      - data/windows
+      - data/prepared/scaler.json
+      - reports/search/best.json
+      - src/auvid/errors.py
+      - src/auvid/families.py
+      - src/auvid/hybrid.py
+      - src/auvid/kinematics.py
+      - src/auvid/metrics.py
+      - src/auvid/model.py
+      - src/auvid/outputs.py
+      - src/auvid/params.py
+      - src/auvid/reference.py
+      - src/auvid/rollout.py
+      - src/auvid/scaling.py
+      - src/auvid/tracking.py
+      - src/auvid/training.py
+      - src/auvid/vehicle.py
+      - src/auvid/windowing.py
+    params:
+      - seed
+      - train
+      - hybrid
+      - train_baseline.ridge_alpha
+      - prepare.dt
+    outs:
+      - models/hybrid.pt:
+          persist: true
+    metrics:
+      - reports/train_hybrid/metrics.json:
+          cache: false
+          persist: true
+    plots:
+      - reports/train_hybrid/loss.csv:
+          cache: false
+          persist: true
+
   evaluate:
     cmd: >-
       python stages/evaluate.py data/windows data/prepared models/baseline.pt models/best.pt
-      reports/evaluate
+      models/hybrid.pt reports/evaluate
     deps:
       - stages/evaluate.py
       - data/windows
       - data/prepared
       - models/baseline.pt
       - models/best.pt
+      - models/hybrid.pt
       - src/auvid/errors.py
       - src/auvid/evaluation.py
+      - src/auvid/families.py
+      - src/auvid/hybrid.py
       - src/auvid/kinematics.py
       - src/auvid/metrics.py
       - src/auvid/model.py
       - src/auvid/outputs.py
       - src/auvid/params.py
+      - src/auvid/reference.py
       - src/auvid/rollout.py
       - src/auvid/scaling.py
       - src/auvid/training.py
@@ -179,11 +234,15 @@ stages:
       - src/auvid/windowing.py
     params:
       - evaluate
+      - train_baseline.ridge_alpha
     outs:
       - reports/evaluate/details.json:
           cache: false
           persist: true
       - reports/evaluate/series.csv:
+          cache: false
+          persist: true
+      - reports/evaluate/trajectories.csv:
           cache: false
           persist: true
     metrics:
@@ -204,10 +263,14 @@ stages:
       - src/auvid/deadreckoning.py
       - src/auvid/errors.py
       - src/auvid/evaluation.py
+      - src/auvid/families.py
+      - src/auvid/hybrid.py
       - src/auvid/kinematics.py
       - src/auvid/metrics.py
+      - src/auvid/model.py
       - src/auvid/outputs.py
       - src/auvid/params.py
+      - src/auvid/reference.py
       - src/auvid/rollout.py
       - src/auvid/scaling.py
       - src/auvid/vehicle.py
@@ -220,6 +283,9 @@ stages:
           cache: false
           persist: true
       - reports/compare/series.csv:
+          cache: false
+          persist: true
+      - reports/compare/trajectories.csv:
           cache: false
           persist: true
     metrics:
@@ -240,12 +306,15 @@ stages:
       - reports/search/episodes.csv
       - reports/search/losses.csv
       - reports/search/metrics.json
+      - reports/train_hybrid/metrics.json
       - reports/evaluate/details.json
       - reports/evaluate/multistep.csv
       - reports/evaluate/series.csv
+      - reports/evaluate/trajectories.csv
       - reports/compare/details.json
       - reports/compare/multistep.csv
       - reports/compare/series.csv
+      - reports/compare/trajectories.csv
       - src/auvid/errors.py
       - src/auvid/outputs.py
       - src/auvid/params.py
@@ -258,6 +327,7 @@ stages:
       - train
       - train_baseline
       - search
+      - hybrid
       - evaluate
       - report
     outs:
@@ -277,10 +347,14 @@ plots:
       x: episode
       y: val_mse
       title: Best validation MSE so far, per episode (paper Table 4)
+  - reports/train_hybrid/loss.csv:
+      x: epoch
+      y: [train_loss, val_loss]
+      title: Hybrid loss (its own units)
   - reports/evaluate/multistep.csv:
       x: horizon
       y: position_error_m
-      title: Position error against horizon, networks (test and val)
+      title: Position error against horizon, identified models (test and val)
   - reports/compare/multistep.csv:
       x: horizon
       y: position_error_m

@@ -78,6 +78,13 @@ search:
   epsilon: {start: 1.0, end: 0.1, decay: 0.7}  # falls linearly over this share of max_trainings
   replay: 0                # stored transitions replayed after each step (they cost no training)
 
+hybrid:                    # the physics-structured family (README "Model families")
+  config: search           # search: the configuration the search found | [N_n1, N_n2, N_b, N_ts]
+  epochs: 20               # its own (learning rate and device from `train`)
+  patience: 5              # stop after this many epochs without a better val loss, keep the best
+  rollout_steps: 5         # K of the multi-step training loss (1: the one-step loss)
+  residual: true           # the network corrects the structured ridge (train_baseline.ridge_alpha)
+
 evaluate:
   horizons: [1, 5, 10, 20, 50, 100]  # multi-step rollout lengths (steps of prepare.dt), Eq. 25
 

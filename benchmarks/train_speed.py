@@ -20,6 +20,7 @@ import torch
 from torch import nn
 from torch.utils.data import DataLoader, TensorDataset
 
+from auvid.families import Family
 from auvid.model import IdentificationLSTM, LSTMConfig
 from auvid.training import as_tensors, make_optimiser, pick_device, train_epoch
 from auvid.windowing import load_windows
@@ -46,6 +47,9 @@ def textbook_epoch(model, optimiser, loader, device) -> float:
     return running / len(loader)
 
 
+PAPER_FAMILY = Family(scaler=None, dt=0.1)  # the paper's family uses neither
+
+
 def timed(fn) -> float:
     start = time.perf_counter()
     fn()
@@ -62,7 +66,7 @@ def compare(config: LSTMConfig, windows: dict, device: torch.device, repeats: in
     cpu_inputs = torch.from_numpy(np.ascontiguousarray(windows["inputs"][:, -config.time_step :]))
     dataset = TensorDataset(cpu_inputs, torch.from_numpy(windows["targets"]))
     loader = DataLoader(dataset, batch_size=config.batch_size, shuffle=True)
-    x, y = as_tensors(windows, config.time_step, device)
+    x, y = as_tensors(PAPER_FAMILY, windows, config.time_step, device)
     shuffle = torch.Generator().manual_seed(0)
     textbook, ours = [], []
     for _ in range(repeats):
@@ -81,7 +85,7 @@ def profile(config: LSTMConfig, windows: dict, device: torch.device, steps: int 
 
     model = IdentificationLSTM(config).to(device)
     optimiser = make_optimiser(model, 1e-3)
-    x, y = as_tensors(windows, config.time_step, device)
+    x, y = as_tensors(PAPER_FAMILY, windows, config.time_step, device)
     x, y = x[: steps * config.batch_size], y[: steps * config.batch_size]
     shuffle = torch.Generator().manual_seed(0)
     train_epoch(model, optimiser, x[:160], y[:160], config.batch_size, shuffle)  # warm up

@@ -1,8 +1,9 @@
 """Score dead reckoning on exactly the targets of the networks (paper Tables 5-6).
 
 Reads params.yaml (prepare.dt, evaluate.horizons), WINDOWS_DIR/{val,test}.npz and PREPARED_DIR
-(ident.csv, test.csv, scaler.json). Writes OUT_DIR (reports/compare/): metrics.json (headline),
-details.json, multistep.csv and series.csv, in the formats of the evaluate stage (method `dr`).
+(ident.csv, test.csv, their *_truth.csv for simulated logs, scaler.json). Writes OUT_DIR
+(reports/compare/): metrics.json (headline), details.json, multistep.csv, series.csv and
+trajectories.csv, in the formats of the evaluate stage (method `dr`).
 """
 
 from pathlib import Path
@@ -16,16 +17,18 @@ from auvid.scaling import MinMaxScaler
 
 def main(windows_dir: str, prepared_dir: str, out_dir: str, params_path="params.yaml") -> None:
     params = load_params(params_path)
-    windows, tables = load_inputs(windows_dir, prepared_dir)
+    windows, tables, truths = load_inputs(windows_dir, prepared_dir)
     scaler = MinMaxScaler.load(Path(prepared_dir) / "scaler.json")
     predict = dr_predictor(scaler, params.prepare.dt)
-    details, rows, series = score(
-        "dr", predict, 1, windows, tables, scaler, params.evaluate.horizons
+    details, rows, series, paths = score(
+        "dr", predict, 1, windows, tables, scaler, params.evaluate.horizons, truths
     )
-    write_scores(out_dir, {"dr": headline(details, rows)}, {"dr": details}, rows, series)
+    metrics = {"dr": headline(details, rows)}
+    write_scores(out_dir, metrics, {"dr": details}, rows, series, paths)
+    longest = [r for r in rows if r["target"] == "recorded"][-1]
     print(
         f"compare dr: val MSE {details['val_mse']:.3g}, test MSE {details['test_mse']:.3g}, "
-        f"position error after {rows[-1]['horizon']} steps {rows[-1]['position_error_m']:.2f} m"
+        f"position error after {longest['horizon']} steps {longest['position_error_m']:.2f} m"
     )
 
 

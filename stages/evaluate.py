@@ -1,19 +1,35 @@
-"""Score the unoptimised and optimised networks one step and many steps ahead (paper Eq. 24-25).
+"""Score every identified model one step and many steps ahead (paper Eq. 24-25).
 
-Reads params.yaml (evaluate.horizons), WINDOWS_DIR/{val,test}.npz, PREPARED_DIR/{ident,test}.csv,
-BASELINE and BEST (models/baseline.pt, models/best.pt). Writes OUT_DIR (reports/evaluate/):
-metrics.json (headline: overall one-step MAE, MSE, RMSE and the longest rollout, per model and
-split), details.json (also per state group and per state in physical units), multistep.csv
-(method, split, horizon, m_h, state_mse_at_h, position_error_m, starts) and series.csv (the
-recorded and one-step predicted test states, for Figures 10-13).
+Reads params.yaml (evaluate.horizons, train_baseline.ridge_alpha), WINDOWS_DIR/{train,val,test}.npz,
+PREPARED_DIR ({ident,test}.csv and, for simulated logs, their *_truth.csv), BASELINE, BEST and
+HYBRID (models/baseline.pt, best.pt, hybrid.pt). Methods: the unoptimised and the optimised
+paper LSTM, the hybrid, and two ridge references fitted here on the training windows at the
+hybrid's time step: `ridge` (the paper's formulation) and `ridge_structured` (the hybrid's).
+Writes OUT_DIR (reports/evaluate/): metrics.json (headline: overall one-step MAE, MSE, RMSE and
+the longest rollout, per method and split), details.json (also per state group and state, and
+against the truth), multistep.csv (method, split, target, horizon, m_h, state_mse_at_h,
+position_error_m, starts), series.csv (the recorded and one-step predicted test states) and
+trajectories.csv (open-loop test positions from a few start points, and the truth's).
 """
 
 import pandas as pd
 
 from auvid.errors import stage_cli
-from auvid.evaluation import headline, load_inputs, score, true_series, write_scores
+from auvid.evaluation import (
+    headline,
+    load_inputs,
+    reference_paths,
+    score,
+    true_series,
+    write_scores,
+)
+from auvid.families import Family
+from auvid.hybrid import HybridFamily
 from auvid.params import load_params
+from auvid.reference import ridge_predictor
+from auvid.scaling import MinMaxScaler
 from auvid.training import load_checkpoint, predictor
+from auvid.windowing import load_windows
 
 
 def main(
@@ -21,37 +37,57 @@ def main(
     prepared_dir: str,
     baseline_path: str,
     best_path: str,
+    hybrid_path: str,
     out_dir: str,
     params_path: str = "params.yaml",
 ) -> None:
     params = load_params(params_path)
-    windows, tables = load_inputs(windows_dir, prepared_dir)
-    metrics, details, rows, series = {}, {}, [], []
-    for name, path in [("unoptimized", baseline_path), ("optimized", best_path)]:
-        model, scaler = load_checkpoint(path)
-        one_step, multi, predicted = score(
-            name,
-            predictor(model),
-            model.config.time_step,
-            windows,
-            tables,
-            scaler,
-            params.evaluate.horizons,
+    windows, tables, truths = load_inputs(windows_dir, prepared_dir)
+    train = load_windows(f"{windows_dir}/train.npz")
+    models = {
+        name: load_checkpoint(path, kind)
+        for name, path, kind in [
+            ("unoptimized", baseline_path, "lstm"),
+            ("optimized", best_path, "lstm"),
+            ("hybrid", hybrid_path, "hybrid"),
+        ]
+    }
+    methods = {
+        name: (predictor(model, family), model.config.time_step, model.config.label)
+        for name, (model, family) in models.items()
+    }
+    scaler, dt = MinMaxScaler.load(f"{prepared_dir}/scaler.json"), models["hybrid"][1].dt
+    time_step, alpha = methods["hybrid"][1], params.train_baseline.ridge_alpha
+    for name, family in [
+        ("ridge", Family(scaler, dt)),
+        ("ridge_structured", HybridFamily.fit(train, scaler, dt)),
+    ]:
+        label = f"ridge, time step {time_step}"
+        methods[name] = (ridge_predictor(family, train, time_step, alpha), time_step, label)
+
+    metrics, details, rows, series, paths = {}, {}, [], [], []
+    for name, (predict, steps, label) in methods.items():
+        one_step, multi, predicted, path = score(
+            name, predict, steps, windows, tables, scaler, params.evaluate.horizons, truths
         )
-        details[name] = one_step | {"configuration": model.config.label}
+        paths.append(path)
+        details[name] = one_step | {"configuration": label}
         metrics[name] = headline(one_step, multi)
         rows += multi
         series.append(predicted)
+        longest = [r for r in multi if r["split"] == "test" and r["target"] == "recorded"][-1]
         print(
-            f"evaluate {name} {model.config.label}: val MSE {one_step['val_mse']:.3g}, test MSE "
-            f"{one_step['test_mse']:.3g}, position error after {multi[-1]['horizon']} steps "
-            f"{multi[-1]['position_error_m']:.2f} m (test)"
+            f"evaluate {name} {label}: val MSE {one_step['val_mse']:.3g}, test MSE "
+            f"{one_step['test_mse']:.3g}, position error after {longest['horizon']} steps "
+            f"{longest['position_error_m']:.2f} m (test)"
         )
     series = pd.concat(
         [true_series(tables["test"], series[0])] + [s.iloc[:, 1:] for s in series], axis=1
     )
-    write_scores(out_dir, metrics, details, rows, series)
+    reference = truths.get("test", tables["test"])
+    paths.insert(0, reference_paths(paths[0], reference, "truth" if truths else "recorded"))
+    write_scores(out_dir, metrics, details, rows, series, pd.concat(paths))
 
 
 if __name__ == "__main__":
-    stage_cli(main, __doc__, "windows_dir", "prepared_dir", "baseline", "best", "out_dir")
+    stage_cli(main, __doc__, "windows_dir", "prepared_dir", "baseline", "best", "hybrid", "out_dir")

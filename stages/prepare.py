@@ -3,13 +3,14 @@
 Reads params.yaml (prepare; window.n_train and search.space.time_step define the training part)
 and either RAW_DIR/{ident,test}_recorded.csv (prepare.source: simulated) or a field log.
 Writes OUT_DIR (data/prepared/): ident.csv, test.csv (cleaned, resampled, with a `segment`
-column) and scaler.json (min-max, fitted on the training part only); METRICS: rows in, out and
-per cleaning reason, per log.
+column), for simulated logs {ident,test}_truth.csv (the noise-free states at the same rows, for
+the scores against the truth), and scaler.json (min-max, fitted on the training part only);
+METRICS: rows in, out and per cleaning reason, per log.
 """
 
 from pathlib import Path
 
-from auvid.cleaning import clean_log, hold_out_tail
+from auvid.cleaning import clean_log, hold_out_tail, truth_at
 from auvid.errors import AuvidError, stage_cli
 from auvid.logformat import read_log, write_log
 from auvid.outputs import staged_dir, write_json
@@ -50,6 +51,10 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
     rows = training_rows(tables["ident"]["segment"].to_numpy(), longest, params.window.n_train)
     scaler = MinMaxScaler.fit(tables["ident"].iloc[:rows], STATE_NAMES + CONTROL_NAMES)
     metrics["scaler_rows"] = rows
+    if cfg.source == "simulated":
+        for name in list(tables):
+            path = Path(raw_dir) / f"{name}_truth.csv"
+            tables[f"{name}_truth"] = truth_at(tables[name], read_log(path), cfg.dt, str(path))
 
     with staged_dir(out_dir) as tmp:
         for name, table in tables.items():

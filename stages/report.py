@@ -1,10 +1,11 @@
 """Render reports/REPORT.md and reports/figures/*.png in the paper's format (Sec. 4).
 
 Reads params.yaml and REPORTS_DIR: train_baseline/ (loss.csv, metrics.json), search/
-(episodes.csv, losses.csv, metrics.json), evaluate/ and compare/ (details.json, multistep.csv,
-series.csv). Writes REPORT (Tables 4, 5 and, for a field log, 6, each beside the paper's numbers;
-the multi-step table; the run's settings) and FIGURES_DIR (Figures 7-13 and the multi-step
-error against horizon).
+(episodes.csv, losses.csv, metrics.json), train_hybrid/metrics.json, evaluate/ and compare/
+(details.json, multistep.csv, series.csv, trajectories.csv). Writes REPORT (Tables 4, 5 and, for
+a field log, 6, each beside the paper's numbers; per-group and multi-step tables, against the
+recorded states and, for simulated logs, the truth; the run's settings) and FIGURES_DIR
+(Figures 7-13, the multi-step error against horizon, the open-loop trajectories).
 """
 
 import json
@@ -19,8 +20,6 @@ from auvid.errors import AuvidError, stage_cli
 from auvid.outputs import staged_dir, staged_file
 from auvid.params import load_params
 
-METHODS = {"Unoptimized": "unoptimized", "DR": "dr", "Optimized method": "optimized"}
-
 
 def main(reports_dir: str, report_path: str, figures_dir: str, params_path="params.yaml") -> None:
     params = load_params(params_path)
@@ -32,7 +31,10 @@ def main(reports_dir: str, report_path: str, figures_dir: str, params_path="para
     episodes = pd.read_csv(r / "search/episodes.csv")
     stages = rp.stage_episodes(episodes)
     details = read("evaluate/details.json") | read("compare/details.json")
-    multistep = pd.concat([pd.read_csv(r / f"{s}/multistep.csv") for s in ("evaluate", "compare")])
+    multistep, paths = (
+        pd.concat([pd.read_csv(r / f"{s}/{name}") for s in ("evaluate", "compare")])
+        for name in ("multistep.csv", "trajectories.csv")
+    )
     series = pd.read_csv(r / "evaluate/series.csv").merge(pd.read_csv(r / "compare/series.csv"))
     start, end = params.report.stretch_s
     t0 = series["t"].iloc[0]
@@ -43,10 +45,14 @@ def main(reports_dir: str, report_path: str, figures_dir: str, params_path="para
             f"trajectory ({series['t'].iloc[-1] - t0:.1f} s long); choose a part of it"
         )
     baseline, search = read("train_baseline/metrics.json"), read("search/metrics.json")
+    hybrid = read("train_hybrid/metrics.json")
+    floor = baseline.get("noise_floor_mse")
+    truth = "test_truth_mse" in details["dr"]
 
     def table(split: str) -> dict:
         return {
-            m: {k: details[key][f"{split}_{k}"] for k in rp.METRICS} for m, key in METHODS.items()
+            m: {k: details[key][f"{split}_{k}"] for k in rp.METRICS}
+            for m, key in rp.METHODS.items()
         }
 
     field = params.prepare.source != "simulated"
@@ -58,23 +64,33 @@ def main(reports_dir: str, report_path: str, figures_dir: str, params_path="para
         ("test", "independent test trajectory"),
     ]:
         values = table(split)
+        paper = rp.PAPER_TABLE5 if split == "val" else None
         lines += [f"## Table 5. Error comparison of different methods: {title}", ""]
-        lines += [rp.method_table(values, rp.PAPER_TABLE5 if split == "val" else None), ""]
+        lines += [rp.method_table(values, paper, floor), ""]
         lines += [rp.improvement_sentence(values, "Optimized method", ["Unoptimized", "DR"]), ""]
+        hybrid_vs = ["Optimized method", "DR", "Ridge", "Ridge, physics-structured"]
+        lines += [rp.improvement_sentence(values, "Hybrid (physics-structured)", hybrid_vs), ""]
     if field:
-        values = {"Proposed method": table("val")["Optimized method"], "DR": table("val")["DR"]}
+        values = {
+            "Proposed method": table("val")["Optimized method"],
+            "DR": table("val")["DR"],
+            "Hybrid (physics-structured)": table("val")["Hybrid (physics-structured)"],
+        }
         lines += ["## Table 6. Error comparison on the field log (validation)", ""]
         lines += [rp.field_label(params.prepare.source), ""]
         lines += [rp.method_table(values, rp.PAPER_TABLE6), "", rp.PAPER_TABLE6_NOTE, ""]
         lines += [rp.improvement_sentence(values, "Proposed method", ["DR"]), ""]
-    lines += [
-        "## Multi-step error (test trajectory)",
-        "",
-        rp.multistep_table(multistep, "test"),
-        "",
-    ]
+    lines += ["## One-step MSE per state group (test trajectory)", "", rp.GROUPS_NOTE, ""]
+    lines += ["Against the recorded states:", "", rp.group_table(details, "test"), ""]
+    if truth:
+        lines += ["Against the truth:", "", rp.group_table(details, "test", "_truth"), ""]
+    lines += ["## Multi-step error (test trajectory)", "", "Against the recorded states:", ""]
+    lines += [rp.multistep_table(multistep, "test"), ""]
+    if truth:
+        lines += ["Against the truth:", "", rp.multistep_table(multistep, "test", "truth"), ""]
     lines += ["## Figures", "", *rp.figure_links(field), ""]
-    lines += ["## Settings of this run", "", rp.settings(params, baseline, search, details), ""]
+    lines += ["## Settings of this run", ""]
+    lines += [rp.settings(params, baseline, search, hybrid, details), ""]
     lines += ["```yaml", yaml.safe_dump(params.model_dump(), sort_keys=False).strip(), "```", ""]
 
     with ExitStack() as stack:
@@ -94,9 +110,10 @@ def main(reports_dir: str, report_path: str, figures_dir: str, params_path="para
                 figures / rp.state_figure_name(number),
                 number,
                 stretch,
-                ["unoptimized", "optimized", "dr"],
+                ["unoptimized", "optimized", "dr", "hybrid"],
             )
         rp.multistep_figure(figures / "multistep.png", multistep, "test")
+        rp.open_loop_figure(figures / "open_loop.png", paths, multistep, params.prepare.dt)
         report.write_text("\n".join(lines))
     print(f"report: {report_path} and {len(list(Path(figures_dir).glob('*.png')))} figures")
 

@@ -15,6 +15,7 @@ import pandas as pd
 from tqdm import tqdm
 
 from auvid.errors import stage_cli
+from auvid.families import Family
 from auvid.metrics import noise_floor_mse, summarize
 from auvid.model import LSTMConfig, random_config
 from auvid.outputs import staged_files
@@ -22,7 +23,7 @@ from auvid.params import load_params
 from auvid.reference import reference_metrics
 from auvid.scaling import MinMaxScaler
 from auvid.tracking import log_training
-from auvid.training import TrainSettings, predict_windows, save_checkpoint, train_model
+from auvid.training import predict_windows, save_checkpoint, train_model, train_settings
 from auvid.windowing import TARGET_NAMES, load_windows
 
 
@@ -40,9 +41,8 @@ def main(
     }
     scaler = MinMaxScaler.load(scaler_path)
     span = scaler.select(TARGET_NAMES).span
-    settings = TrainSettings(
-        train.epochs, train.learning_rate, train.patience, params.seed, train.device
-    )
+    settings = train_settings(params)
+    family = Family.fit(splits["train"], scaler, params.prepare.dt)
 
     with tqdm(total=settings.epochs, desc=f"train_baseline {config.label}", unit="epoch") as bar:
 
@@ -50,10 +50,10 @@ def main(
             bar.set_postfix(train=f"{train_loss:.3g}", val=f"{val_loss:.3g}")
             bar.update()
 
-        result = train_model(config, splits["train"], splits["val"], settings, progress)
+        result = train_model(family, config, splits["train"], splits["val"], settings, progress)
 
     metrics = summarize("val", result.val_predictions, splits["val"]["targets"], span)
-    test_predictions = predict_windows(result.model, splits["test"])
+    test_predictions = predict_windows(result.model, family, splits["test"])
     metrics |= summarize("test", test_predictions, splits["test"]["targets"], span)
     metrics |= reference_metrics(splits, config.time_step, cfg.ridge_alpha, span)
     if params.prepare.source == "simulated":
@@ -66,7 +66,7 @@ def main(
     run_params = config.as_dict() | train.model_dump() | {"seed": params.seed}
     outputs = [model_path, Path(out_dir) / "loss.csv", Path(out_dir) / "metrics.json"]
     with staged_files(*outputs) as (model_file, loss_file, metrics_file):  # only if MLflow succeeds
-        save_checkpoint(model_file, result.model, scaler)
+        save_checkpoint(model_file, result.model, family)
         epochs.to_csv(loss_file, index=False)
         metrics_file.write_text(json.dumps(metrics, indent=2) + "\n")
         log_training(

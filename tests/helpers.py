@@ -1,8 +1,15 @@
 """Shared test helpers: the repository root and small params files."""
 
+import math
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
 import yaml
+
+from auvid.scaling import MinMaxScaler
+from auvid.simulation import simulate, to_log
+from auvid.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -35,6 +42,8 @@ TINY = {
     "prepare.min_rows": 50,
     "train.epochs": 2,
     "train_baseline.config": [16, 16, 32, 10],
+    "hybrid.epochs": 2,
+    "hybrid.rollout_steps": 3,
 }
 
 
@@ -46,3 +55,23 @@ def write_params(path: Path, **changes) -> Path:
 def snapshot(*folders: Path) -> dict[str, bytes]:
     """Every file below the folders, by path: to check that a failed stage changed nothing."""
     return {str(p): p.read_bytes() for f in folders for p in Path(f).rglob("*") if p.is_file()}
+
+
+DT = 0.1
+
+
+def prepared(states: np.ndarray, commands: np.ndarray) -> tuple[pd.DataFrame, MinMaxScaler]:
+    table = to_log(states, commands, DT)
+    table["segment"] = 0
+    return table, MinMaxScaler.fit(table, STATE_NAMES + CONTROL_NAMES)
+
+
+def turning_run(seconds: float = 60.0) -> tuple[pd.DataFrame, MinMaxScaler]:
+    """Straight at 1200 rpm, then a 15 deg rudder step: a turn that tightens."""
+    n = round(seconds / DT)
+    commands = np.tile([1200.0, 0.0, 0.0], (n, 1))
+    commands[n // 4 :, 1] = math.radians(15)
+    initial = np.zeros(15)
+    initial[[2, 6, 12]] = 50.0, 2.0, 1200.0
+    states, applied = simulate(VehicleModel(), initial, commands, DT, 5)
+    return prepared(states, applied)

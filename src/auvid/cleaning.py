@@ -10,6 +10,7 @@ cross segments. Every row or cell touched is counted under its reason.
 import numpy as np
 import pandas as pd
 
+from auvid.errors import AuvidError
 from auvid.logformat import LOG_COLUMNS
 from auvid.params import Prepare
 from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
@@ -137,3 +138,20 @@ def hold_out_tail(table: pd.DataFrame, fraction: float) -> tuple[pd.DataFrame, p
     head, tail = table.iloc[:cut].copy(), table.iloc[cut:].reset_index(drop=True)
     tail["segment"] -= tail["segment"].iloc[0] if len(tail) else 0
     return head, tail
+
+
+def truth_at(table: pd.DataFrame, truth: pd.DataFrame, dt: float, path: str) -> pd.DataFrame:
+    """The noise-free states of a simulated log (`truth`, read from `path`) at the rows of its
+    prepared table: the same t and segment, so that every score can be taken against either."""
+    by_step = truth.set_index(np.rint(truth["t"].to_numpy() / dt).astype(np.int64))
+    steps = np.rint(table["t"].to_numpy() / dt).astype(np.int64)
+    missing = ~np.isin(steps, by_step.index)
+    if missing.any():
+        raise AuvidError(
+            f"{path}: has no row at t = {table['t'].to_numpy()[missing][0]:g} s of the recorded "
+            "log; the truth and recorded logs of one run share their times (dvc repro simulate)"
+        )
+    aligned = by_step.loc[steps, list(STATE_NAMES)].reset_index(drop=True)
+    aligned.insert(0, "t", table["t"].to_numpy())
+    aligned["segment"] = table["segment"].to_numpy()
+    return aligned

@@ -1,42 +1,65 @@
 """Scoring a predictor the same way for every method of Tables 5-6: one-step metrics on a split's
 windows, multi-step rollouts from the split's rows, and the one-step predicted series of the
 fitting figures (10-13). The evaluate and compare stages read and write through here, so that
-their outputs share one format."""
+their outputs share one format.
+
+Every score is taken against the recorded (noisy) states, the paper's targets, and, where the
+prepared logs come with the simulator's noise-free truth, against the truth too (keys
+`<split>_truth_*`, multi-step rows with `target` = truth): a one-step model gains on the recorded
+targets by predicting the noise of the current reading, which a model of the dynamics should not
+be rewarded for."""
 
 import json
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
 
 from auvid.errors import AuvidError
+from auvid.families import current_states
 from auvid.metrics import summarize
 from auvid.outputs import staged_files
 from auvid.rollout import Predictor, multistep_errors, rollout, start_rows
 from auvid.scaling import MinMaxScaler
 from auvid.vehicle import STATE_NAMES
-from auvid.windowing import FEATURE_NAMES, TARGET_NAMES, load_windows
+from auvid.windowing import TARGET_NAMES, load_windows, state_changes
 
 HEADLINE = ("mae", "mse", "rmse")
-FILES = ("metrics.json", "details.json", "multistep.csv", "series.csv")
+FILES = ("metrics.json", "details.json", "multistep.csv", "series.csv", "trajectories.csv")
+N_PATHS = 4  # open-loop test trajectories drawn in the report, from evenly spaced start points
 SPLITS = {"val": "ident.csv", "test": "test.csv"}  # split: the prepared log its windows come from
 
 
-def load_inputs(windows_dir: str, prepared_dir: str) -> tuple[dict, dict]:
-    """The val and test windows and the prepared logs they were cut from."""
+def load_inputs(windows_dir: str, prepared_dir: str) -> tuple[dict, dict, dict]:
+    """The val and test windows, the prepared logs they were cut from, and those logs' truth
+    (by split; empty for a field log)."""
+    prepared = Path(prepared_dir)
     windows = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in SPLITS}
-    tables = {s: pd.read_csv(Path(prepared_dir) / name) for s, name in SPLITS.items()}
-    return windows, tables
+    tables = {s: pd.read_csv(prepared / name) for s, name in SPLITS.items()}
+    truth = {s: prepared / name.replace(".csv", "_truth.csv") for s, name in SPLITS.items()}
+    truths = {s: pd.read_csv(path) for s, path in truth.items() if path.exists()}
+    return windows, tables, truths
 
 
-def write_scores(out_dir: str, metrics: dict, details: dict, rows: list, series) -> None:
-    """The four outputs, replacing the old ones together."""
+class Scores(NamedTuple):
+    details: dict  # one-step metrics by split (and against the truth)
+    rows: list[dict]  # multi-step errors: multistep.csv
+    series: pd.DataFrame  # one-step predicted test states (Figures 10-13)
+    paths: pd.DataFrame  # open-loop test positions from N_PATHS start points
+
+
+def write_scores(
+    out_dir: str, metrics: dict, details: dict, rows: list, series, paths: pd.DataFrame
+) -> None:
+    """The five outputs, replacing the old ones together."""
     with staged_files(*(Path(out_dir) / name for name in FILES)) as staged:
         files = dict(zip(FILES, staged, strict=True))
         files["metrics.json"].write_text(json.dumps(metrics, indent=2) + "\n")
         files["details.json"].write_text(json.dumps(details, indent=2) + "\n")
         pd.DataFrame(rows).to_csv(files["multistep.csv"], index=False)
         series.to_csv(files["series.csv"], index=False)
+        paths.to_csv(files["trajectories.csv"], index=False)
 
 
 def score(
@@ -47,19 +70,21 @@ def score(
     tables: dict[str, pd.DataFrame],
     scaler: MinMaxScaler,
     horizons: list[int],
-) -> tuple[dict, list[dict], pd.DataFrame]:
-    """(metrics by split, multi-step rows, one-step predicted test states) of one method.
-    Rollouts start at the split's window ends that leave room for the longest horizon, so every
-    method and horizon is scored from the same start points."""
+    truths: dict[str, pd.DataFrame] | None = None,
+) -> Scores:
+    """The scores of one method (see `Scores`). Rollouts start at the split's window ends that
+    leave room for the longest horizon, so every method and horizon is scored from the same
+    start points."""
     span = scaler.select(TARGET_NAMES).span
+    truths = truths or {}
     details, rows = {}, []
     for split, win in windows.items():
-        states = scaler.select(FEATURE_NAMES).inverse(win["inputs"][:, -1].astype(float))
-        last = np.concatenate([np.zeros((len(states), 3)), states[:, :9]], axis=1)
+        last = current_states(win["inputs"], scaler)
         pred = predict(win["inputs"][:, -time_step:].astype(float), last)
         details |= summarize(split, pred, win["targets"], span)
         longest, window_length = max(horizons), win["inputs"].shape[1]
-        if len(start_rows(tables[split], win["t"], 0, window_length)) != len(win["t"]):
+        ends = start_rows(tables[split], win["t"], 0, window_length)
+        if len(ends) != len(win["t"]):
             raise AuvidError(
                 f"the {split} windows do not match the prepared log they should come from; "
                 "rebuild both (dvc repro)"
@@ -71,22 +96,53 @@ def score(
                 f"({len(tables[split])} rows); shorten the longest horizon"
             )
         path, changes = rollout(predict, tables[split], scaler, starts, longest, time_step)
-        for row in multistep_errors(path, changes, tables[split], scaler, starts, horizons):
-            rows.append({"method": name, "split": split, **row})
+        references = {"recorded": tables[split]}
+        if split in truths:
+            truth = truths[split][list(STATE_NAMES)].to_numpy(dtype=float)
+            true_changes = scaler.select(TARGET_NAMES).scale_change(state_changes(truth))
+            details |= summarize(f"{split}_truth", pred, true_changes[ends], span)
+            references["truth"] = truths[split]
+        for target, reference in references.items():
+            for row in multistep_errors(path, changes, reference, scaler, starts, horizons):
+                rows.append({"method": name, "split": split, "target": target, **row})
+    chosen = np.unique(np.linspace(0, len(starts) - 1, N_PATHS).round().astype(int))
+    paths = open_loop_paths(name, path[chosen], tables["test"]["t"].to_numpy()[starts[chosen]])
     test = tables["test"]
     starts = start_rows(test, windows["test"]["t"], 1, windows["test"]["inputs"].shape[1])
     path, _ = rollout(predict, test, scaler, starts, 1, time_step)
     series = pd.DataFrame(path[:, 1], columns=[f"{s}_{name}" for s in STATE_NAMES])
     series.insert(0, "t", test["t"].to_numpy()[starts + 1])
-    return details, rows, series
+    return Scores(details, rows, series, paths)
+
+
+def open_loop_paths(method: str, states: np.ndarray, start_t: np.ndarray) -> pd.DataFrame:
+    """Long format (method, start_t, step, x, y, z) of rolled-out states (n, H + 1, 12)."""
+    n, steps = states.shape[:2]
+    return pd.DataFrame(
+        {
+            "method": method,
+            "start_t": np.repeat(start_t, steps),
+            "step": np.tile(np.arange(steps), n),
+            **{c: states[:, :, i].ravel() for i, c in enumerate("xyz")},
+        }
+    )
+
+
+def reference_paths(paths: pd.DataFrame, reference: pd.DataFrame, method: str) -> pd.DataFrame:
+    """The recorded (or true) positions along the same start points and steps as `paths`."""
+    one = paths[paths["method"] == paths["method"].iloc[0]]
+    k = np.searchsorted(reference["t"].to_numpy(), one["start_t"].to_numpy()) + one["step"]
+    xyz = reference[["x", "y", "z"]].to_numpy()[k.to_numpy()]
+    return one.assign(method=method, x=xyz[:, 0], y=xyz[:, 1], z=xyz[:, 2])
 
 
 def headline(details: dict, rows: list[dict]) -> dict:
-    """The metrics `dvc metrics show` lists: overall one-step errors and the longest rollout."""
+    """The metrics `dvc metrics show` lists: overall one-step errors and the longest rollout,
+    against the recorded states."""
     out = {k: v for k, v in details.items() if k.split("_", 1)[1] in HEADLINE}
     longest = max(r["horizon"] for r in rows)
     for row in rows:
-        if row["horizon"] == longest:
+        if row["horizon"] == longest and row["target"] == "recorded":
             out[f"{row['split']}_m_h{row['horizon']}"] = row["m_h"]
             out[f"{row['split']}_position_error_m_h{row['horizon']}"] = row["position_error_m"]
     return out

@@ -38,3 +38,36 @@ def _matrix(rows: list[list]) -> np.ndarray:
 def wrap_angle(angle):
     """Wrap to [-pi, pi): used on heading *differences*, never on the stored heading."""
     return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
+
+
+def euler_from_matrix(rotation: np.ndarray) -> np.ndarray:
+    """(phi, theta, psi) (..., 3) of body-to-NED rotations (..., 3, 3), the inverse of T1."""
+    phi = np.arctan2(rotation[..., 2, 1], rotation[..., 2, 2])
+    theta = -np.arcsin(np.clip(rotation[..., 2, 0], -1.0, 1.0))
+    psi = np.arctan2(rotation[..., 1, 0], rotation[..., 0, 0])
+    return np.stack([phi, theta, psi], axis=-1)
+
+
+def pose_step(attitude: np.ndarray, velocity: np.ndarray, rates: np.ndarray, dt: float):
+    """Position change (NED) and attitude change over dt under constant body velocities [u v w]
+    and rates [p q r], all (n, 3): the exact rigid-body motion (the SE(3) exponential), so a
+    straight run and a steady turn or helix are reproduced to rounding. The heading change is
+    wrapped; add it to an unwrapped heading."""
+    rotation = body_to_ned(attitude[:, 0], attitude[:, 1], attitude[:, 2])
+    angle = rates * dt
+    theta = np.linalg.norm(angle, axis=1)[:, None, None]
+    skew = np.zeros(angle.shape + (3,))
+    skew[:, 0, 1], skew[:, 0, 2], skew[:, 1, 2] = -angle[:, 2], angle[:, 1], -angle[:, 0]
+    skew -= skew.transpose(0, 2, 1)
+    skew2 = skew @ skew
+    small = theta < 1e-4  # series below: cancellation in the closed forms
+    t2 = np.where(small, 1.0, theta) ** 2
+    a = np.where(small, 1 - theta**2 / 6, np.sin(theta) / np.sqrt(t2))
+    b = np.where(small, 0.5 - theta**2 / 24, (1 - np.cos(theta)) / t2)
+    c = np.where(small, 1 / 6 - theta**2 / 120, (theta - np.sin(theta)) / (t2 * np.sqrt(t2)))
+    eye = np.eye(3)
+    turn = eye + a * skew + b * skew2  # exp of the rotation over the step
+    advance = eye + b * skew + c * skew2  # integrates the velocity along the turning frame
+    position = np.einsum("nij,nj->ni", rotation @ advance, velocity * dt)
+    new = euler_from_matrix(rotation @ turn)
+    return position, wrap_angle(new - attitude)

@@ -117,6 +117,14 @@ class TrainBaseline(Section):
     ridge_alpha: NonNegative
 
 
+class Hybrid(Section):
+    config: Literal["search"] | Hyperparameters
+    epochs: Annotated[int, Field(ge=1)]
+    patience: Annotated[int, Field(ge=1)] | None
+    rollout_steps: Annotated[int, Field(ge=1)]
+    residual: bool
+
+
 class Space(Section):
     n_n1: Grid
     n_n2: Grid
@@ -177,6 +185,7 @@ class Params(Section):
     train: Train
     train_baseline: TrainBaseline
     search: Search
+    hybrid: Hybrid
     evaluate: Evaluate
     report: Report
 
@@ -188,12 +197,15 @@ class Params(Section):
                 f"simulate.test_samples = {self.simulate.test_samples} leaves no test window at "
                 f"time step {longest}; raise it to at least {longest + 1}"
             )
-        config = self.train_baseline.config
-        if config != "random" and config[3] > longest:
-            raise ValueError(
-                f"train_baseline.config has time step {config[3]}, longer than the windows "
-                f"(the largest search.space.time_step, {longest}); shorten it"
-            )
+        for key, config in [
+            ("train_baseline", self.train_baseline.config),
+            ("hybrid", self.hybrid.config),
+        ]:
+            if isinstance(config, list) and config[3] > longest:
+                raise ValueError(
+                    f"{key}.config has time step {config[3]}, longer than the windows "
+                    f"(the largest search.space.time_step, {longest}); shorten it"
+                )
         return self
 
 

@@ -2,7 +2,9 @@
 
 import numpy as np
 
+from auvid.families import Family
 from auvid.metrics import summarize
+from auvid.rollout import Predictor
 
 
 def zero_change(inputs: np.ndarray, n_targets: int = 12) -> np.ndarray:
@@ -24,6 +26,11 @@ class RidgeOneStep:
         gram = xc.T @ xc + self.alpha * len(x) * np.eye(x.shape[1])  # alpha per sample
         self.weights = np.linalg.solve(gram, xc.T @ yc)
         return self
+
+    def linear(self) -> dict[str, list]:
+        """The fit as weights (features, targets) and bias of the flattened input: JSON-ready."""
+        bias = self.y_mean - self.x_mean @ self.weights
+        return {"weights": self.weights.tolist(), "bias": bias.tolist()}
 
     def predict(self, inputs: np.ndarray) -> np.ndarray:
         x = inputs.reshape(len(inputs), -1).astype(np.float64)
@@ -50,3 +57,12 @@ def reference_metrics(
             scores = summarize(split, pred, windows["targets"], span)
             out |= {f"{k}_{name}": v for k, v in scores.items() if "_rmse_" not in k}
     return out
+
+
+def ridge_predictor(
+    family: Family, train: dict[str, np.ndarray], time_step: int, alpha: float
+) -> Predictor:
+    """A ridge model in the place of a family's network (its inputs at `time_step` to its
+    one-step targets) as a rollout predictor: what the family's formulation alone buys."""
+    inputs = family.inputs(train["inputs"][:, -time_step:])
+    return family.predictor(RidgeOneStep(alpha).fit(inputs, family.targets(train)).predict)

@@ -38,10 +38,31 @@ STATE_FIGURES = {  # figure number: (title, states, unit)
 }
 METHOD_STYLE = {
     "true": ("k", "-"),
+    "truth": ("k", "-"),
+    "recorded": ("k", "-"),
     "unoptimized": ("tab:orange", "--"),
     "optimized": ("tab:blue", "-"),
     "dr": ("tab:green", ":"),
+    "hybrid": ("tab:red", "-"),
+    "ridge": ("tab:purple", "-."),
+    "ridge_structured": ("tab:brown", "--"),
 }
+# Every method of the tables: the paper's three, then the hybrid and the two ridge references.
+METHODS = {
+    "Unoptimized": "unoptimized",
+    "DR": "dr",
+    "Optimized method": "optimized",
+    "Hybrid (physics-structured)": "hybrid",
+    "Ridge": "ridge",
+    "Ridge, physics-structured": "ridge_structured",
+}
+GROUPS = ("position", "attitude", "linear_velocity", "angular_velocity")
+GROUPS_NOTE = (
+    "The paper's tables score the recorded (noisy) state changes, on which a one-step model "
+    "gains by predicting the noise of the current reading. Where the log is simulated, the same "
+    "predictions are also scored against the noise-free truth: the measure of a model of the "
+    "dynamics. The ridge references use the hybrid's time step."
+)
 
 
 def fmt(value: float) -> str:
@@ -92,18 +113,35 @@ def table4(stages: pd.DataFrame) -> str:
     return markdown(pd.DataFrame(rows, columns=columns))
 
 
-def method_table(values: dict[str, dict[str, float]], paper: dict | None) -> str:
-    """Method | MAE | MSE | RMSE, with the paper's row beside each when given."""
+def method_table(
+    values: dict[str, dict[str, float]], paper: dict | None, noise_floor: float | None = None
+) -> str:
+    """Method | MAE | MSE | RMSE, with the paper's row beside each it has, and the MSE's ratio
+    to the noise floor when given."""
     rows = []
     for method, ours in values.items():
         row = [method, *(fmt(ours[m]) for m in METRICS)]
+        if noise_floor is not None:
+            row.append(f"{ours['mse'] / noise_floor:.2f}")
         if paper is not None:
-            row += [fmt(v) for v in paper[method]]
+            row += [fmt(v) for v in paper[method]] if method in paper else ["", "", ""]
         rows.append(row)
     columns = ["Method", "MAE", "MSE", "RMSE"]
+    if noise_floor is not None:
+        columns.append("MSE / noise floor")
     if paper is not None:
         columns += ["Paper: MAE", "Paper: MSE", "Paper: RMSE"]
     return markdown(pd.DataFrame(rows, columns=columns))
+
+
+def group_table(details: dict, split: str, against: str = "") -> str:
+    """One-step MSE per state group and method (`against`: "" recorded, "_truth" the truth)."""
+    rows = [
+        [method, *(fmt(details[key][f"{split}{against}_mse_{g}"]) for g in GROUPS)]
+        for method, key in METHODS.items()
+        if f"{split}{against}_mse" in details[key]
+    ]
+    return markdown(pd.DataFrame(rows, columns=["Method", *GROUPS]))
 
 
 def reduction(ours: float, other: float) -> float:
@@ -209,9 +247,42 @@ def state_figure(path: Path, number: int, series: pd.DataFrame, methods: list[st
     _figure(path, draw, size=(8.0, 6.5))
 
 
+def open_loop_figure(path: Path, paths: pd.DataFrame, multistep: pd.DataFrame, dt: float) -> None:
+    """Open-loop test trajectories (north-east plane, depth) from a few start points, and the
+    position error against horizon of every method."""
+    shown = [
+        m for m in ("truth", "recorded", "dr", "optimized", "hybrid") if m in set(paths.method)
+    ]
+
+    def draw(fig):
+        plane, depth, error = (fig.add_subplot(1, 3, j) for j in (1, 2, 3))
+        for method in shown:
+            color, style = METHOD_STYLE[method]
+            for k, (_, one) in enumerate(paths[paths["method"] == method].groupby("start_t")):
+                label = method if k == 0 else None
+                plane.plot(one["y"], one["x"], style, color=color, lw=1.3, label=label)
+                time = one["start_t"] + one["step"] * dt
+                depth.plot(time, one["z"], style, color=color, lw=1.3)
+        plane.set(xlabel="east (m)", ylabel="north (m)", title="open loop, north-east")
+        plane.set_aspect("equal", adjustable="datalim")
+        depth.set(xlabel="time on the test trajectory (s)", ylabel="depth (m)", title="depth")
+        depth.invert_yaxis()
+        rows = multistep[(multistep["split"] == "test") & (multistep["target"] == "recorded")]
+        for method, group in rows.groupby("method", sort=False):
+            color, style = METHOD_STYLE[method]
+            error.loglog(group["horizon"], group["position_error_m"], "o" + style, color=color)
+            error.plot([], [], "o" + style, color=color, label=method)
+        error.set(xlabel="horizon H (steps)", ylabel="position error at H (m)", title="error")
+        plane.legend(fontsize=8)
+        error.legend(fontsize=7)
+        fig.suptitle("Open-loop rollouts on the test trajectory")
+
+    _figure(path, draw, size=(13.0, 4.5))
+
+
 def multistep_figure(path: Path, multistep: pd.DataFrame, split: str) -> None:
     def draw(fig):
-        rows = multistep[multistep["split"] == split]
+        rows = multistep[(multistep["split"] == split) & (multistep["target"] == "recorded")]
         for j, (column, label) in enumerate(
             [("position_error_m", "position error at H (m)"), ("m_h", "M^H (Eq. 25)")], start=1
         ):
@@ -258,20 +329,25 @@ def field_label(source: str) -> str:
     return f"Data: the field log `{source}`."
 
 
-def multistep_table(multistep: pd.DataFrame, split: str) -> str:
-    rows = multistep[multistep["split"] == split]
+def multistep_table(multistep: pd.DataFrame, split: str, target: str = "recorded") -> str:
+    """M^H and position error at every horizon, one column per method, one table per measure."""
+    rows = multistep[(multistep["split"] == split) & (multistep["target"] == target)]
     wide = rows.pivot(index="horizon", columns="method", values=["m_h", "position_error_m"])
-    methods = [m for m in ("unoptimized", "optimized", "dr") if m in rows["method"].values]
-    table = pd.DataFrame({"Horizon H": wide.index})
-    for m in methods:
-        table[f"M^H {m}"] = [fmt(v) for v in wide[("m_h", m)]]
-    for m in methods:
-        table[f"position error (m) {m}"] = [f"{v:.3f}" for v in wide[("position_error_m", m)]]
+    methods = [m for m in METHODS.values() if m in rows["method"].values]
+    tables = []
+    for value, name, show in [
+        ("m_h", "M^H", fmt),
+        ("position_error_m", "position error (m)", lambda v: f"{v:.3f}"),
+    ]:
+        table = pd.DataFrame({f"{name}, horizon H": wide.index})
+        for m in methods:
+            table[m] = [show(v) for v in wide[(value, m)]]
+        tables.append(markdown(table))
     starts = int(rows["starts"].iloc[0])
-    return markdown(table) + (
+    return "\n\n".join(tables) + (
         f"\n\nFrom {starts} start points; M^H is Eq. 25 (mean over h of half the squared "
         "normalised change error, each change predicted from fed-back states); the position "
-        "error is the distance from the recorded position after H steps."
+        f"error is the distance from the {target} position after H steps."
     )
 
 
@@ -285,12 +361,13 @@ def figure_links(field: bool) -> list[str]:
         ("fig08_stage_losses.png", "Figure 8: loss curves of the five stage models of Table 4"),
         ("fig09_stage_errors.png", "Figure 9: MAE, MSE x 1000 and RMSE at the five stages"),
         *[(state_figure_name(n), f"Figure {n}: {STATE_FIGURES[n][0]}") for n in STATE_FIGURES],
-        ("multistep.png", "Multi-step error against horizon, networks and DR"),
+        ("multistep.png", "Multi-step error against horizon, every method"),
+        ("open_loop.png", "Open-loop trajectories over 10 s and position error against horizon"),
     ]
     return [f"### {title}\n\n![{title}](figures/{name})\n" for name, title in names]
 
 
-def settings(params, baseline: dict, search: dict, details: dict) -> str:
+def settings(params, baseline: dict, search: dict, hybrid: dict, details: dict) -> str:
     train = params.train
     items = [
         f"seed {params.seed}; data: `{params.prepare.source}`, dt {params.prepare.dt} s",
@@ -306,6 +383,13 @@ def settings(params, baseline: dict, search: dict, details: dict) -> str:
         f"{search['cached']} from the trial cache, {search['revisits']} revisits; "
         f"{search['search_seconds']:.0f} s",
         f"optimised network {details['optimized']['configuration']}",
+        f"hybrid {details['hybrid']['configuration']}: {params.hybrid.epochs} epochs at most "
+        f"(patience {params.hybrid.patience}, best epoch {hybrid['best_epoch']}), "
+        f"{params.hybrid.rollout_steps}-step training loss, "
+        f"{'residual on the structured ridge' if params.hybrid.residual else 'no base model'}; "
+        f"{hybrid['train_seconds']:.0f} s of training; ridge references at time step "
+        f"{details['ridge']['configuration'].split()[-1]}, alpha "
+        f"{params.train_baseline.ridge_alpha:g}",
         f"multi-step horizons {params.evaluate.horizons}; figures show "
         f"{params.report.stretch_s[0]:g}-{params.report.stretch_s[1]:g} s of the test trajectory",
     ]

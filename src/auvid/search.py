@@ -20,13 +20,14 @@ import pandas as pd
 from tqdm import tqdm
 
 from auvid.errors import AuvidError
+from auvid.families import Family
 from auvid.model import LSTMConfig
 from auvid.outputs import write_json
 from auvid.params import Params, Search
 from auvid.qlearning import AgentSettings, Grid, QSearch, Step
 from auvid.scaling import MinMaxScaler
 from auvid.tracking import close_parent, log_step, log_training, open_parent
-from auvid.training import TrainSettings, pick_device, save_checkpoint, train_model
+from auvid.training import pick_device, save_checkpoint, train_model, train_settings
 from auvid.trialcache import (
     Trial,
     TrialCache,
@@ -43,6 +44,7 @@ class SearchOutcome:
     rows: list[dict]  # one per agent step: trials.csv
     trials: dict[int, Trial]  # every configuration evaluated, by state
     cache: TrialCache
+    family: Family
     checkpoint: Path
     parent_run_id: str
     seconds: float  # wall time over every execution of this search
@@ -71,14 +73,15 @@ def run_search(
     scaler: MinMaxScaler,
     state_dir: Path | None = None,
 ) -> SearchOutcome:
-    """Run (or resume) the search of `params` on the train/val windows until its budget is spent."""
+    """Run (or resume) the search of `params` on the train/val windows until its budget is spent.
+    It tunes the paper's LSTM family."""
     train = params.train
-    settings = TrainSettings(
-        train.epochs, train.learning_rate, train.patience, params.seed, train.device
-    )
+    settings = train_settings(params)
+    family = Family.fit(splits["train"], scaler, params.prepare.dt)
     context = train.model_dump() | {
         "seed": params.seed,
         "device": pick_device(train.device).type,
+        "family": family.settings(),
         "code": code_fingerprint(),
     }
     fingerprint = data_fingerprint(splits["train"], splits["val"])
@@ -109,8 +112,8 @@ def run_search(
             def progress(epoch: int, train_loss: float, val_loss: float) -> None:
                 bar.set_postfix_str(f"{config.label} epoch {epoch}/{train.epochs}")
 
-            result = train_model(config, splits["train"], splits["val"], settings, progress)
-            save_checkpoint(cache.model_path(config), result.model, scaler)
+            result = train_model(family, config, splits["train"], splits["val"], settings, progress)
+            save_checkpoint(cache.model_path(config), result.model, family)
             run_id = log_training(
                 config.label,
                 config.as_dict() | context,
@@ -164,7 +167,9 @@ def run_search(
         raise
     bar.close()
     seconds = earlier + time.perf_counter() - start
-    return SearchOutcome(agent, rows, trials, cache, checkpoint, parent, seconds, trained_now)
+    return SearchOutcome(
+        agent, rows, trials, cache, family, checkpoint, parent, seconds, trained_now
+    )
 
 
 def finish(outcome: SearchOutcome, artifacts: list[Path]) -> None:

@@ -16,11 +16,12 @@ from pathlib import Path
 
 import numpy as np
 import torch
-import torch.nn.functional as F
 
 from auvid.errors import AuvidError
+from auvid.families import Family, current_states, family_class
 from auvid.metrics import error_metrics
 from auvid.model import IdentificationLSTM, LSTMConfig
+from auvid.rollout import Predictor
 from auvid.scaling import MinMaxScaler
 
 EVAL_BATCH = 4096
@@ -33,6 +34,20 @@ class TrainSettings:
     patience: int | None  # epochs without a better validation loss before stopping; None: fixed
     seed: int
     device: str = "auto"
+
+
+def train_settings(params, **overrides) -> TrainSettings:
+    """The settings of a training from params.yaml (`train` and `seed`), by keyword; keyword
+    overrides (e.g. the hybrid's own epochs and patience) replace them."""
+    train = params.train
+    shared = {
+        "epochs": train.epochs,
+        "learning_rate": train.learning_rate,
+        "patience": train.patience,
+        "seed": params.seed,
+        "device": train.device,
+    }
+    return TrainSettings(**(shared | overrides))
 
 
 @dataclass
@@ -61,11 +76,26 @@ def pick_device(name: str) -> torch.device:
     return torch.device(name)
 
 
-def as_tensors(windows: dict[str, np.ndarray], time_step: int, device: torch.device):
-    """(inputs sliced to the last `time_step` steps, targets) as contiguous device tensors."""
-    inputs = np.ascontiguousarray(windows["inputs"][:, -time_step:], dtype=np.float32)
-    targets = np.ascontiguousarray(windows["targets"], dtype=np.float32)
+def as_tensors(
+    family: Family, windows: dict[str, np.ndarray], time_step: int, device: torch.device
+):
+    """The family's training inputs (at `time_step`) and targets as device tensors."""
+    inputs, targets = family.training_arrays(windows, time_step)
     return torch.from_numpy(inputs).to(device), torch.from_numpy(targets).to(device)
+
+
+@torch.no_grad()
+def evaluate_loss(
+    model: IdentificationLSTM, family: Family, inputs: torch.Tensor, targets: torch.Tensor
+) -> float:
+    """The family's loss over a whole split, in large batches without gradients."""
+    model.eval()
+    total = sum(
+        family.loss(model, inputs[i : i + EVAL_BATCH], targets[i : i + EVAL_BATCH]).item()
+        * len(inputs[i : i + EVAL_BATCH])
+        for i in range(0, len(inputs), EVAL_BATCH)
+    )
+    return total / len(inputs)
 
 
 @torch.no_grad()
@@ -74,22 +104,23 @@ def predict(model: IdentificationLSTM, inputs: torch.Tensor) -> torch.Tensor:
     return torch.cat([model(inputs[i : i + EVAL_BATCH]) for i in range(0, len(inputs), EVAL_BATCH)])
 
 
-def predict_windows(model: IdentificationLSTM, windows: dict[str, np.ndarray]) -> np.ndarray:
-    """Predictions for a split of windows, sliced to the model's own time step."""
-    device = next(model.parameters()).device
-    inputs, _ = as_tensors(windows, model.config.time_step, device)
-    return predict(model, inputs).cpu().numpy()
-
-
-def predictor(model: IdentificationLSTM):
-    """The model as a `rollout` predictor: normalised windows (n, T, 12) -> changes (n, 12)."""
+def predictor(model: IdentificationLSTM, family: Family) -> Predictor:
+    """The model as a `rollout` predictor: normalised windows (n, T, 12) and states (n, 12) ->
+    normalised changes (n, 12)."""
     device = next(model.parameters()).device
 
-    def predict_changes(windows: np.ndarray, states: np.ndarray) -> np.ndarray:
-        inputs = torch.from_numpy(np.ascontiguousarray(windows, dtype=np.float32)).to(device)
-        return predict(model, inputs).cpu().numpy().astype(np.float64)
+    def regress(inputs: np.ndarray) -> np.ndarray:
+        return predict(model, torch.from_numpy(inputs).to(device)).cpu().numpy()
 
-    return predict_changes
+    return family.predictor(regress)
+
+
+def predict_windows(
+    model: IdentificationLSTM, family: Family, windows: dict[str, np.ndarray]
+) -> np.ndarray:
+    """One-step normalised changes (n, 12) for a split of windows, at the model's time step."""
+    inputs = windows["inputs"][:, -model.config.time_step :]
+    return predictor(model, family)(inputs, current_states(inputs, family.scaler))
 
 
 def train_epoch(
@@ -99,15 +130,17 @@ def train_epoch(
     targets: torch.Tensor,
     batch_size: int,
     shuffle: torch.Generator,
+    loss_of: Callable = Family.loss,
 ) -> float:
-    """One pass over the training windows in seeded random order; returns the mean batch loss."""
+    """One pass over the training windows in seeded random order; returns the mean batch loss.
+    `loss_of(model, inputs, targets)`: the family's loss (default one-step MSE)."""
     model.train()
     n = len(inputs)
     order = torch.randperm(n, generator=shuffle).to(inputs.device)
     total = torch.zeros((), device=inputs.device)
     for i in range(0, n, batch_size):
         idx = order[i : i + batch_size]
-        loss = F.mse_loss(model(inputs[idx]), targets[idx])
+        loss = loss_of(model, inputs[idx], targets[idx])
         optimiser.zero_grad(set_to_none=True)
         loss.backward()
         optimiser.step()
@@ -121,27 +154,30 @@ def make_optimiser(model: IdentificationLSTM, learning_rate: float) -> torch.opt
 
 
 def train_model(
+    family: Family,
     config: LSTMConfig,
     train: dict[str, np.ndarray],
     val: dict[str, np.ndarray],
     settings: TrainSettings,
     on_epoch: Callable[[int, float, float], None] | None = None,
 ) -> TrainResult:
-    """Train one configuration; with `patience`, stop early and keep the best validation weights."""
+    """Train one configuration of a family; with `patience`, stop early and keep the best
+    validation weights. The losses are on the family's own targets, the metrics on the 12
+    normalised changes (the same for every family)."""
     device = pick_device(settings.device)
     torch.manual_seed(settings.seed)
-    model = IdentificationLSTM(config).to(device)
+    model = family.build(config).to(device)
     optimiser = make_optimiser(model, settings.learning_rate)
-    x_train, y_train = as_tensors(train, config.time_step, device)
-    x_val, y_val = as_tensors(val, config.time_step, device)
+    x_train, y_train = as_tensors(family, train, config.time_step, device)
+    x_val, y_val = as_tensors(family, val, config.time_step, device)
     shuffle = torch.Generator().manual_seed(settings.seed)
     result, best, best_state = TrainResult(model), math.inf, None
     start = time.perf_counter()
     for epoch in range(1, settings.epochs + 1):
         result.train_loss.append(
-            train_epoch(model, optimiser, x_train, y_train, config.batch_size, shuffle)
+            train_epoch(model, optimiser, x_train, y_train, config.batch_size, shuffle, family.loss)
         )
-        result.val_loss.append(F.mse_loss(predict(model, x_val), y_val).item())
+        result.val_loss.append(evaluate_loss(model, family, x_val, y_val))
         if on_epoch is not None:
             on_epoch(epoch, result.train_loss[-1], result.val_loss[-1])
         if result.val_loss[-1] < best:
@@ -155,26 +191,37 @@ def train_model(
     else:
         result.best_epoch = len(result.val_loss)  # fixed epochs: the model holds the last weights
     result.seconds = time.perf_counter() - start
-    result.val_predictions = predict(model, x_val).cpu().numpy()
+    result.val_predictions = predict_windows(model, family, val)
     scores = error_metrics(result.val_predictions, val["targets"])
     result.metrics = {f"val_{name}": value for name, value in scores.items()}
     return result
 
 
-def save_checkpoint(path: str | Path, model: IdentificationLSTM, scaler: MinMaxScaler) -> None:
-    """The state dict, the configuration and the scaler the model was trained against."""
+def save_checkpoint(path: str | Path, model: IdentificationLSTM, family: Family) -> None:
+    """The state dict, the configuration, the family (its kind and what it fitted) and the
+    scaler the model was trained against."""
     torch.save(
         {
             "state_dict": {k: v.cpu() for k, v in model.state_dict().items()},
             "config": model.config.as_dict(),
-            "scaler": scaler.to_dict(),
+            "scaler": family.scaler.to_dict(),
+            "family": family.to_dict(),
         },
         path,
     )
 
 
-def load_checkpoint(path: str | Path) -> tuple[IdentificationLSTM, MinMaxScaler]:
+def load_checkpoint(path: str | Path, kind: str | None = None) -> tuple[IdentificationLSTM, Family]:
+    """A checkpoint's model and family; with `kind`, it must be of that family. A checkpoint
+    from before families is the paper's `lstm`."""
     data = torch.load(path, map_location="cpu", weights_only=True)
-    model = IdentificationLSTM(LSTMConfig(**data["config"]))
+    spec = data.get("family", {"kind": "lstm", "dt": None})
+    if kind is not None and spec["kind"] != kind:
+        raise AuvidError(
+            f"{path}: a {spec['kind']!r} checkpoint where a {kind!r} one is expected; "
+            "point to the right model file or rebuild it (dvc repro)"
+        )
+    family = family_class(spec["kind"]).from_dict(spec, MinMaxScaler.from_dict(data["scaler"]))
+    model = family.build(LSTMConfig(**data["config"]))
     model.load_state_dict(data["state_dict"])
-    return model, MinMaxScaler.from_dict(data["scaler"])
+    return model, family

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from auvid import model, training
+from auvid import families, hybrid, kinematics, metrics, model, training
 from auvid.model import LSTMConfig
 from auvid.outputs import write_json
 from auvid.tracking import project_root
@@ -41,9 +41,11 @@ def data_fingerprint(*splits: dict[str, np.ndarray]) -> str:
 
 
 def code_fingerprint() -> str:
-    """A hash of the network and trainer code and the torch version: a change to either makes
-    every cached training stale."""
-    sources = [Path(module.__file__).read_bytes() for module in (model, training)]
+    """A hash of the code a cached training and its scores depend on (network, families,
+    kinematics, trainer, metrics) and the torch version: a change to any makes every cached
+    training stale."""
+    modules = (model, families, hybrid, kinematics, training, metrics)
+    sources = [Path(module.__file__).read_bytes() for module in modules]
     return hashlib.sha256(b"".join(sources) + torch.__version__.encode()).hexdigest()[:20]
 
 

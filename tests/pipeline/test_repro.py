@@ -38,6 +38,7 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
         "window",
         "train_baseline",
         "search",
+        "train_hybrid",
         "evaluate",
         "compare",
         "report",
@@ -54,6 +55,7 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     assert "val_mse" in json.loads((project / "reports/train_baseline/metrics.json").read_text())
     assert not (project / ".mlflow").exists()  # the test's store, never the project's
     assert (project / "models/best.pt").is_file() and (project / ".auvid/trials").is_dir()
+    assert (project / "models/hybrid.pt").is_file()
     assert "## Table 5." in (project / "reports/REPORT.md").read_text()
     shown = sh("dvc", "metrics", "show", cwd=project)
     for name in ["prepare", "train_baseline", "search", "evaluate", "compare"]:

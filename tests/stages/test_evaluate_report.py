@@ -7,7 +7,16 @@ import re
 import pandas as pd
 import pytest
 from helpers import write_params
-from stage_scripts import compare, evaluate, prepare, report, search, train_baseline, window
+from stage_scripts import (
+    compare,
+    evaluate,
+    prepare,
+    report,
+    search,
+    train_baseline,
+    train_hybrid,
+    window,
+)
 
 from auvid.errors import run_stage
 from auvid.reporting import STATE_FIGURES, reduction
@@ -21,6 +30,7 @@ FIGURES = {
     "fig12_angular_velocity.png",
     "fig13_attitude.png",
     "multistep.png",
+    "open_loop.png",
 }
 
 
@@ -41,11 +51,20 @@ def run_after_window(folder) -> None:
             "reports/search",
         ),
         (
+            train_hybrid.main,
+            "data/windows",
+            "data/prepared/scaler.json",
+            "reports/search/best.json",
+            "models/hybrid.pt",
+            "reports/train_hybrid",
+        ),
+        (
             evaluate.main,
             "data/windows",
             "data/prepared",
             "models/baseline.pt",
             "models/best.pt",
+            "models/hybrid.pt",
             "reports/evaluate",
         ),
         (compare.main, "data/windows", "data/prepared", "reports/compare"),
@@ -75,7 +94,7 @@ def table_after(text: str, heading: str) -> pd.DataFrame:
 
 def test_evaluate_and_compare_score_the_same_targets(reported):
     metrics = json.loads((reported / "reports/evaluate/metrics.json").read_text())
-    assert set(metrics) == {"unoptimized", "optimized"}
+    assert set(metrics) == {"unoptimized", "optimized", "hybrid", "ridge", "ridge_structured"}
     assert {"val_mse", "test_mse", "test_m_h20", "test_position_error_m_h20"} <= set(
         metrics["optimized"]
     )
@@ -84,8 +103,20 @@ def test_evaluate_and_compare_score_the_same_targets(reported):
     multi = pd.concat(
         [pd.read_csv(reported / f"reports/{s}/multistep.csv") for s in ("evaluate", "compare")]
     )
-    assert set(multi["method"]) == {"unoptimized", "optimized", "dr"}
+    assert set(multi["method"]) == {
+        "unoptimized",
+        "optimized",
+        "hybrid",
+        "ridge",
+        "ridge_structured",
+        "dr",
+    }
+    assert set(multi["target"]) == {"recorded", "truth"}
     assert multi.groupby(["split"])["starts"].nunique().eq(1).all()  # same start points
+    details = json.loads((reported / "reports/evaluate/details.json").read_text())
+    assert {"test_truth_mse", "test_truth_mse_position"} <= set(details["hybrid"])
+    paths = pd.read_csv(reported / "reports/evaluate/trajectories.csv")
+    assert {"truth", "optimized", "hybrid"} <= set(paths["method"])
     series = pd.read_csv(reported / "reports/evaluate/series.csv")
     assert {"x_true", "x_unoptimized", "r_optimized"} <= set(series.columns)
     dr = pd.read_csv(reported / "reports/compare/series.csv")
@@ -105,7 +136,9 @@ def test_report_renders_the_paper_tables_and_every_figure(reported):
     assert t4["Episode"].iloc[0] == "1"
 
     t5 = table_after(text, "## Table 5. Error comparison of different methods: validation")
-    assert list(t5["Method"]) == ["Unoptimized", "DR", "Optimized method"]
+    assert list(t5["Method"][:3]) == ["Unoptimized", "DR", "Optimized method"]
+    assert "Hybrid (physics-structured)" in list(t5["Method"]) and "MSE / noise floor" in t5
+    assert "Against the truth:" in text
     assert list(t5.columns[1:4]) == ["MAE", "MSE", "RMSE"] and "Paper: MSE" in t5.columns
     values = t5.set_index("Method")[["MAE", "MSE", "RMSE"]].astype(float)
     sentence = text.split("## Table 5. Error comparison of different methods: validation", 1)[1]
@@ -127,8 +160,9 @@ def test_a_field_log_gets_table_6_labelled_synthetic(built, mlflow_store):
     run_after_window(built)
     text = (built / "reports/REPORT.md").read_text()
     t6 = table_after(text, "## Table 6.")
-    assert list(t6["Method"]) == ["Proposed method", "DR"] and "Paper: MSE" in t6.columns
-    assert "synthetic, not a sea trial" in text
+    assert list(t6["Method"]) == ["Proposed method", "DR", "Hybrid (physics-structured)"]
+    assert "Paper: MSE" in t6.columns and "synthetic, not a sea trial" in text
+    assert "Against the truth:" not in text  # a field log has none
 
 
 def test_a_horizon_longer_than_the_test_log_is_a_clear_error(reported, capsys):

@@ -32,9 +32,9 @@ REQUIRED = [
 
 def test_train_baseline_writes_every_output_and_one_mlflow_run(built, mlflow_store):
     assert run_stage(train_baseline.main, *ARGS) == 0
-    model, scaler = load_checkpoint(built / "models/baseline.pt")
+    model, family = load_checkpoint(built / "models/baseline.pt", "lstm")
     assert model.config.label == "(16, 16, 32, 10)"
-    assert scaler.columns[:3] == ("x", "y", "z")
+    assert family.scaler.columns[:3] == ("x", "y", "z")
     metrics = json.loads((built / "reports/train_baseline/metrics.json").read_text())
     for key in REQUIRED:
         assert isinstance(metrics[key], float), key

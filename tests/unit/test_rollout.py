@@ -3,34 +3,13 @@
 import math
 
 import numpy as np
-import pandas as pd
 import pytest
+from helpers import DT, prepared, turning_run
 
 from auvid.deadreckoning import dr_predictor
 from auvid.rollout import multistep_errors, rollout, start_rows
-from auvid.scaling import MinMaxScaler
-from auvid.simulation import simulate, to_log
-from auvid.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
+from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
 from auvid.windowing import TARGET_NAMES, state_changes
-
-DT = 0.1
-
-
-def prepared(states: np.ndarray, commands: np.ndarray) -> tuple[pd.DataFrame, MinMaxScaler]:
-    table = to_log(states, commands, DT)
-    table["segment"] = 0
-    return table, MinMaxScaler.fit(table, STATE_NAMES + CONTROL_NAMES)
-
-
-def turning_run(seconds: float = 60.0) -> tuple[pd.DataFrame, MinMaxScaler]:
-    """Straight at 1200 rpm, then a 15 deg rudder step: a turn that tightens."""
-    n = round(seconds / DT)
-    commands = np.tile([1200.0, 0.0, 0.0], (n, 1))
-    commands[n // 4 :, 1] = math.radians(15)
-    initial = np.zeros(15)
-    initial[[2, 6, 12]] = 50.0, 2.0, 1200.0
-    states, applied = simulate(VehicleModel(), initial, commands, DT, 5)
-    return prepared(states, applied)
 
 
 def test_an_oracle_rollout_reproduces_the_trajectory():

@@ -1,0 +1,177 @@
+"""The physics-structured family `hybrid`: the network learns only the body-frame dynamics, the
+change of (u, v, w, p, q, r) over one step, from inputs that carry no heading or position (the
+velocities and rates, roll and pitch as sin and cos, the commands). Position and attitude then
+follow from the rigid-body kinematics over the step, with the mean of the current and the
+predicted velocities (`kinematics.pose_step`); nothing there is learned.
+
+Dynamics do not depend on where the vehicle is or which way it heads; an unwrapped heading as an
+input would make the network extrapolate on every new course.
+
+Two options, both in params.yaml (`hybrid`): the network as a residual on top of the structured
+ridge model (`base`: it learns what the linear model misses), and a multi-step training loss
+(`rollout_steps`: the velocity error of a K-step open-loop rollout, the truncated simulation loss
+of system identification), which sees the slow drift that a one-step loss drowns in noise.
+"""
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from auvid.families import Family
+from auvid.kinematics import pose_step
+from auvid.reference import RidgeOneStep
+from auvid.scaling import MinMaxScaler
+from auvid.windowing import FEATURE_NAMES, TARGET_NAMES
+
+VELOCITIES = slice(6, 12)  # u v w p q r among the 12 states
+
+
+class HybridFamily(Family):
+    name = "hybrid"
+    n_features = 13  # sin/cos of roll and pitch, u..r and the 3 commands (min-max normalised)
+    n_targets = 6  # standardised changes of u..r
+
+    def __init__(
+        self,
+        scaler: MinMaxScaler,
+        dt: float,
+        mean: np.ndarray,
+        std: np.ndarray,
+        rollout_steps: int = 1,
+        base: dict | None = None,
+    ):
+        """`base`: {"weights" (T * 13, 6), "bias" (6,)} of a linear model of the flattened
+        window that the network's output is added to; None: the network alone."""
+        super().__init__(scaler, dt)
+        self.mean, self.std = np.asarray(mean, dtype=float), np.asarray(std, dtype=float)
+        self.rollout_steps, self.base = rollout_steps, base
+        self.features = scaler.select(FEATURE_NAMES)
+        self.span = scaler.select(TARGET_NAMES).span
+
+    @classmethod
+    def fit(
+        cls,
+        train: dict[str, np.ndarray],
+        scaler: MinMaxScaler,
+        dt: float,
+        rollout_steps: int = 1,
+        base_alpha: float | None = None,
+        time_step: int | None = None,
+    ) -> "HybridFamily":
+        """Targets standardised per channel on the training windows, so each counts alike; with
+        `base_alpha`, the structured ridge model (windows of `time_step`) as the base."""
+        span = scaler.select(TARGET_NAMES).span[VELOCITIES]
+        change = train["targets"][:, VELOCITIES].astype(np.float64) * span
+        std = change.std(axis=0)
+        family = cls(scaler, dt, change.mean(axis=0), np.where(std > 0, std, 1.0), rollout_steps)
+        if base_alpha is not None:
+            inputs = family.inputs(train["inputs"][:, -time_step:])
+            ridge = RidgeOneStep(base_alpha).fit(inputs, family.targets(train))
+            family.base = ridge.linear()
+        return family
+
+    def inputs(self, windows: np.ndarray) -> np.ndarray:
+        lo, span = self.features.minimum[:2], self.features.span[:2]
+        roll_pitch = windows[..., :2].astype(np.float64) * span + lo
+        encoded = np.concatenate([np.sin(roll_pitch), np.cos(roll_pitch)], axis=-1)
+        return np.concatenate([encoded, windows[..., 3:]], axis=-1).astype(np.float32)
+
+    def targets(self, windows: dict[str, np.ndarray]) -> np.ndarray:
+        change = windows["targets"][:, VELOCITIES].astype(np.float64) * self.span[VELOCITIES]
+        return ((change - self.mean) / self.std).astype(np.float32)
+
+    def changes(self, outputs: np.ndarray, states: np.ndarray) -> np.ndarray:
+        velocity_change = np.asarray(outputs, dtype=np.float64) * self.std + self.mean
+        mean_velocities = states[:, VELOCITIES] + 0.5 * velocity_change
+        position, attitude = pose_step(
+            states[:, 3:6], mean_velocities[:, :3], mean_velocities[:, 3:], self.dt
+        )
+        return np.concatenate([position, attitude, velocity_change], axis=1) / self.span
+
+    def predictor(self, regress):
+        def predict(windows: np.ndarray, states: np.ndarray) -> np.ndarray:
+            inputs = self.inputs(windows)
+            outputs = regress(inputs)
+            if self.base is not None:
+                flat = inputs.reshape(len(inputs), -1).astype(np.float64)
+                outputs = outputs + flat @ np.asarray(self.base["weights"]) + self.base["bias"]
+            return self.changes(outputs, states)
+
+        return predict
+
+    def to_dict(self) -> dict:
+        return super().to_dict() | {
+            "mean": self.mean.tolist(),
+            "std": self.std.tolist(),
+            "rollout_steps": self.rollout_steps,
+            "base": self.base,
+        }
+
+    def settings(self) -> dict:
+        return super().settings() | {
+            "rollout_steps": self.rollout_steps,
+            "base": self.base is not None,
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict, scaler: MinMaxScaler) -> "HybridFamily":
+        return cls(
+            scaler, data["dt"], data["mean"], data["std"], data["rollout_steps"], data["base"]
+        )
+
+    # -- training: the network's output on its inputs, and the multi-step loss -------------------
+    def forward(self, model: nn.Module, inputs: torch.Tensor) -> torch.Tensor:
+        """Standardised velocity changes: the network's output, plus the base model's."""
+        outputs = model(inputs)
+        if self.base is None:
+            return outputs
+        weights = torch.as_tensor(self.base["weights"], dtype=inputs.dtype, device=inputs.device)
+        bias = torch.as_tensor(self.base["bias"], dtype=inputs.dtype, device=inputs.device)
+        return outputs + inputs.flatten(1) @ weights + bias
+
+    def training_arrays(
+        self, windows: dict[str, np.ndarray], time_step: int
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """With `rollout_steps` K > 1: the first window of every run of K consecutive windows,
+        and as its targets, per step i = 1..K, the recorded commands (normalised) and physical
+        velocities u..r of row k + i, read off the later windows' last rows."""
+        steps = self.rollout_steps
+        if steps == 1:
+            return super().training_arrays(windows, time_step)
+        t, last = windows["t"], windows["inputs"][:, -1].astype(np.float64)
+        starts = np.flatnonzero(np.isclose(t[steps:] - t[:-steps], steps * self.dt))
+        later = starts[:, None] + np.arange(1, steps + 1)
+        velocities = self.features.inverse(last)[:, 3:9]
+        future = np.concatenate([last[:, 9:], velocities], axis=1)[later]
+        return self.inputs(windows["inputs"][starts, -time_step:]), future.astype(np.float32)
+
+    def loss(self, model: nn.Module, inputs: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
+        """One step: MSE of the standardised changes. K steps: mean squared velocity error over a
+        K-step open-loop rollout, in units of the per-step change's spread (at K = 1 the same);
+        roll and pitch for the fed-back inputs advance by their Euler rates."""
+        if self.rollout_steps == 1:
+            return F.mse_loss(self.forward(model, inputs), targets)
+        like = {"dtype": inputs.dtype, "device": inputs.device}
+        mean, std = (torch.as_tensor(a, **like) for a in (self.mean, self.std))
+        lo = torch.as_tensor(self.features.minimum[3:9], **like)
+        span = torch.as_tensor(self.features.span[3:9], **like)
+        last = inputs[:, -1]
+        phi, theta = torch.atan2(last[:, 0], last[:, 2]), torch.atan2(last[:, 1], last[:, 3])
+        velocity, window, total = last[:, 4:10] * span + lo, inputs, 0.0
+        for i in range(self.rollout_steps):
+            change = self.forward(model, window) * std + mean
+            p, q, r = (velocity + 0.5 * change)[:, 3:].unbind(1)
+            phi, theta = (
+                phi + (p + (q * torch.sin(phi) + r * torch.cos(phi)) * torch.tan(theta)) * self.dt,
+                theta + (q * torch.cos(phi) - r * torch.sin(phi)) * self.dt,
+            )
+            velocity = velocity + change
+            total = total + F.mse_loss(velocity / std, targets[:, i, 3:] / std)
+            angles = torch.stack([phi, theta], dim=1)
+            row = torch.cat(
+                [torch.sin(angles), torch.cos(angles), (velocity - lo) / span, targets[:, i, :3]],
+                dim=1,
+            )
+            window = torch.cat([window[:, 1:], row[:, None]], dim=1)
+        return total / self.rollout_steps

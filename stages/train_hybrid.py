@@ -1,0 +1,85 @@
+"""Train the physics-structured `hybrid` model (README "Model families").
+
+Reads params.yaml (seed, train, hybrid, train_baseline.ridge_alpha for its base, prepare.dt),
+WINDOWS_DIR/{train,val,test}.npz, SCALER and SEARCH_BEST (reports/search/best.json: the
+configuration when `hybrid.config: search`). Writes MODEL (models/hybrid.pt: weights,
+configuration, the fitted family, scaler), OUT_DIR (reports/train_hybrid/): metrics.json
+(one-step val and test errors on the 12 normalised changes, train seconds, best epoch) and
+loss.csv (epoch, train_loss, val_loss in the family's own units); and one MLflow run.
+"""
+
+import json
+from dataclasses import asdict
+from pathlib import Path
+
+import pandas as pd
+from tqdm import tqdm
+
+from auvid.errors import stage_cli
+from auvid.hybrid import HybridFamily
+from auvid.metrics import summarize
+from auvid.model import LSTMConfig
+from auvid.outputs import staged_files
+from auvid.params import load_params
+from auvid.scaling import MinMaxScaler
+from auvid.tracking import log_training
+from auvid.training import predict_windows, save_checkpoint, train_model, train_settings
+from auvid.windowing import TARGET_NAMES, load_windows
+
+
+def main(
+    windows_dir: str,
+    scaler_path: str,
+    search_best: str,
+    model_path: str,
+    out_dir: str,
+    params_path: str = "params.yaml",
+) -> None:
+    params = load_params(params_path)
+    cfg = params.hybrid
+    if cfg.config == "search":
+        config = LSTMConfig(**json.loads(Path(search_best).read_text())["configuration"])
+    else:
+        config = LSTMConfig(*cfg.config)
+    splits = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in ("train", "val", "test")}
+    scaler = MinMaxScaler.load(scaler_path)
+    base_alpha = params.train_baseline.ridge_alpha if cfg.residual else None
+    family = HybridFamily.fit(
+        splits["train"], scaler, params.prepare.dt, cfg.rollout_steps, base_alpha, config.time_step
+    )
+    settings = train_settings(params, epochs=cfg.epochs, patience=cfg.patience)
+
+    with tqdm(total=settings.epochs, desc=f"train_hybrid {config.label}", unit="epoch") as bar:
+
+        def progress(epoch: int, train_loss: float, val_loss: float) -> None:
+            bar.set_postfix(train=f"{train_loss:.3g}", val=f"{val_loss:.3g}")
+            bar.update()
+
+        result = train_model(family, config, splits["train"], splits["val"], settings, progress)
+
+    span = scaler.select(TARGET_NAMES).span
+    metrics = {}
+    for split in ("val", "test"):
+        predictions = predict_windows(result.model, family, splits[split])
+        metrics |= summarize(split, predictions, splits[split]["targets"], span)
+    metrics |= {"train_seconds": result.seconds, "best_epoch": result.best_epoch}
+
+    losses = {"train_loss": result.train_loss, "val_loss": result.val_loss}
+    epochs = pd.DataFrame({"epoch": range(1, len(result.train_loss) + 1), **losses})
+    run_params = config.as_dict() | cfg.model_dump() | asdict(settings) | {"family": "hybrid"}
+    outputs = [model_path, Path(out_dir) / "loss.csv", Path(out_dir) / "metrics.json"]
+    with staged_files(*outputs) as (model_file, loss_file, metrics_file):
+        save_checkpoint(model_file, result.model, family)
+        epochs.to_csv(loss_file, index=False)
+        metrics_file.write_text(json.dumps(metrics, indent=2) + "\n")
+        tags = {"stage": "train_hybrid"}
+        log_training("train_hybrid", run_params, losses, metrics, [model_file], tags=tags)
+    print(
+        f"train_hybrid {config.label}: val MSE {metrics['val_mse']:.3g}, test MSE "
+        f"{metrics['test_mse']:.3g}, best epoch {result.best_epoch}, {result.seconds:.0f} s "
+        f"-> {model_path}"
+    )
+
+
+if __name__ == "__main__":
+    stage_cli(main, __doc__, "windows_dir", "scaler", "search_best", "model", "out_dir")
