@@ -158,7 +158,8 @@ def improvement_sentence(
         shown = {k: float(fmt(v[m])) for k, v in values.items()}  # as printed in the table
         pcts = ", ".join(f"{reduction(shown[method], shown[o]):.2f}%" for o in others)
         parts.append(f"{m.upper()} ({pcts})")
-    against = " and ".join("the unoptimized approach" if o == "Unoptimized" else o for o in others)
+    names = ["the unoptimized approach" if o == "Unoptimized" else o for o in others]
+    against = " and ".join([", ".join(names[:-1]), names[-1]] if len(names) > 2 else names)
     return (
         f"Compared with {against}, the {method.lower()} shows less "
         f"{', '.join(parts[:-1])}, and {parts[-1]} (a negative percentage means more error)."
