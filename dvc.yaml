@@ -32,13 +32,9 @@ stages:
       - src/auvid/logformat.py
       - src/auvid/outputs.py
       - src/auvid/params.py
-      - src/auvid/scaling.py
       - src/auvid/vehicle.py
-      - src/auvid/windowing.py
     params:
       - prepare
-      - window.n_train
-      - search.space.time_step
     outs:
       - data/prepared:
           persist: true
@@ -68,12 +64,11 @@ stages:
 
   train_baseline:
     cmd: >-
-      python stages/train_baseline.py data/windows data/prepared/scaler.json
+      python stages/train_baseline.py data/windows data/windows/scaler.json
       models/baseline.pt reports/train_baseline
     deps:
       - stages/train_baseline.py
       - data/windows
-      - data/prepared/scaler.json
       - src/auvid/errors.py
       - src/auvid/families.py
       - src/auvid/hybrid.py
@@ -111,12 +106,11 @@ stages:
 
   search:
     cmd: >-
-      python stages/search.py data/windows data/prepared/scaler.json
+      python stages/search.py data/windows data/windows/scaler.json
       models/best.pt reports/search
     deps:
       - stages/search.py
       - data/windows
-      - data/prepared/scaler.json
       - src/auvid/errors.py
       - src/auvid/families.py
       - src/auvid/hybrid.py
@@ -166,12 +160,11 @@ stages:
 
   train_hybrid:
     cmd: >-
-      python stages/train_hybrid.py data/windows data/prepared/scaler.json
+      python stages/train_hybrid.py data/windows data/windows/scaler.json
       reports/search/best.json models/hybrid.pt reports/train_hybrid
     deps:
       - stages/train_hybrid.py
       - data/windows
-      - data/prepared/scaler.json
       - reports/search/best.json
       - src/auvid/errors.py
       - src/auvid/families.py
@@ -321,7 +314,7 @@ stages:
       - src/auvid/reporting.py
     params:
       - seed
-      - simulate.noise
+      - simulate
       - prepare
       - window
       - train

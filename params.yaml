@@ -50,7 +50,9 @@ prepare:
   frozen_samples: 4        # this many identical readings in a row is a frozen sensor (0: off)
 
 window:
-  n_train: 4000            # first windows of the identification log train; the rest validate
+  n_train: paper           # training windows, the first of the identification log (the rest
+                           # validate): a count, a share (e.g. 0.8) or `paper`, the paper's
+                           # share 4000/4990 (4000 windows on the simulated log)
 
 train:                     # settings shared by every LSTM training
   epochs: 10               # the paper trains 100; 10 keeps `dvc repro` near 15 min

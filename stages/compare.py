@@ -1,7 +1,7 @@
 """Score dead reckoning on exactly the targets of the networks (paper Tables 5-6).
 
-Reads params.yaml (prepare.dt, evaluate.horizons), WINDOWS_DIR/{val,test}.npz and PREPARED_DIR
-(ident.csv, test.csv, their *_truth.csv for simulated logs, scaler.json). Writes OUT_DIR
+Reads params.yaml (prepare.dt, evaluate.horizons), WINDOWS_DIR ({val,test}.npz, scaler.json)
+and PREPARED_DIR (ident.csv, test.csv, their *_truth.csv for simulated logs). Writes OUT_DIR
 (reports/compare/): metrics.json (headline), details.json, multistep.csv, series.csv and
 trajectories.csv, in the formats of the evaluate stage (method `dr`).
 """
@@ -18,7 +18,7 @@ from auvid.scaling import MinMaxScaler
 def main(windows_dir: str, prepared_dir: str, out_dir: str, params_path="params.yaml") -> None:
     params = load_params(params_path)
     windows, tables, truths = load_inputs(windows_dir, prepared_dir)
-    scaler = MinMaxScaler.load(Path(prepared_dir) / "scaler.json")
+    scaler = MinMaxScaler.load(Path(windows_dir) / "scaler.json")
     predict = dr_predictor(scaler, params.prepare.dt)
     details, rows, series, paths = score(
         "dr", predict, 1, windows, tables, scaler, params.evaluate.horizons, truths

@@ -1,10 +1,11 @@
 """Score every identified model one step and many steps ahead (paper Eq. 24-25).
 
-Reads params.yaml (evaluate.horizons, train_baseline.ridge_alpha), WINDOWS_DIR/{train,val,test}.npz,
-PREPARED_DIR ({ident,test}.csv and, for simulated logs, their *_truth.csv), BASELINE, BEST and
-HYBRID (models/baseline.pt, best.pt, hybrid.pt). Methods: the unoptimised and the optimised
-paper LSTM, the hybrid, and two ridge references fitted here on the training windows at the
-hybrid's time step: `ridge` (the paper's formulation) and `ridge_structured` (the hybrid's).
+Reads params.yaml (evaluate.horizons, train_baseline.ridge_alpha), WINDOWS_DIR
+({train,val,test}.npz, scaler.json), PREPARED_DIR ({ident,test}.csv and, for simulated logs,
+their *_truth.csv), BASELINE, BEST and HYBRID (models/baseline.pt, best.pt, hybrid.pt).
+Methods: the unoptimised and the optimised paper LSTM, the hybrid, and two ridge references
+fitted here on the training windows at the hybrid's time step: `ridge` (the paper's
+formulation) and `ridge_structured` (the hybrid's).
 Writes OUT_DIR (reports/evaluate/): metrics.json (headline: overall one-step MAE, MSE, RMSE and
 the longest rollout, per method and split), details.json (also per state group and state, and
 against the truth), multistep.csv (method, split, target, horizon, m_h, state_mse_at_h,
@@ -56,7 +57,7 @@ def main(
         name: (predictor(model, family), model.config.time_step, model.config.label)
         for name, (model, family) in models.items()
     }
-    scaler, dt = MinMaxScaler.load(f"{prepared_dir}/scaler.json"), models["hybrid"][1].dt
+    scaler, dt = MinMaxScaler.load(f"{windows_dir}/scaler.json"), models["hybrid"][1].dt
     time_step, alpha = methods["hybrid"][1], params.train_baseline.ridge_alpha
     for name, family in [
         ("ridge", Family(scaler, dt)),

@@ -1,23 +1,19 @@
 """Validate, clean and normalise the identification and test logs.
 
-Reads params.yaml (prepare; window.n_train and search.space.time_step define the training part)
-and either RAW_DIR/{ident,test}_recorded.csv (prepare.source: simulated) or a field log.
+Reads params.yaml (prepare) and either RAW_DIR/{ident,test}_recorded.csv (prepare.source:
+simulated) or a field log.
 Writes OUT_DIR (data/prepared/): ident.csv, test.csv (cleaned, resampled, with a `segment`
 column), for simulated logs {ident,test}_truth.csv (the noise-free states at the same rows, for
-the scores against the truth), and scaler.json (min-max, fitted on the training part only);
-METRICS: rows in, out and per cleaning reason, per log.
+the scores against the truth); METRICS: rows in, out and per cleaning reason, per log.
 """
 
 from pathlib import Path
 
 from auvid.cleaning import clean_log, hold_out_tail, truth_at
-from auvid.errors import AuvidError, stage_cli
+from auvid.errors import stage_cli
 from auvid.logformat import read_log, write_log
 from auvid.outputs import staged_dir, write_json
 from auvid.params import load_params
-from auvid.scaling import MinMaxScaler
-from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
-from auvid.windowing import training_rows, window_ends
 
 
 def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "params.yaml") -> None:
@@ -41,16 +37,6 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
         metrics |= {f"{name}_{reason}": n for reason, n in counts.items()}
     if "test" not in tables:
         tables["ident"], tables["test"] = hold_out_tail(tables["ident"], cfg.test_fraction)
-    longest = max(params.search.space.time_step)
-    if len(window_ends(tables["test"]["segment"].to_numpy(), longest)) == 0:
-        raise AuvidError(
-            f"{sources.get('test', sources['ident'])}: after cleaning, the test log has no "
-            f"stretch of {longest + 1} rows without a gap, so no test window at time step "
-            f"{longest}; supply a longer test log (prepare.test_source or prepare.test_fraction)"
-        )
-    rows = training_rows(tables["ident"]["segment"].to_numpy(), longest, params.window.n_train)
-    scaler = MinMaxScaler.fit(tables["ident"].iloc[:rows], STATE_NAMES + CONTROL_NAMES)
-    metrics["scaler_rows"] = rows
     if cfg.source == "simulated":
         for name in list(tables):
             path = Path(raw_dir) / f"{name}_truth.csv"
@@ -59,12 +45,11 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
     with staged_dir(out_dir) as tmp:
         for name, table in tables.items():
             write_log(table, tmp / f"{name}.csv")
-        scaler.save(tmp / "scaler.json")
     write_json(metrics_path, metrics)
     print(
         f"prepare: ident {metrics['ident_rows_in']} -> {len(tables['ident'])} rows "
-        f"({tables['ident']['segment'].nunique()} segments), test {len(tables['test'])} rows; "
-        f"scaler fitted on {rows} rows -> {out_dir}"
+        f"({tables['ident']['segment'].nunique()} segments), test {len(tables['test'])} rows "
+        f"-> {out_dir}"
     )
 
 

@@ -1,9 +1,11 @@
-"""Cut the prepared logs into windows for the one-step model.
+"""Fit the scaler on the training part and cut the prepared logs into windows.
 
 Reads params.yaml (window; search.space.time_step for the longest time step) and PREPARED_DIR
-(ident.csv, test.csv, scaler.json). Writes OUT_DIR (data/windows/): train.npz and val.npz (the
-chronological window.n_train / rest split of the identification log) and test.npz (the test log),
-each with `inputs` (n, T_max, 12), `targets` (n, 12), `t` and the feature and target names.
+(ident.csv, test.csv). Writes OUT_DIR (data/windows/): scaler.json (min-max, Eq. 23, fitted on
+the rows the training windows touch, so nothing of validation or test leaks into it), train.npz
+and val.npz (the chronological window.n_train / rest split of the identification log) and
+test.npz (the test log), each with `inputs` (n, T_max, 12), `targets` (n, 12), `t` and the
+feature and target names.
 """
 
 from pathlib import Path
@@ -11,29 +13,49 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvid.errors import stage_cli
+from auvid.errors import AuvidError, stage_cli
 from auvid.outputs import staged_dir
 from auvid.params import load_params
 from auvid.scaling import MinMaxScaler
-from auvid.windowing import FEATURE_NAMES, TARGET_NAMES, make_windows, split
+from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
+from auvid.windowing import (
+    FEATURE_NAMES,
+    TARGET_NAMES,
+    make_windows,
+    split,
+    train_count,
+    training_rows,
+    window_ends,
+)
 
 
 def main(prepared_dir: str, out_dir: str, params_path: str = "params.yaml") -> None:
     params = load_params(params_path)
     prepared = Path(prepared_dir)
-    scaler = MinMaxScaler.load(prepared / "scaler.json")
     longest = max(params.search.space.time_step)
-    ident = pd.read_csv(prepared / "ident.csv")
-    train, val = split(make_windows(ident, scaler, longest), params.window.n_train)
-    test = make_windows(pd.read_csv(prepared / "test.csv"), scaler, longest)
+    ident, test_log = (pd.read_csv(prepared / f"{name}.csv") for name in ("ident", "test"))
+    if len(window_ends(test_log["segment"].to_numpy(), longest)) == 0:
+        raise AuvidError(
+            f"{prepared / 'test.csv'}: after cleaning, the test log has no stretch of "
+            f"{longest + 1} rows without a gap, so no test window at time step {longest}; supply "
+            "a longer test log (prepare.test_source or prepare.test_fraction)"
+        )
+    segment = ident["segment"].to_numpy()
+    n_train = train_count(len(window_ends(segment, longest)), params.window.n_train, longest)
+    rows = training_rows(segment, longest, n_train)
+    scaler = MinMaxScaler.fit(ident.iloc[:rows], STATE_NAMES + CONTROL_NAMES)
+    train, val = split(make_windows(ident, scaler, longest), n_train)
+    test = make_windows(test_log, scaler, longest)
 
     names = {"feature_names": np.array(FEATURE_NAMES), "target_names": np.array(TARGET_NAMES)}
     with staged_dir(out_dir) as tmp:
+        scaler.save(tmp / "scaler.json")
         for name, windows in [("train", train), ("val", val), ("test", test)]:
             np.savez(tmp / f"{name}.npz", **windows, **names)
     print(
-        f"window: train {len(train['targets'])}, val {len(val['targets'])}, "
-        f"test {len(test['targets'])} windows of {longest} steps -> {out_dir}"
+        f"window: scaler fitted on {rows} rows; train {len(train['targets'])}, val "
+        f"{len(val['targets'])}, test {len(test['targets'])} windows of {longest} steps -> "
+        f"{out_dir}"
     )
 
 

@@ -1,4 +1,4 @@
-"""Dead reckoning (PIPELINE.md "Dead reckoning"), the navigation baseline of Tables 5-6.
+"""Dead reckoning (docs/definitions.md, "Dead reckoning"), the navigation baseline of Tables 5-6.
 
 From the current attitude and body velocities, position advances by T1 [u v w] dt and attitude by
 T2 [p q r] dt; velocities and rates are held. One step: that increment is the predicted change

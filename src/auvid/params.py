@@ -102,7 +102,18 @@ class Prepare(Section):
 
 
 class Window(Section):
-    n_train: Annotated[int, Field(ge=1)]
+    n_train: int | float | str  # a count, a share, or `paper` (windowing.train_count)
+
+    @field_validator("n_train")
+    @classmethod
+    def _count_or_share(cls, value: int | float | str) -> int | float | str:
+        count = isinstance(value, int) and value >= 1
+        if not (count or value == "paper" or (isinstance(value, float) and 0 < value < 1)):
+            raise ValueError(
+                "must be a number of windows (at least 1), a share between 0 and 1 (e.g. 0.8), "
+                "or `paper` (the paper's share, 4000 of 4990)"
+            )
+        return value
 
 
 class Train(Section):

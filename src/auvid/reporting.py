@@ -98,17 +98,14 @@ def table4(stages: pd.DataFrame) -> str:
                 *(fmt(v) for v in paper[2:]),
             ]
         )
+    names = ["Mean Absolute Error", "Mean Squared Error", "Root Mean Square Error"]
     columns = [
         "Episode",
         "Hyperparameter Combination",
-        "MAE",
-        "MSE",
-        "RMSE",
+        *names,
         "Paper: Episode",
         "Paper: Combination",
-        "Paper: MAE",
-        "Paper: MSE",
-        "Paper: RMSE",
+        *(f"Paper: {name}" for name in names),
     ]
     return markdown(pd.DataFrame(rows, columns=columns))
 

@@ -1,4 +1,4 @@
-"""Multi-step prediction (paper Eq. 25, PIPELINE.md "Multi-step error").
+"""Multi-step prediction (paper Eq. 25, docs/definitions.md, "Multi-step error").
 
 From a start row k, a predictor is rolled forward H steps with the recorded controls and its own
 predicted states: the window is refilled with the predicted 9 input states (phi..r), positions

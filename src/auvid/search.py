@@ -1,6 +1,6 @@
-"""The hyperparameter search (PIPELINE.md `search`): the Q-learning agent of `qlearning` driven by
-real trainings, with the trial cache, a checkpoint after every step, and MLflow runs (one parent
-per search, a nested child per training).
+"""The hyperparameter search (README, "The hyperparameter search"): the Q-learning agent of
+`qlearning` driven by real trainings, with the trial cache, a checkpoint after every step, and
+MLflow runs (one parent per search, a nested child per training).
 
 A search is identified by its params (search, train, seed) and data fingerprint. Its checkpoint
 `<state>/searches/<key>.json` holds the agent, the rows so far and the parent run; running the
@@ -52,18 +52,19 @@ class SearchOutcome:
 
 
 def agent_settings(search: Search) -> AgentSettings:
+    """The agent's settings from params.yaml's `search` section, by keyword."""
     return AgentSettings(
-        search.actions,
-        search.start,
-        search.alpha,
-        search.gamma,
-        search.epsilon.start,
-        search.epsilon.end,
-        search.epsilon.decay,
-        search.steps_per_episode,
-        search.max_trainings,
-        search.max_episodes,
-        search.replay,
+        actions=search.actions,
+        start=search.start,
+        alpha=search.alpha,
+        gamma=search.gamma,
+        epsilon_start=search.epsilon.start,
+        epsilon_end=search.epsilon.end,
+        epsilon_decay=search.epsilon.decay,
+        steps_per_episode=search.steps_per_episode,
+        max_trainings=search.max_trainings,
+        max_episodes=search.max_episodes,
+        replay=search.replay,
     )
 
 

@@ -1,7 +1,7 @@
 """Fixed-step RK4 simulation of the vehicle under piecewise-constant random excitation.
 
 Commands are held over each data interval dt; the integrator takes `substeps` RK4 steps inside it
-(VEHICLE.md: never integrate at h = dt). A weak depth/pitch-hold loop is added to the random
+(docs/vehicle.md: never integrate at h = dt). A weak depth/pitch-hold loop is added to the random
 stern-plane command so that long runs stay in the envelope; the sum is what the log records.
 """
 

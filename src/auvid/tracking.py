@@ -1,4 +1,5 @@
-"""MLflow tracking (PIPELINE.md "Tracking"): one SQLite store in the project, one experiment.
+"""MLflow tracking (docs/definitions.md, "Tracking"): one SQLite store in the project, one
+experiment.
 
 The store is `<project>/.mlflow/mlflow.db` with artifacts in `<project>/.mlflow/artifacts`, as
 absolute URIs, so that `dvc exp run --temp/--queue` (which runs in `<project>/.dvc/tmp/exps/...`)

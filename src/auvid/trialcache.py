@@ -1,6 +1,7 @@
-"""The trial cache (PIPELINE.md "Reproducibility and cost"): a configuration is trained once per
-(configuration, data fingerprint, training settings, seed) and kept outside the DVC outputs, so a
-revisit, a re-run, a resumed search or an edited grid reuses it.
+"""The trial cache (docs/definitions.md, "Reproducibility and cost"): a configuration is
+trained once per (configuration, data fingerprint, training settings, seed, family, code) and
+kept outside the DVC outputs, so a revisit, a re-run, a resumed search or an edited grid reuses
+it.
 
 An entry is `<folder>/<key>/`: `model.pt` (the checkpoint) and `trial.json` (losses, metrics and
 the MLflow run that trained it), written last, so that an entry cut short by a kill is retrained.

@@ -1,4 +1,4 @@
-"""The Sailfish-210-like torpedo AUV of VEHICLE.md: coefficients and 6-DOF equations of motion.
+"""The Sailfish-210-like torpedo AUV of docs/vehicle.md: coefficients and 6-DOF equations of motion.
 
     M nu_dot + C(nu) nu + D(nu) nu + g(eta) = tau_prop + tau_fins + tau_hull_lift + tau_crossflow
 
@@ -27,7 +27,7 @@ STATE_GROUPS = {  # kinds of state, each measured by its own sensor
 
 @dataclass(frozen=True)
 class Sailfish:
-    """Default coefficients, SI units (VEHICLE.md "Default coefficients")."""
+    """Default coefficients, SI units (docs/vehicle.md, "Default coefficients")."""
 
     length_m: float = 2.2
     diameter_m: float = 0.21
@@ -114,7 +114,7 @@ class VehicleModel:
         ar = c.diameter_m**2 / self.lift_area
         self.cl_alpha = math.pi * ar / (1 + math.sqrt(1 + (ar / 2) ** 2))
         # Cross-flow strips: Fossen's sum over n + 1 stations from tail to nose at spacing L / n
-        # (the validation targets of VEHICLE.md were measured with it).
+        # (the validation targets of docs/vehicle.md were measured with it).
         dx = c.length_m / c.crossflow_strips
         self.strip_x = np.linspace(-c.length_m / 2, c.length_m / 2, c.crossflow_strips + 1)
         self.strip_coeff = 0.5 * c.rho_kgm3 * c.diameter_m * c.cd_crossflow_2d * dx
@@ -126,7 +126,7 @@ class VehicleModel:
 
     def coriolis_force(self, nu: list[float]) -> np.ndarray:
         """C(nu) nu: rigid body (Kirchhoff form) plus added mass with the Munk-moment couplings
-        between surge and heave/sway and pitch/yaw removed (VEHICLE.md)."""
+        between surge and heave/sway and pitch/yaw removed (docs/vehicle.md)."""
         m, rg = self.c.mass_kg, self.c.cg_m
         v1, w = nu[:3], nu[3:]
         a1 = [m * (a + b) for a, b in zip(v1, _cross(w, rg), strict=True)]

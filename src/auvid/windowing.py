@@ -1,4 +1,4 @@
-"""Windows for the one-step model (paper Eq. 21-23), as PIPELINE.md defines them.
+"""Windows for the one-step model (paper Eq. 21-23), as docs/definitions.md defines them.
 
 A window ending at row k holds the normalised inputs of rows k-T+1 .. k (the 9 non-position
 states phi..r and the 3 commands) and targets the normalised change of all 12 states from row k
@@ -56,6 +56,23 @@ def load_windows(path: str | Path) -> dict[str, np.ndarray]:
     """One split written by the window stage: inputs, targets, t and the names."""
     with np.load(path) as data:
         return {key: data[key] for key in data.files}
+
+
+PAPER_SHARE = 4000 / 4990  # the paper's split: 4000 of its 4990 windows train
+
+
+def train_count(n_windows: int, n_train: int | float | str, length: int) -> int:
+    """`window.n_train` as a number of training windows: a count, a share (0 < x < 1), or
+    `paper` (the paper's share, 4000 of 4990: exactly 4000 on the simulated log)."""
+    share = PAPER_SHARE if n_train == "paper" else n_train
+    count = n_train if isinstance(n_train, int) else round(share * n_windows)
+    if not 1 <= count < n_windows:
+        raise AuvidError(
+            f"window.n_train = {n_train!r} gives {count} training windows, but the "
+            f"identification log gives {n_windows} windows at time step {length}; use fewer, "
+            "or a share of them (e.g. 0.8, or `paper`), so that some train and some validate"
+        )
+    return count
 
 
 def training_rows(segment: np.ndarray, length: int, n_train: int) -> int:

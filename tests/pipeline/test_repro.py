@@ -46,7 +46,7 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
         assert f"Running stage '{stage}'" in first
     for name in ["ident_truth", "ident_recorded", "test_truth", "test_recorded", "ident_faulty"]:
         assert (project / "data/raw" / f"{name}.csv").is_file()
-    assert (project / "data/prepared/scaler.json").is_file()
+    assert (project / "data/windows/scaler.json").is_file()
     metrics = json.loads((project / "reports/prepare/metrics.json").read_text())
     assert metrics["ident_rows_out"] == 400
     with np.load(project / "data/windows/val.npz") as val:

@@ -39,21 +39,21 @@ def run_after_window(folder) -> None:
         (
             train_baseline.main,
             "data/windows",
-            "data/prepared/scaler.json",
+            "data/windows/scaler.json",
             "models/baseline.pt",
             "reports/train_baseline",
         ),
         (
             search.main,
             "data/windows",
-            "data/prepared/scaler.json",
+            "data/windows/scaler.json",
             "models/best.pt",
             "reports/search",
         ),
         (
             train_hybrid.main,
             "data/windows",
-            "data/prepared/scaler.json",
+            "data/windows/scaler.json",
             "reports/search/best.json",
             "models/hybrid.pt",
             "reports/train_hybrid",
@@ -131,7 +131,13 @@ def test_report_renders_the_paper_tables_and_every_figure(reported):
         assert f"figures/{name}" in text
 
     t4 = table_after(text, "## Table 4.")
-    assert list(t4.columns[:5]) == ["Episode", "Hyperparameter Combination", "MAE", "MSE", "RMSE"]
+    assert list(t4.columns[:5]) == [
+        "Episode",
+        "Hyperparameter Combination",
+        "Mean Absolute Error",
+        "Mean Squared Error",
+        "Root Mean Square Error",
+    ]
     assert len(t4) == 5 and t4["Paper: Combination"].iloc[0] == "(50, 50, 8, 10)"
     assert t4["Episode"].iloc[0] == "1"
 

@@ -14,7 +14,7 @@ from auvid.errors import run_stage
 from auvid.tracking import EXPERIMENT
 from auvid.training import load_checkpoint
 
-ARGS = ("data/windows", "data/prepared/scaler.json", "models/best.pt", "reports/search")
+ARGS = ("data/windows", "data/windows/scaler.json", "models/best.pt", "reports/search")
 
 
 def runs(uri: str) -> list:

@@ -9,6 +9,7 @@ from helpers import snapshot, write_params
 from stage_scripts import prepare, simulate, window
 
 from auvid.errors import run_stage
+from auvid.scaling import MinMaxScaler
 from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
 
 
@@ -21,9 +22,11 @@ def test_the_three_stages_write_their_outputs(built):
     assert injected["dropout"] == 4
     metrics = json.loads((built / "reports/prepare/metrics.json").read_text())
     assert metrics["ident_rows_in"] == metrics["ident_rows_out"] == 400
-    assert metrics["scaler_rows"] == 250 + 10
-    scaler = json.loads((built / "data/prepared/scaler.json").read_text())
+    scaler = json.loads((built / "data/windows/scaler.json").read_text())
     assert tuple(scaler) == STATE_NAMES + CONTROL_NAMES
+    ident = pd.read_csv(built / "data/prepared/ident.csv")
+    fitted = MinMaxScaler.fit(ident.iloc[: 250 + 10], STATE_NAMES + CONTROL_NAMES)  # training rows
+    assert scaler == fitted.to_dict()
     sizes = {"train": 250, "val": 400 - 10 - 250, "test": 120 - 10}
     for split, n in sizes.items():
         with np.load(built / f"data/windows/{split}.npz") as data:
@@ -84,6 +87,6 @@ def test_a_missing_input_is_one_clear_line(tmp_path, tiny_params, monkeypatch, c
     assert run_stage(window.main, "data/prepared", "data/windows") == 1
     error = capsys.readouterr().err
     assert (
-        error == "error: data/prepared/scaler.json: not found; run the stages before this one "
+        error == "error: data/prepared/ident.csv: not found; run the stages before this one "
         "(dvc repro)\n"
     )

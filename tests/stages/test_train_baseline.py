@@ -12,7 +12,7 @@ from auvid.errors import run_stage
 from auvid.tracking import EXPERIMENT
 from auvid.training import load_checkpoint
 
-ARGS = ("data/windows", "data/prepared/scaler.json", "models/baseline.pt", "reports/train_baseline")
+ARGS = ("data/windows", "data/windows/scaler.json", "models/baseline.pt", "reports/train_baseline")
 REQUIRED = [
     "val_mae",
     "val_mse",

@@ -1,4 +1,5 @@
-"""The vehicle model against every row of VEHICLE.md's validation table, and the kinematics."""
+"""The vehicle model against every row of the validation table of docs/vehicle.md, and the
+kinematics."""
 
 import math
 

@@ -105,3 +105,14 @@ def test_scaler_round_trips(tmp_path):
     assert loaded.columns == scaler.columns
     np.testing.assert_array_equal(loaded.minimum, scaler.minimum)
     np.testing.assert_array_equal(loaded.maximum, scaler.maximum)
+
+
+def test_n_train_is_a_count_a_share_or_the_papers_split():
+    from auvid.windowing import train_count
+
+    assert train_count(4990, "paper", 20) == 4000  # the paper's 4000 of 4990
+    assert train_count(3929, "paper", 20) == round(3929 * 4000 / 4990)
+    assert train_count(3929, 0.8, 20) == 3143
+    assert train_count(3929, 3000, 20) == 3000
+    with pytest.raises(AuvidError, match="window.n_train = 4000 gives 4000 .* 3929 windows"):
+        train_count(3929, 4000, 20)
