@@ -36,8 +36,9 @@ simulate:
     time_jitter_s: 0.0005  # 1-sigma timestamp jitter, s
 
 prepare:
-  source: simulated        # `simulated`, or the path of a field log, e.g. data/external/trial.csv
+  source: simulated        # `simulated`, or a field log under data/external/, e.g. data/external/trial.csv
   dt: 0.1                  # s, every log is resampled to this fixed interval
+  time_unit: s             # s | ms: unit of a numeric `t` (ISO timestamps are read as such)
   test_source: null        # field logs: a second log for the test split; null holds out the tail
   test_fraction: 0.2       # share of a field log held out as test when test_source is null
   columns: {}              # field-log column -> log-format column, e.g. {roll: phi, rpm: n}
@@ -47,7 +48,13 @@ prepare:
   max_gap_s: 0.5           # gaps up to this are interpolated; longer ones split the log
   spike_threshold: 20.0    # robust z-score (MAD units) of a reading both neighbours miss: spike
   spike_window: 11         # readings over which the spike filter measures its local scale
-  frozen_samples: 4        # this many identical readings in a row is a frozen sensor (0: off)
+  spike_floor:             # smallest spike scale per group (SI), so that a smooth (noise-free or
+    position: 0.001        # filtered) log is not "repaired" at every kink; these leave the
+    attitude: 0.0003       # simulator's truth logs untouched and still find its injected spikes
+    linear_velocity: 0.001
+    angular_velocity: 0.0004
+  frozen_samples: 4        # this many identical readings in a row is a frozen sensor (0: off),
+                           # in a channel that otherwise varies (not a constant or quantised one)
 
 window:
   n_train: paper           # training windows, the first of the identification log (the rest

@@ -32,8 +32,8 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
 
     tables, metrics = {}, {}
     for name, path in sources.items():
-        log = read_log(path, min_rows=cfg.min_rows, **options)
-        tables[name], counts = clean_log(log, cfg)
+        log = read_log(path, min_rows=cfg.min_rows, time_unit=cfg.time_unit, dt=cfg.dt, **options)
+        tables[name], counts = clean_log(log, cfg, str(path))
         metrics |= {f"{name}_{reason}": n for reason, n in counts.items()}
     if "test" not in tables:
         tables["ident"], tables["test"] = hold_out_tail(tables["ident"], cfg.test_fraction)

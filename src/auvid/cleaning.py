@@ -1,10 +1,15 @@
 """Cleaning what real sensors produce, on a log already in the log format.
 
-In order: drop rows without a time, sort out-of-order rows, drop duplicated timestamps, unwrap the
-heading, blank frozen readings and spikes, then resample every channel onto the fixed grid
-t0 + k dt. A gap up to `max_gap_s` is bridged by interpolation (zero-order hold for the commands,
-which are piecewise constant); a longer gap is never bridged: it ends a segment, and windows never
-cross segments. Every row or cell touched is counted under its reason.
+In order: drop rows without a time, sort out-of-order rows, drop duplicated timestamps, blank
+non-finite readings, unwrap the heading, blank frozen readings and spikes, then resample every
+channel onto the fixed grid t0 + k dt. A channel is judged by its own behaviour: one that is
+constant or quantised by nature (many readings repeat the previous one) is never frozen, and the
+spike filter's scale never falls below a floor per state group, so that a noise-free or filtered
+log is not "repaired" at every kink; more spikes than a small share of one channel is an error
+naming the channel and the params keys. A gap up to `max_gap_s` is bridged by interpolation
+(zero-order hold for the commands, which are piecewise constant); a longer gap is never bridged:
+it ends a segment, and windows never cross segments. Every row or cell touched is counted under
+its reason.
 """
 
 import numpy as np
@@ -13,17 +18,22 @@ import pandas as pd
 from auvid.errors import AuvidError
 from auvid.logformat import LOG_COLUMNS
 from auvid.params import Prepare
-from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
+from auvid.vehicle import CONTROL_NAMES, STATE_GROUPS, STATE_NAMES
 
 ON_GRID = 0.25  # a sample within this fraction of dt of a grid time is a reading of that time
+GROUP_OF = {n: g for g, names in STATE_GROUPS.items() for n in names}  # state -> its group
+NATURAL_REPEATS = 0.05  # a channel whose readings repeat this often is constant or quantised
+MAX_BLANKED = 0.05  # more spikes than this in one channel is an error, not a repair
 
 
-def clean_log(log: pd.DataFrame, cfg: Prepare) -> tuple[pd.DataFrame, dict[str, int]]:
+def clean_log(
+    log: pd.DataFrame, cfg: Prepare, source: str = "the log"
+) -> tuple[pd.DataFrame, dict[str, int]]:
     """Return (cleaned table with LOG_COLUMNS and a `segment` column, counts per reason)."""
     dt = cfg.dt
     counts = {"rows_in": len(log)}
     log = order_rows(log, dt, counts)
-    sensors = blank_bad_readings(log, cfg, counts)
+    sensors = blank_bad_readings(log, cfg, counts, source)
     t = log["t"].to_numpy()
     grid = t[0] + dt * np.arange(int(round((t[-1] - t[0]) / dt)) + 1)
     columns, filled, bridged = {"t": grid}, [], []
@@ -55,16 +65,23 @@ def order_rows(log: pd.DataFrame, dt: float, counts: dict[str, int]) -> pd.DataF
     duplicate = np.r_[False, np.diff(log["t"].to_numpy()) < 1e-3 * dt]
     counts["duplicate_rows"] = int(duplicate.sum())
     log = log[~duplicate].reset_index(drop=True)
-    counts["nan_rows"] = int(log[list(STATE_NAMES + CONTROL_NAMES)].isna().any(axis=1).sum())
+    values = log[list(STATE_NAMES + CONTROL_NAMES)]
+    infinite = np.isinf(values.to_numpy())
+    counts["nonfinite_cells"] = int(infinite.sum())
+    log = log.copy()
+    log[list(values.columns)] = values.mask(infinite)
+    counts["nan_rows"] = int(log[list(values.columns)].isna().any(axis=1).sum())
     return log
 
 
-def blank_bad_readings(log: pd.DataFrame, cfg: Prepare, counts: dict[str, int]) -> pd.DataFrame:
+def blank_bad_readings(
+    log: pd.DataFrame, cfg: Prepare, counts: dict[str, int], source: str = "the log"
+) -> pd.DataFrame:
     """The sensor channels with the heading unwrapped and frozen readings and spikes set to NaN."""
     sensors = log[list(STATE_NAMES)].copy()
     psi = sensors["psi"]
     sensors.loc[psi.notna(), "psi"] = np.unwrap(psi.dropna().to_numpy())
-    frozen = frozen_mask(sensors, cfg.frozen_samples)
+    frozen = frozen_mask(sensors, cfg.frozen_samples)  # at most NATURAL_REPEATS of a channel
     sensors = sensors.mask(frozen)
     # Spikes are judged on the log's own sampling grid, so that a missing row is a gap to the
     # filter, not a jump.
@@ -72,36 +89,54 @@ def blank_bad_readings(log: pd.DataFrame, cfg: Prepare, counts: dict[str, int]) 
     slot = np.round((t - t[0]) / np.median(np.diff(t))).astype(int)
     on_grid = pd.DataFrame(np.nan, index=range(slot[-1] + 1), columns=sensors.columns)
     on_grid.iloc[slot] = sensors.to_numpy()
-    spikes = spike_mask(on_grid, cfg.spike_window, cfg.spike_threshold).to_numpy()[slot]
+    floor = np.array([getattr(cfg.spike_floor, GROUP_OF[n]) for n in STATE_NAMES])
+    spikes = spike_mask(on_grid, cfg.spike_window, cfg.spike_threshold, floor).to_numpy()[slot]
+    spikes = pd.DataFrame(spikes, index=sensors.index, columns=sensors.columns)
+    share = spikes.mean()
+    if share.max() > MAX_BLANKED:
+        name = share.idxmax()
+        raise AuvidError(
+            f"{source}: cleaning would blank {int(spikes[name].sum())} of {len(spikes)} readings "
+            f"of '{name}' as spikes, more than {MAX_BLANKED:.0%}; if the channel is genuine, "
+            f"raise prepare.spike_threshold or prepare.spike_floor.{GROUP_OF[name]}, otherwise "
+            "fix or drop the channel"
+        )
     counts["frozen_cells"] = int(frozen.to_numpy().sum())
-    counts["spike_cells"] = int(spikes.sum())
+    counts["spike_cells"] = int(spikes.to_numpy().sum())
     return sensors.mask(spikes)
 
 
 def frozen_mask(sensors: pd.DataFrame, run_length: int) -> pd.DataFrame:
     """True for every reading that repeats the previous one in a run of at least `run_length`
-    identical readings (the first of the run is the last genuine one). 0 turns it off."""
-    if run_length == 0:
-        return pd.DataFrame(False, index=sensors.index, columns=sensors.columns)
+    identical readings (the first of the run is the last genuine one), in a channel that
+    otherwise varies: one whose readings repeat the previous one more often than
+    NATURAL_REPEATS (a constant or quantised channel) is never frozen. 0 turns it off."""
     same = sensors.eq(sensors.shift())
+    if run_length == 0:
+        return same & False
     run_id = (~same).cumsum()
     sizes = run_id.apply(lambda ids: ids.map(ids.value_counts()))
-    return same & (sizes >= run_length)
+    varies = same.mean() <= NATURAL_REPEATS
+    return same & (sizes >= run_length) & varies
 
 
-def spike_mask(sensors: pd.DataFrame, window: int, threshold: float) -> pd.DataFrame:
+def spike_mask(
+    sensors: pd.DataFrame, window: int, threshold: float, floor: np.ndarray | float = 0.0
+) -> pd.DataFrame:
     """True for a reading that both straight-line extrapolations miss, from the two readings
     before it and from the two after it, by more than `threshold` robust standard deviations
     (1.4826 times the median miss over the `window` readings around it, or over the whole channel
-    if that is larger). A kink, such as a rate when a fin steps, is followed by one side; a spike
-    by neither. The local scale tolerates oscillations that the channel's scale would flag."""
+    if that is larger, or the channel's `floor`). A kink, such as a rate when a fin steps, is
+    followed by one side; a spike by neither. The local scale tolerates oscillations that the
+    channel's scale would flag; the floor keeps a smooth log's scale from falling to zero."""
     x = sensors.to_numpy(dtype=float)
     padded = np.pad(x, ((2, 2), (0, 0)), constant_values=np.nan)
     from_left = x - (2 * padded[1:-3] - padded[:-4])
     from_right = x - (2 * padded[3:-1] - padded[4:])
     miss = np.fmin(np.abs(from_left), np.abs(from_right))  # NaN only where both sides are
     local = pd.DataFrame(miss).rolling(window, center=True, min_periods=1).median().to_numpy()
-    scale = 1.4826 * np.fmax(local, np.nanmedian(miss, axis=0))  # never below the channel's own
+    channel = np.fmax(np.nan_to_num(np.nanmedian(miss, axis=0)), floor)
+    scale = 1.4826 * np.fmax(local, channel)  # never below the channel's own, nor its floor
     spikes = miss > threshold * scale
     return pd.DataFrame(spikes, index=sensors.index, columns=sensors.columns)
 

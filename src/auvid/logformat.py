@@ -65,16 +65,21 @@ def read_log(
     angle_unit: str = "rad",
     propeller_unit: str = "rpm",
     min_rows: int = 2,
+    time_unit: str = "s",
+    dt: float | None = None,
 ) -> pd.DataFrame:
-    """Read a log into the log format (float columns in LOG_COLUMNS order, SI units).
+    """Read a log into the log format (float columns in LOG_COLUMNS order, SI units). The
+    delimiter (comma, semicolon, tab or bar) is taken from the header; `t` may be seconds,
+    milliseconds (`time_unit: ms`) or timestamps (ISO 8601: seconds from the first).
 
     Raises AuvidError with the file, the column or row, and the fix for: an unreadable or empty
     file, too few rows, a missing column, a non-numeric value, a time column that cannot order
-    the rows, and units that are not plausible.
+    the rows or whose step does not fit `dt` (milliseconds read as seconds), and units that are
+    not plausible.
     """
     path = Path(path)
     try:
-        raw = pd.read_csv(path, skipinitialspace=True)
+        raw = pd.read_csv(path, skipinitialspace=True, sep=_delimiter(path))
     except FileNotFoundError:
         raise AuvidError(f"{path}: file not found; check prepare.source") from None
     except pd.errors.EmptyDataError:
@@ -87,11 +92,12 @@ def read_log(
         raise AuvidError(
             f"{path}: {len(raw)} data rows; at least {min_rows} are needed (prepare.min_rows)"
         )
+    raw["t"] = _seconds(raw["t"], time_unit)
     try:
         table = NUMERIC.validate(raw[list(LOG_COLUMNS)], lazy=True)
     except pa.errors.SchemaErrors as exc:
         raise AuvidError(_first_bad_value(path, exc.failure_cases)) from None
-    _require_orderable_time(path, table["t"])
+    _require_orderable_time(path, table["t"], dt)
     empty = [c for c in LOG_COLUMNS if table[c].isna().all()]
     if empty:
         raise AuvidError(f"{path}: column '{empty[0]}' holds no values; fill it or drop the log")
@@ -132,11 +138,40 @@ def _first_bad_value(path: Path, cases: pd.DataFrame) -> str:
     )
 
 
-def _require_orderable_time(path: Path, t: pd.Series) -> None:
+def _delimiter(path: Path) -> str:
+    """The separator the header line uses most, of comma, semicolon, tab and bar."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as file:
+            header = file.readline()
+    except (FileNotFoundError, IsADirectoryError):
+        return ","  # read_csv reports it
+    return max([",", ";", "\t", "|"], key=header.count)
+
+
+def _seconds(t: pd.Series, time_unit: str) -> pd.Series:
+    """`t` as seconds: numbers in `time_unit`, or timestamps as seconds from the first."""
+    numbers = pd.to_numeric(t, errors="coerce")
+    if numbers.notna().sum() < 0.5 * t.notna().sum():  # mostly not numbers: timestamps?
+        stamps = pd.to_datetime(t, errors="coerce", utc=True, format="ISO8601")
+        if stamps.notna().sum() >= 0.5 * t.notna().sum():
+            seconds = (stamps - stamps.dropna().iloc[0]).dt.total_seconds()
+            return seconds.where(stamps.notna(), t)  # unparsed entries stay, to be reported
+        return t
+    return t.where(numbers.isna(), numbers / 1000.0) if time_unit == "ms" else t
+
+
+def _require_orderable_time(path: Path, t: pd.Series, dt: float | None) -> None:
     if t.notna().sum() < 2 or t.nunique() < 2:
         raise AuvidError(
             f"{path}: column 't' is constant or empty, so it cannot order the rows; "
             "it must hold the sample time in seconds"
+        )
+    step = float(np.median(np.abs(np.diff(t.dropna().to_numpy()))))
+    if dt is not None and step > 50 * dt:
+        raise AuvidError(
+            f"{path}: column 't' advances by {step:g} per sample, {step / dt:.0f} times "
+            f"prepare.dt = {dt} s: it looks like milliseconds; set prepare.time_unit: ms (or "
+            "give t in seconds)"
         )
 
 

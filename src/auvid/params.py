@@ -9,6 +9,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from auvid.errors import AuvidError
 
+TRACKED_LOGS = (("data", "external"), ("data", "raw"))  # where dvc.yaml tracks a field log
 Positive = Annotated[float, Field(gt=0)]
 NonNegative = Annotated[float, Field(ge=0)]
 Rate = Annotated[float, Field(ge=0, lt=0.2)]
@@ -86,9 +87,17 @@ class Simulate(Section):
     faults: Faults
 
 
+class SpikeFloor(Section):  # SI units: m, rad, m/s, rad/s
+    position: NonNegative
+    attitude: NonNegative
+    linear_velocity: NonNegative
+    angular_velocity: NonNegative
+
+
 class Prepare(Section):
     source: str
     dt: Positive
+    time_unit: Literal["s", "ms"]
     test_source: str | None
     test_fraction: Annotated[float, Field(gt=0, lt=1)]
     columns: dict[str, str]
@@ -98,7 +107,20 @@ class Prepare(Section):
     max_gap_s: Positive
     spike_threshold: Positive
     spike_window: Annotated[int, Field(ge=3)]
+    spike_floor: SpikeFloor
     frozen_samples: Annotated[int, Field(ge=0)]
+
+    @field_validator("source", "test_source")
+    @classmethod
+    def _tracked(cls, value: str | None) -> str | None:
+        """A log DVC tracks: under data/external/ (or the simulator's data/raw/)."""
+        if value in (None, "simulated") or Path(value).parts[:2] in TRACKED_LOGS:
+            return value
+        raise ValueError(
+            f"{value} is outside data/external/, which dvc.yaml tracks, so editing it later "
+            "would not re-run the pipeline; move the log under data/external/ and name it "
+            "relative to the project, e.g. data/external/trial.csv"
+        )
 
 
 class Window(Section):
