@@ -1,6 +1,7 @@
 """Search the LSTM hyperparameters with improved Q-learning (paper Sec. 3.3, Tables 2-4).
 
-Reads params.yaml (seed, train, search), WINDOWS_DIR/{train,val}.npz and SCALER. Writes MODEL
+Reads params.yaml (seed, train, search, prepare.dt), WINDOWS_DIR/{train,val,test}.npz (test
+only for the scores on each training's MLflow run) and SCALER. Writes MODEL
 (models/best.pt, the best configuration's checkpoint) and OUT_DIR (reports/search/): trials.csv
 (one row per agent step), episodes.csv (the best so far per episode: Table 4), losses.csv
 (per-epoch losses of every configuration: Fig. 8), q_table.csv, best.json and metrics.json; and
@@ -36,7 +37,7 @@ def main(
 ) -> None:
     params = load_params(params_path)
     signal.signal(signal.SIGTERM, interrupt)
-    splits = {name: load_windows(Path(windows_dir) / f"{name}.npz") for name in ("train", "val")}
+    splits = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in ("train", "val", "test")}
     outcome = run_search(params, splits, MinMaxScaler.load(scaler_path))
 
     agent = outcome.agent
@@ -72,7 +73,7 @@ def main(
         q_table(agent).to_csv(files["q_table.csv"], index=False)
         files["best.json"].write_text(json.dumps(summary, indent=2) + "\n")
         files["metrics.json"].write_text(json.dumps(metrics, indent=2) + "\n")
-    finish(outcome, [Path(out_dir) / name for name in TABLES] + [Path(model_path)])
+    finish(outcome, [Path(out_dir) / name for name in TABLES], Path(model_path))
     print(
         f"search: {agent.evaluations} configurations in {agent.episode} episodes and "
         f"{agent.steps} steps ({outcome.trained_now} trained now, {metrics['cached']} from the "

@@ -16,14 +16,14 @@ from tqdm import tqdm
 
 from auvid.errors import stage_cli
 from auvid.families import Family
-from auvid.metrics import noise_floor_mse, summarize
+from auvid.metrics import noise_floor_mse
 from auvid.model import LSTMConfig, random_config
 from auvid.outputs import staged_files
 from auvid.params import load_params
 from auvid.reference import reference_metrics
 from auvid.scaling import MinMaxScaler
 from auvid.tracking import log_training
-from auvid.training import predict_windows, save_checkpoint, train_model, train_settings
+from auvid.training import save_checkpoint, split_scores, train_model, train_settings
 from auvid.windowing import TARGET_NAMES, load_windows
 
 
@@ -52,9 +52,7 @@ def main(
 
         result = train_model(family, config, splits["train"], splits["val"], settings, progress)
 
-    metrics = summarize("val", result.val_predictions, splits["val"]["targets"], span)
-    test_predictions = predict_windows(result.model, family, splits["test"])
-    metrics |= summarize("test", test_predictions, splits["test"]["targets"], span)
+    metrics = split_scores(result.model, family, splits)
     metrics |= reference_metrics(splits, config.time_step, cfg.ridge_alpha, span)
     if params.prepare.source == "simulated":
         metrics["noise_floor_mse"] = noise_floor_mse(params.simulate.noise.model_dump(), span)
@@ -75,6 +73,7 @@ def main(
             losses,
             metrics,
             [model_file],
+            result.span,
             tags={"stage": "train_baseline"},
         )
     print(

@@ -17,14 +17,13 @@ from tqdm import tqdm
 
 from auvid.errors import stage_cli
 from auvid.hybrid import HybridFamily
-from auvid.metrics import summarize
 from auvid.model import LSTMConfig
 from auvid.outputs import staged_files
 from auvid.params import load_params
 from auvid.scaling import MinMaxScaler
 from auvid.tracking import log_training
-from auvid.training import predict_windows, save_checkpoint, train_model, train_settings
-from auvid.windowing import TARGET_NAMES, load_windows
+from auvid.training import save_checkpoint, split_scores, train_model, train_settings
+from auvid.windowing import load_windows
 
 
 def main(
@@ -57,11 +56,7 @@ def main(
 
         result = train_model(family, config, splits["train"], splits["val"], settings, progress)
 
-    span = scaler.select(TARGET_NAMES).span
-    metrics = {}
-    for split in ("val", "test"):
-        predictions = predict_windows(result.model, family, splits[split])
-        metrics |= summarize(split, predictions, splits[split]["targets"], span)
+    metrics = split_scores(result.model, family, splits)
     metrics |= {"train_seconds": result.seconds, "best_epoch": result.best_epoch}
 
     losses = {"train_loss": result.train_loss, "val_loss": result.val_loss}
@@ -73,7 +68,9 @@ def main(
         epochs.to_csv(loss_file, index=False)
         metrics_file.write_text(json.dumps(metrics, indent=2) + "\n")
         tags = {"stage": "train_hybrid"}
-        log_training("train_hybrid", run_params, losses, metrics, [model_file], tags=tags)
+        log_training(
+            "train_hybrid", run_params, losses, metrics, [model_file], result.span, tags=tags
+        )
     print(
         f"train_hybrid {config.label}: val MSE {metrics['val_mse']:.3g}, test MSE "
         f"{metrics['test_mse']:.3g}, best epoch {result.best_epoch}, {result.seconds:.0f} s "

@@ -26,8 +26,14 @@ from auvid.outputs import write_json
 from auvid.params import Params, Search
 from auvid.qlearning import AgentSettings, Grid, QSearch, Step
 from auvid.scaling import MinMaxScaler
-from auvid.tracking import close_parent, log_step, log_training, open_parent
-from auvid.training import pick_device, save_checkpoint, train_model, train_settings
+from auvid.tracking import add_artifacts, close_parent, log_step, log_training, open_parent
+from auvid.training import (
+    pick_device,
+    save_checkpoint,
+    split_scores,
+    train_model,
+    train_settings,
+)
 from auvid.trialcache import (
     Trial,
     TrialCache,
@@ -75,7 +81,8 @@ def run_search(
     state_dir: Path | None = None,
 ) -> SearchOutcome:
     """Run (or resume) the search of `params` on the train/val windows until its budget is spent.
-    It tunes the paper's LSTM family."""
+    It tunes the paper's LSTM family; a `test` split, when given, is scored on every training's
+    MLflow run (never by the search)."""
     train = params.train
     settings = train_settings(params)
     family = Family.fit(splits["train"], scaler, params.prepare.dt)
@@ -119,8 +126,10 @@ def run_search(
                 config.label,
                 config.as_dict() | context,
                 {"train_loss": result.train_loss, "val_loss": result.val_loss},
-                result.metrics,
+                split_scores(result.model, family, splits)
+                | {"train_seconds": result.seconds, "best_epoch": result.best_epoch},
                 [],
+                result.span,
                 tags={"episode": str(agent.episode), "step": str(agent.step), "stage": "search"},
                 parent_run_id=parent,
             )
@@ -173,9 +182,11 @@ def run_search(
     )
 
 
-def finish(outcome: SearchOutcome, artifacts: list[Path]) -> None:
-    """Log the outputs on the parent run, end it, and drop the checkpoint: the search is done."""
-    close_parent(outcome.parent_run_id, artifacts)
+def finish(outcome: SearchOutcome, artifacts: list[Path], model: Path) -> None:
+    """Log the outputs on the parent run and the best model on it and on the run that trained
+    it, end the parent, and drop the checkpoint: the search is done."""
+    add_artifacts(outcome.trials[outcome.agent.best].run_id, [model])
+    close_parent(outcome.parent_run_id, artifacts + [model])
     outcome.checkpoint.unlink(missing_ok=True)
 
 

@@ -16,6 +16,8 @@ from pathlib import Path
 from auvid.errors import AuvidError
 
 EXPERIMENT = "auvid"
+# MLflow 3's UI opens an experiment of this kind on its runs table (not the GenAI overview).
+EXPERIMENT_KIND = {"mlflow.experimentKind": "custom_model_development"}
 
 
 def project_root() -> Path:
@@ -50,11 +52,14 @@ def experiment_id() -> str:
     mlflow.set_tracking_uri(uri)
     experiment = mlflow.get_experiment_by_name(EXPERIMENT)
     if experiment is not None:
+        if experiment.tags.get("mlflow.experimentKind") is None:  # a store from before the tag
+            for key, value in EXPERIMENT_KIND.items():
+                mlflow.MlflowClient(uri).set_experiment_tag(experiment.experiment_id, key, value)
         return experiment.experiment_id
     artifacts = None
     if uri.startswith("sqlite:///"):
         artifacts = (Path(uri.removeprefix("sqlite:///")).parent / "artifacts").as_uri()
-    return mlflow.create_experiment(EXPERIMENT, artifact_location=artifacts)
+    return mlflow.create_experiment(EXPERIMENT, artifact_location=artifacts, tags=EXPERIMENT_KIND)
 
 
 def log_epochs(run_id: str, series: dict[str, list[float]]) -> None:
@@ -81,23 +86,30 @@ def log_training(
     series: dict[str, list[float]],
     metrics: dict[str, float],
     artifacts: list[Path],
+    span: tuple[float, float],
     tags: dict[str, str] | None = None,
     parent_run_id: str | None = None,
 ) -> str:
-    """One complete run (nested under `parent_run_id` if given): parameters, per-epoch series,
-    final metrics and files. Returns the run id."""
+    """One complete run (nested under `parent_run_id` if given) of a training that ran over
+    `span` (start, end: time.time() seconds), so that the UI's Created and Duration columns are
+    the training's own: parameters, per-epoch series, final metrics and files. Returns its id."""
     with store_errors():
-        import mlflow
+        from mlflow import MlflowClient
+        from mlflow.entities import Param
+        from mlflow.utils.mlflow_tags import MLFLOW_PARENT_RUN_ID
 
-        with mlflow.start_run(
-            run_name=run_name, experiment_id=experiment_id(), tags=tags, parent_run_id=parent_run_id
-        ) as run:
-            mlflow.log_params(params)
-            log_epochs(run.info.run_id, series)
-            mlflow.log_metrics(metrics)
-            for path in artifacts:
-                mlflow.log_artifact(str(path))
-            return run.info.run_id
+        client = MlflowClient(tracking_uri())
+        tags = dict(tags or {}) | ({MLFLOW_PARENT_RUN_ID: parent_run_id} if parent_run_id else {})
+        start, end = (int(1000 * t) for t in span)
+        run = client.create_run(experiment_id(), start, tags, run_name)
+        run_id = run.info.run_id
+        client.log_batch(run_id, params=[Param(k, str(v)) for k, v in params.items()])
+        log_epochs(run_id, series)
+        log_metrics(run_id, [(key, value, 0) for key, value in metrics.items()])
+        for path in artifacts:
+            client.log_artifact(run_id, str(path))
+        client.set_terminated(run_id, "FINISHED", end)
+        return run_id
 
 
 def open_parent(run_name: str, params: dict, resume_run_id: str | None = None) -> str:
@@ -123,11 +135,20 @@ def log_step(run_id: str, step: int, metrics: dict[str, float]) -> None:
         log_metrics(run_id, [(key, value, step) for key, value in metrics.items()])
 
 
-def close_parent(run_id: str, artifacts: list[Path], status: str = "FINISHED") -> None:
+def add_artifacts(run_id: str, artifacts: list[Path]) -> None:
+    """Files logged on a run, finished or not (e.g. the optimised model on the run that trained
+    it)."""
     with store_errors():
         from mlflow import MlflowClient
 
         client = MlflowClient(tracking_uri())
         for path in artifacts:
             client.log_artifact(run_id, str(path))
-        client.set_terminated(run_id, status=status)
+
+
+def close_parent(run_id: str, artifacts: list[Path], status: str = "FINISHED") -> None:
+    add_artifacts(run_id, artifacts)
+    with store_errors():
+        from mlflow import MlflowClient
+
+        MlflowClient(tracking_uri()).set_terminated(run_id, status=status)

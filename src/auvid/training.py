@@ -19,10 +19,11 @@ import torch
 
 from auvid.errors import AuvidError
 from auvid.families import Family, current_states, family_class
-from auvid.metrics import error_metrics
+from auvid.metrics import error_metrics, summarize
 from auvid.model import IdentificationLSTM, LSTMConfig
 from auvid.rollout import Predictor
 from auvid.scaling import MinMaxScaler
+from auvid.windowing import TARGET_NAMES
 
 EVAL_BATCH = 4096
 
@@ -57,6 +58,7 @@ class TrainResult:
     val_loss: list[float] = field(default_factory=list)
     best_epoch: int = 0  # 1-based epoch whose weights the model holds
     seconds: float = 0.0
+    span: tuple[float, float] = (0.0, 0.0)  # wall-clock start and end (time.time())
     val_predictions: np.ndarray | None = None  # of the weights the model holds
     metrics: dict[str, float] = field(default_factory=dict)  # val_mae, val_mse, val_rmse
 
@@ -123,6 +125,20 @@ def predict_windows(
     return predictor(model, family)(inputs, current_states(inputs, family.scaler))
 
 
+def split_scores(
+    model: IdentificationLSTM, family: Family, splits: dict[str, dict[str, np.ndarray]]
+) -> dict[str, float]:
+    """Overall, per-group and per-state one-step metrics (`metrics.summarize`) of a model on
+    its val and test splits, where `splits` has them."""
+    span = family.scaler.select(TARGET_NAMES).span
+    out = {}
+    for name in ("val", "test"):
+        if name in splits:
+            predictions = predict_windows(model, family, splits[name])
+            out |= summarize(name, predictions, splits[name]["targets"], span)
+    return out
+
+
 def train_epoch(
     model: IdentificationLSTM,
     optimiser: torch.optim.Optimizer,
@@ -172,7 +188,7 @@ def train_model(
     x_val, y_val = as_tensors(family, val, config.time_step, device)
     shuffle = torch.Generator().manual_seed(settings.seed)
     result, best, best_state = TrainResult(model), math.inf, None
-    start = time.perf_counter()
+    start, started = time.perf_counter(), time.time()
     for epoch in range(1, settings.epochs + 1):
         result.train_loss.append(
             train_epoch(model, optimiser, x_train, y_train, config.batch_size, shuffle, family.loss)
@@ -190,7 +206,7 @@ def train_model(
         model.load_state_dict(best_state)
     else:
         result.best_epoch = len(result.val_loss)  # fixed epochs: the model holds the last weights
-    result.seconds = time.perf_counter() - start
+    result.seconds, result.span = time.perf_counter() - start, (started, time.time())
     result.val_predictions = predict_windows(model, family, val)
     scores = error_metrics(result.val_predictions, val["targets"])
     result.metrics = {f"val_{name}": value for name, value in scores.items()}

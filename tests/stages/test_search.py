@@ -61,6 +61,24 @@ def test_search_writes_every_output_and_a_run_per_training(built, mlflow_store):
     assert {"trials.csv", "q_table.csv", "best.pt"} <= artifacts
 
 
+def test_every_training_run_lasts_its_training_and_holds_its_scores(built, mlflow_store):
+    assert run_stage(search.main, *ARGS) == 0
+    client = MlflowClient(mlflow_store)
+    experiment = client.get_experiment_by_name(EXPERIMENT)
+    assert experiment.tags["mlflow.experimentKind"] == "custom_model_development"
+    best = json.loads((built / "reports/search/best.json").read_text())
+    children = [r for r in runs(mlflow_store) if r.info.run_name != "search"]
+    for child in children:
+        metrics = child.data.metrics
+        assert {"test_mse", "val_mse_attitude", "test_mse_angular_velocity", "best_epoch"} <= set(
+            metrics
+        )
+        duration = (child.info.end_time - child.info.start_time) / 1000
+        assert abs(duration - metrics["train_seconds"]) < 1.0, child.info.run_name
+    (trained_best,) = [c for c in children if c.info.run_id == best["run_id"]]
+    assert [a.path for a in client.list_artifacts(trained_best.info.run_id)] == ["best.pt"]
+
+
 def test_a_rerun_trains_nothing(built, mlflow_store):
     assert run_stage(search.main, *ARGS) == 0
     first = trials(built)
