@@ -29,6 +29,7 @@ test: setup
 
 ui: setup
 	mkdir -p $(MLFLOW_STORE)/artifacts
+	@echo "open http://127.0.0.1:5000/#/experiments?workflowType=machine_learning (the runs, not GenAI)"
 	MLFLOW_SERVER_ENABLE_JOB_EXECUTION=false mlflow ui --host 127.0.0.1 --port 5000 \
 		--backend-store-uri sqlite:///$(MLFLOW_STORE)/mlflow.db \
 		--default-artifact-root $(MLFLOW_STORE)/artifacts
