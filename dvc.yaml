@@ -38,6 +38,9 @@ stages:
     outs:
       - data/prepared:
           persist: true
+      - reports/prepare/details.json:
+          cache: false
+          persist: true
     metrics:
       - reports/prepare/metrics.json:
           cache: false
@@ -95,6 +98,9 @@ stages:
     outs:
       - models/baseline.pt:
           persist: true
+      - reports/train_baseline/details.json:
+          cache: false
+          persist: true
     metrics:
       - reports/train_baseline/metrics.json:
           cache: false
@@ -149,6 +155,9 @@ stages:
       - reports/search/best.json:
           cache: false
           persist: true
+      - reports/search/summary.json:
+          cache: false
+          persist: true
     metrics:
       - reports/search/metrics.json:
           cache: false
@@ -189,6 +198,9 @@ stages:
       - prepare.dt
     outs:
       - models/hybrid.pt:
+          persist: true
+      - reports/train_hybrid/details.json:
+          cache: false
           persist: true
     metrics:
       - reports/train_hybrid/metrics.json:
@@ -295,11 +307,11 @@ stages:
     deps:
       - stages/report.py
       - reports/train_baseline/loss.csv
-      - reports/train_baseline/metrics.json
+      - reports/train_baseline/details.json
       - reports/search/episodes.csv
       - reports/search/losses.csv
-      - reports/search/metrics.json
-      - reports/train_hybrid/metrics.json
+      - reports/search/summary.json
+      - reports/train_hybrid/details.json
       - reports/evaluate/details.json
       - reports/evaluate/multistep.csv
       - reports/evaluate/series.csv

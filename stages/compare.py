@@ -2,7 +2,7 @@
 
 Reads params.yaml (prepare.dt, evaluate.horizons), WINDOWS_DIR ({val,test}.npz, scaler.json)
 and PREPARED_DIR (ident.csv, test.csv, their *_truth.csv for simulated logs). Writes OUT_DIR
-(reports/compare/): metrics.json (headline), details.json, multistep.csv, series.csv and
+(reports/compare/): metrics.json (method_headline), details.json, multistep.csv, series.csv and
 trajectories.csv, in the formats of the evaluate stage (method `dr`).
 """
 
@@ -10,7 +10,7 @@ from pathlib import Path
 
 from auvid.deadreckoning import dr_predictor
 from auvid.errors import stage_cli
-from auvid.evaluation import headline, load_inputs, score, write_scores
+from auvid.evaluation import load_inputs, method_headline, score, write_scores
 from auvid.params import load_params
 from auvid.scaling import MinMaxScaler
 
@@ -23,7 +23,7 @@ def main(windows_dir: str, prepared_dir: str, out_dir: str, params_path="params.
     details, rows, series, paths = score(
         "dr", predict, 1, windows, tables, scaler, params.evaluate.horizons, truths
     )
-    metrics = {"dr": headline(details, rows)}
+    metrics = {"dr": method_headline(details, rows)}
     write_scores(out_dir, metrics, {"dr": details}, rows, series, paths)
     longest = [r for r in rows if r["target"] == "recorded"][-1]
     print(

@@ -5,20 +5,20 @@ Reads params.yaml (evaluate.horizons, train_baseline.ridge_alpha), WINDOWS_DIR
 their *_truth.csv), BASELINE, BEST and HYBRID (models/baseline.pt, best.pt, hybrid.pt).
 Methods: the unoptimised and the optimised paper LSTM, the hybrid, and two ridge references
 fitted here on the training windows at the hybrid's time step: `ridge` (the paper's
-formulation) and `ridge_structured` (the hybrid's).
-Writes OUT_DIR (reports/evaluate/): metrics.json (headline: overall one-step MAE, MSE, RMSE and
-the longest rollout, per method and split), details.json (also per state group and state, and
-against the truth), multistep.csv (method, split, target, horizon, m_h, state_mse_at_h,
-position_error_m, starts), series.csv (the recorded and one-step predicted test states) and
-trajectories.csv (open-loop test positions from a few start points, and the truth's).
+formulation) and `ridge_structured` (the hybrid's). Writes OUT_DIR (reports/evaluate/):
+metrics.json (per method: one-step val and test MSE x 1e6, the test position error at the
+longest horizon), details.json (every one-step score, per state group and state, against the
+recorded states and the truth), multistep.csv (method, split, target, horizon, m_h,
+state_mse_at_h, position_error_m, starts), series.csv (the recorded and one-step predicted test
+states) and trajectories.csv (open-loop test positions from a few start points, and the truth's).
 """
 
 import pandas as pd
 
 from auvid.errors import stage_cli
 from auvid.evaluation import (
-    headline,
     load_inputs,
+    method_headline,
     reference_paths,
     score,
     true_series,
@@ -73,7 +73,7 @@ def main(
         )
         paths.append(path)
         details[name] = one_step | {"configuration": label}
-        metrics[name] = headline(one_step, multi)
+        metrics[name] = method_headline(one_step, multi)
         rows += multi
         series.append(predicted)
         longest = [r for r in multi if r["split"] == "test" and r["target"] == "recorded"][-1]

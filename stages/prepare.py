@@ -4,7 +4,8 @@ Reads params.yaml (prepare) and either RAW_DIR/{ident,test}_recorded.csv (prepar
 simulated) or a field log.
 Writes OUT_DIR (data/prepared/): ident.csv, test.csv (cleaned, resampled, with a `segment`
 column), for simulated logs {ident,test}_truth.csv (the noise-free states at the same rows, for
-the scores against the truth); METRICS: rows in, out and per cleaning reason, per log.
+the scores against the truth); METRICS (rows in and out, per log) and beside it details.json
+(rows and cells per cleaning reason).
 """
 
 from pathlib import Path
@@ -14,6 +15,8 @@ from auvid.errors import stage_cli
 from auvid.logformat import read_log, write_log
 from auvid.outputs import staged_dir, write_json
 from auvid.params import load_params
+
+HEADLINE = ["ident_rows_in", "ident_rows_out", "ident_segments", "test_rows_in", "test_rows_out"]
 
 
 def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "params.yaml") -> None:
@@ -45,7 +48,8 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
     with staged_dir(out_dir) as tmp:
         for name, table in tables.items():
             write_log(table, tmp / f"{name}.csv")
-    write_json(metrics_path, metrics)
+    write_json(Path(metrics_path).with_name("details.json"), metrics)
+    write_json(metrics_path, {k: metrics[k] for k in HEADLINE if k in metrics})
     print(
         f"prepare: ident {metrics['ident_rows_in']} -> {len(tables['ident'])} rows "
         f"({tables['ident']['segment'].nunique()} segments), test {len(tables['test'])} rows "

@@ -1,7 +1,7 @@
 """Render reports/REPORT.md and reports/figures/*.png in the paper's format (Sec. 4).
 
-Reads params.yaml and REPORTS_DIR: train_baseline/ (loss.csv, metrics.json), search/
-(episodes.csv, losses.csv, metrics.json), train_hybrid/metrics.json, evaluate/ and compare/
+Reads params.yaml and REPORTS_DIR: train_baseline/ (loss.csv, details.json), search/
+(episodes.csv, losses.csv, summary.json), train_hybrid/details.json, evaluate/ and compare/
 (details.json, multistep.csv, series.csv, trajectories.csv). Writes REPORT (Tables 4, 5 and, for
 a field log, 6, each beside the paper's numbers; per-group and multi-step tables, against the
 recorded states and, for simulated logs, the truth; the run's settings) and FIGURES_DIR
@@ -44,8 +44,8 @@ def main(reports_dir: str, report_path: str, figures_dir: str, params_path="para
             f"report.stretch_s: {params.report.stretch_s} s leaves under two samples of the test "
             f"trajectory ({series['t'].iloc[-1] - t0:.1f} s long); choose a part of it"
         )
-    baseline, search = read("train_baseline/metrics.json"), read("search/metrics.json")
-    hybrid = read("train_hybrid/metrics.json")
+    baseline, search = read("train_baseline/details.json"), read("search/summary.json")
+    hybrid = read("train_hybrid/details.json")
     floor = baseline.get("noise_floor_mse")
     truth = "test_truth_mse" in details["dr"]
 

@@ -4,7 +4,8 @@ Reads params.yaml (seed, train, search, prepare.dt), WINDOWS_DIR/{train,val,test
 only for the scores on each training's MLflow run) and SCALER. Writes MODEL
 (models/best.pt, the best configuration's checkpoint) and OUT_DIR (reports/search/): trials.csv
 (one row per agent step), episodes.csv (the best so far per episode: Table 4), losses.csv
-(per-epoch losses of every configuration: Fig. 8), q_table.csv, best.json and metrics.json; and
+(per-epoch losses of every configuration: Fig. 8), q_table.csv, best.json, summary.json and
+metrics.json (its headline: best val MSE x 1e6, configurations, trained, cached, seconds); and
 MLflow runs: a parent for the search, a nested child per training. Trainings are cached in
 .auvid/ (or $AUVID_STATE) and the search checkpoints every step: run it again after a kill and it
 resumes.
@@ -18,6 +19,7 @@ from pathlib import Path
 import pandas as pd
 
 from auvid.errors import stage_cli
+from auvid.metrics import headline
 from auvid.model import LSTMConfig
 from auvid.outputs import staged_files
 from auvid.params import load_params
@@ -25,7 +27,8 @@ from auvid.scaling import MinMaxScaler
 from auvid.search import episodes_table, finish, loss_table, q_table, run_search
 from auvid.windowing import load_windows
 
-TABLES = ["trials.csv", "episodes.csv", "losses.csv", "q_table.csv", "best.json", "metrics.json"]
+TABLES = ["trials.csv", "episodes.csv", "losses.csv", "q_table.csv", "best.json", "summary.json"]
+HEADLINE = ["best_val_mse", "configurations", "trained", "cached", "search_seconds"]
 
 
 def interrupt(signum: int, frame: object) -> None:
@@ -64,15 +67,17 @@ def main(
         "search_seconds": outcome.seconds,
     }
 
-    with staged_files(model_path, *(Path(out_dir) / name for name in TABLES)) as staged:
-        model_file, files = staged[0], dict(zip(TABLES, staged[1:], strict=True))
+    names = [*TABLES, "metrics.json"]
+    with staged_files(model_path, *(Path(out_dir) / name for name in names)) as staged:
+        model_file, files = staged[0], dict(zip(names, staged[1:], strict=True))
         shutil.copyfile(outcome.cache.model_path(LSTMConfig(**best.config)), model_file)
         pd.DataFrame(outcome.rows).to_csv(files["trials.csv"], index=False)
         episodes_table(outcome).to_csv(files["episodes.csv"], index=False)
         loss_table(outcome).to_csv(files["losses.csv"], index=False)
         q_table(agent).to_csv(files["q_table.csv"], index=False)
         files["best.json"].write_text(json.dumps(summary, indent=2) + "\n")
-        files["metrics.json"].write_text(json.dumps(metrics, indent=2) + "\n")
+        files["summary.json"].write_text(json.dumps(metrics, indent=2) + "\n")
+        files["metrics.json"].write_text(json.dumps(headline(metrics, HEADLINE), indent=2) + "\n")
     finish(outcome, [Path(out_dir) / name for name in TABLES], Path(model_path))
     print(
         f"search: {agent.evaluations} configurations in {agent.episode} episodes and "

@@ -3,7 +3,8 @@
 Reads params.yaml (seed, train, train_baseline, search.space for a `random` configuration;
 simulate.noise and prepare.source for the noise floor), WINDOWS_DIR/{train,val,test}.npz and
 SCALER. Writes MODEL (models/baseline.pt: state dict, configuration, scaler), OUT_DIR
-(reports/train_baseline/): metrics.json and loss.csv (epoch, train_loss, val_loss); and one
+(reports/train_baseline/): details.json (every score), metrics.json (a few headline numbers,
+MSEs x 1e6) and loss.csv (epoch, train_loss, val_loss); and one
 MLflow run in the project store.
 """
 
@@ -16,7 +17,7 @@ from tqdm import tqdm
 
 from auvid.errors import stage_cli
 from auvid.families import Family
-from auvid.metrics import noise_floor_mse
+from auvid.metrics import headline, noise_floor_mse
 from auvid.model import LSTMConfig, random_config
 from auvid.outputs import staged_files
 from auvid.params import load_params
@@ -62,11 +63,14 @@ def main(
     losses = {"train_loss": result.train_loss, "val_loss": result.val_loss}
     epochs = pd.DataFrame({"epoch": range(1, len(result.train_loss) + 1), **losses})
     run_params = config.as_dict() | train.model_dump() | {"seed": params.seed}
-    outputs = [model_path, Path(out_dir) / "loss.csv", Path(out_dir) / "metrics.json"]
-    with staged_files(*outputs) as (model_file, loss_file, metrics_file):  # only if MLflow succeeds
-        save_checkpoint(model_file, result.model, family)
+    names = ["loss.csv", "details.json", "metrics.json"]
+    outputs = [model_path, *(Path(out_dir) / name for name in names)]
+    headline_keys = ["val_mse", "test_mse", "val_mse_linear", "noise_floor_mse", "train_seconds"]
+    with staged_files(*outputs) as (model_file, loss_file, details_file, metrics_file):
+        save_checkpoint(model_file, result.model, family)  # all of them, only if MLflow succeeds
         epochs.to_csv(loss_file, index=False)
-        metrics_file.write_text(json.dumps(metrics, indent=2) + "\n")
+        details_file.write_text(json.dumps(metrics, indent=2) + "\n")
+        metrics_file.write_text(json.dumps(headline(metrics, headline_keys), indent=2) + "\n")
         log_training(
             "train_baseline",
             run_params,

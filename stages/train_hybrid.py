@@ -3,8 +3,9 @@
 Reads params.yaml (seed, train, hybrid, train_baseline.ridge_alpha for its base, prepare.dt),
 WINDOWS_DIR/{train,val,test}.npz, SCALER and SEARCH_BEST (reports/search/best.json: the
 configuration when `hybrid.config: search`). Writes MODEL (models/hybrid.pt: weights,
-configuration, the fitted family, scaler), OUT_DIR (reports/train_hybrid/): metrics.json
-(one-step val and test errors on the 12 normalised changes, train seconds, best epoch) and
+configuration, the fitted family, scaler), OUT_DIR (reports/train_hybrid/): details.json
+(one-step val and test errors on the 12 normalised changes, train seconds, best epoch),
+metrics.json (a few of them, MSEs x 1e6) and
 loss.csv (epoch, train_loss, val_loss in the family's own units); and one MLflow run.
 """
 
@@ -17,6 +18,7 @@ from tqdm import tqdm
 
 from auvid.errors import stage_cli
 from auvid.hybrid import HybridFamily
+from auvid.metrics import headline
 from auvid.model import LSTMConfig
 from auvid.outputs import staged_files
 from auvid.params import load_params
@@ -62,11 +64,14 @@ def main(
     losses = {"train_loss": result.train_loss, "val_loss": result.val_loss}
     epochs = pd.DataFrame({"epoch": range(1, len(result.train_loss) + 1), **losses})
     run_params = config.as_dict() | cfg.model_dump() | asdict(settings) | {"family": "hybrid"}
-    outputs = [model_path, Path(out_dir) / "loss.csv", Path(out_dir) / "metrics.json"]
-    with staged_files(*outputs) as (model_file, loss_file, metrics_file):
+    names = ["loss.csv", "details.json", "metrics.json"]
+    outputs = [model_path, *(Path(out_dir) / name for name in names)]
+    headline_keys = ["val_mse", "test_mse", "best_epoch", "train_seconds"]
+    with staged_files(*outputs) as (model_file, loss_file, details_file, metrics_file):
         save_checkpoint(model_file, result.model, family)
         epochs.to_csv(loss_file, index=False)
-        metrics_file.write_text(json.dumps(metrics, indent=2) + "\n")
+        details_file.write_text(json.dumps(metrics, indent=2) + "\n")
+        metrics_file.write_text(json.dumps(headline(metrics, headline_keys), indent=2) + "\n")
         tags = {"stage": "train_hybrid"}
         log_training(
             "train_hybrid", run_params, losses, metrics, [model_file], result.span, tags=tags

@@ -18,14 +18,13 @@ import pandas as pd
 
 from auvid.errors import AuvidError
 from auvid.families import current_states
-from auvid.metrics import summarize
+from auvid.metrics import headline, summarize
 from auvid.outputs import staged_files
 from auvid.rollout import Predictor, multistep_errors, rollout, start_rows
 from auvid.scaling import MinMaxScaler
 from auvid.vehicle import STATE_NAMES
 from auvid.windowing import TARGET_NAMES, load_windows, state_changes
 
-HEADLINE = ("mae", "mse", "rmse")
 FILES = ("metrics.json", "details.json", "multistep.csv", "series.csv", "trajectories.csv")
 N_PATHS = 4  # open-loop test trajectories drawn in the report, from evenly spaced start points
 SPLITS = {"val": "ident.csv", "test": "test.csv"}  # split: the prepared log its windows come from
@@ -136,16 +135,19 @@ def reference_paths(paths: pd.DataFrame, reference: pd.DataFrame, method: str) -
     return one.assign(method=method, x=xyz[:, 0], y=xyz[:, 1], z=xyz[:, 2])
 
 
-def headline(details: dict, rows: list[dict]) -> dict:
-    """The metrics `dvc metrics show` lists: overall one-step errors and the longest rollout,
-    against the recorded states."""
-    out = {k: v for k, v in details.items() if k.split("_", 1)[1] in HEADLINE}
+def method_headline(details: dict, rows: list[dict]) -> dict:
+    """A method's DVC metrics: its one-step MSE (val, test) and its test position error at the
+    longest horizon, against the recorded states; the rest is in details.json and
+    multistep.csv."""
     longest = max(r["horizon"] for r in rows)
-    for row in rows:
-        if row["horizon"] == longest and row["target"] == "recorded":
-            out[f"{row['split']}_m_h{row['horizon']}"] = row["m_h"]
-            out[f"{row['split']}_position_error_m_h{row['horizon']}"] = row["position_error_m"]
-    return out
+    (row,) = [
+        r
+        for r in rows
+        if r["horizon"] == longest and r["target"] == "recorded" and r["split"] == "test"
+    ]
+    return headline(details, ["val_mse", "test_mse"]) | {
+        f"test_position_error_m_h{longest}": row["position_error_m"]
+    }
 
 
 def true_series(test: pd.DataFrame, series: pd.DataFrame) -> pd.DataFrame:

@@ -32,6 +32,17 @@ def summarize(split: str, pred: np.ndarray, target: np.ndarray, span: np.ndarray
     return out
 
 
+def headline(details: dict[str, float], keys: list[str]) -> dict[str, float]:
+    """A stage's DVC metrics: a handful of its `details`, each MSE in units of 1e-6 (key suffix
+    `_x1e6`) so that `dvc metrics show` and `dvc exp show` print it readably (2.1649e-05 would
+    show as 2e-05 at DVC's default precision)."""
+    return {
+        f"{key}_x1e6" if "mse" in key else key: details[key] * (1e6 if "mse" in key else 1)
+        for key in keys
+        if key in details
+    }
+
+
 def noise_floor_mse(group_std: dict[str, float], span: np.ndarray) -> float:
     """Smallest one-step MSE (normalised units) that white sensor noise, one standard deviation
     per state group, leaves to any model. A recorded change is the true change plus

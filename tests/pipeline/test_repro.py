@@ -21,6 +21,17 @@ def sh(*cmd: str, cwd: Path) -> str:
     return done.stdout
 
 
+def flatten(data: dict) -> dict:
+    out = {}
+    for key, value in data.items():
+        out |= (
+            {f"{key}.{k}": v for k, v in flatten(value).items()}
+            if isinstance(value, dict)
+            else {key: value}
+        )
+    return out
+
+
 def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     project = tmp_path / "project"
     project.mkdir()
@@ -52,15 +63,21 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     with np.load(project / "data/windows/val.npz") as val:
         assert val["inputs"].shape == (140, 10, 12)
     assert (project / "models/baseline.pt").is_file()
-    assert "val_mse" in json.loads((project / "reports/train_baseline/metrics.json").read_text())
+    assert "val_mse_x1e6" in json.loads(
+        (project / "reports/train_baseline/metrics.json").read_text()
+    )
     assert not (project / ".mlflow").exists()  # the test's store, never the project's
     assert (project / "models/best.pt").is_file() and (project / ".auvid/trials").is_dir()
     assert (project / "models/hybrid.pt").is_file()
     assert "## Table 5." in (project / "reports/REPORT.md").read_text()
     shown = sh("dvc", "metrics", "show", cwd=project)
-    for name in ["prepare", "train_baseline", "search", "evaluate", "compare"]:
+    for name in ["prepare", "train_baseline", "search", "train_hybrid", "evaluate", "compare"]:
         assert f"reports/{name}/metrics.json" in shown
-    assert "optimized.val_mse" in shown and "best_val_mse" in shown and "dr.test_m_h20" in shown
+    assert "optimized.val_mse_x1e6" in shown and "best_val_mse_x1e6" in shown
+    assert "dr.test_position_error_m_h20" in shown and "e-0" not in shown  # readable at DVC's
+    every = json.loads(sh("dvc", "metrics", "show", "--json", cwd=project))  # default precision
+    files = next(iter(every.values()))["data"]
+    assert sum(len(flatten(f["data"])) for f in files.values()) <= 50  # a handful per stage
 
     second = sh("dvc", "repro", cwd=project)
     assert "Running stage" not in second

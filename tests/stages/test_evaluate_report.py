@@ -95,11 +95,14 @@ def table_after(text: str, heading: str) -> pd.DataFrame:
 def test_evaluate_and_compare_score_the_same_targets(reported):
     metrics = json.loads((reported / "reports/evaluate/metrics.json").read_text())
     assert set(metrics) == {"unoptimized", "optimized", "hybrid", "ridge", "ridge_structured"}
-    assert {"val_mse", "test_mse", "test_m_h20", "test_position_error_m_h20"} <= set(
-        metrics["optimized"]
-    )
-    baseline = json.loads((reported / "reports/train_baseline/metrics.json").read_text())
-    assert metrics["unoptimized"]["val_mse"] == pytest.approx(baseline["val_mse"], rel=1e-5)
+    assert set(metrics["optimized"]) == {
+        "val_mse_x1e6",
+        "test_mse_x1e6",
+        "test_position_error_m_h20",
+    }
+    baseline = json.loads((reported / "reports/train_baseline/details.json").read_text())
+    unoptimized = metrics["unoptimized"]["val_mse_x1e6"] / 1e6
+    assert unoptimized == pytest.approx(baseline["val_mse"], rel=1e-5)
     multi = pd.concat(
         [pd.read_csv(reported / f"reports/{s}/multistep.csv") for s in ("evaluate", "compare")]
     )

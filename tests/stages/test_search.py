@@ -29,9 +29,14 @@ def trials(folder) -> pd.DataFrame:
 def test_search_writes_every_output_and_a_run_per_training(built, mlflow_store):
     assert run_stage(search.main, *ARGS) == 0
     table = trials(built)
-    metrics = json.loads((built / "reports/search/metrics.json").read_text())
+    headline = json.loads((built / "reports/search/metrics.json").read_text())
+    metrics = json.loads((built / "reports/search/summary.json").read_text())
     best = json.loads((built / "reports/search/best.json").read_text())
     assert metrics["configurations"] == 5 and metrics["trained"] == 5 and metrics["cached"] == 0
+    assert headline["best_val_mse_x1e6"] == pytest.approx(1e6 * metrics["best_val_mse"])
+    assert set(headline) == {"best_val_mse_x1e6", "configurations", "trained", "cached"} | {
+        "search_seconds"
+    }
     assert table["configuration"].nunique() == 5 and len(table) == metrics["steps"] + 1
     assert table["best_mse"].is_monotonic_decreasing
     assert best["val_mse"] == table["val_mse"].min() == metrics["best_val_mse"]

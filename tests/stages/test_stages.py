@@ -45,7 +45,7 @@ def test_same_seed_same_data(built, tmp_path):
 def test_a_field_log_is_cleaned_and_its_tail_held_out(built):
     write_params(built / "params.yaml", **{"prepare.source": "data/raw/ident_faulty.csv"})
     assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 0
-    metrics = json.loads((built / "reports/prepare/metrics.json").read_text())
+    metrics = json.loads((built / "reports/prepare/details.json").read_text())
     injected = json.loads((built / "data/raw/ident_faulty.json").read_text())["counts"]
     assert metrics["ident_duplicate_rows"] == injected["duplicate"]
     assert metrics["ident_nan_rows"] == injected["dropout"]

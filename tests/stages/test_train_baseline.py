@@ -35,7 +35,11 @@ def test_train_baseline_writes_every_output_and_one_mlflow_run(built, mlflow_sto
     model, family = load_checkpoint(built / "models/baseline.pt", "lstm")
     assert model.config.label == "(16, 16, 32, 10)"
     assert family.scaler.columns[:3] == ("x", "y", "z")
-    metrics = json.loads((built / "reports/train_baseline/metrics.json").read_text())
+    metrics = json.loads((built / "reports/train_baseline/details.json").read_text())
+    headline = json.loads((built / "reports/train_baseline/metrics.json").read_text())
+    assert (
+        headline["val_mse_x1e6"] == pytest.approx(1e6 * metrics["val_mse"]) and len(headline) == 5
+    )
     for key in REQUIRED:
         assert isinstance(metrics[key], float), key
     assert 0 < metrics["noise_floor_mse"] < metrics["val_mse_zero_change"]
