@@ -130,6 +130,7 @@ stages:
       - src/auvid/rollout.py
       - src/auvid/scaling.py
       - src/auvid/search.py
+      - src/auvid/sources.py
       - src/auvid/tracking.py
       - src/auvid/training.py
       - src/auvid/trialcache.py

@@ -16,9 +16,10 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from auvid import families, hybrid, kinematics, metrics, model, training
+from auvid import training
 from auvid.model import LSTMConfig
 from auvid.outputs import write_json
+from auvid.sources import import_closure
 from auvid.tracking import project_root
 
 
@@ -42,11 +43,12 @@ def data_fingerprint(*splits: dict[str, np.ndarray]) -> str:
 
 
 def code_fingerprint() -> str:
-    """A hash of the code a cached training and its scores depend on (network, families,
-    kinematics, trainer, metrics) and the torch version: a change to any makes every cached
-    training stale."""
-    modules = (model, families, hybrid, kinematics, training, metrics)
-    sources = [Path(module.__file__).read_bytes() for module in modules]
+    """A hash of the code a cached training and its scores depend on (the trainer and every
+    auvid module it imports: network, families, metrics...) and the torch version: a change to
+    any makes every cached training stale."""
+    trainer = Path(training.__file__)
+    modules = sorted(import_closure(trainer) | {"training"})
+    sources = [(trainer.parent / f"{name}.py").read_bytes() for name in modules]
     return hashlib.sha256(b"".join(sources) + torch.__version__.encode()).hexdigest()[:20]
 
 

@@ -2,9 +2,6 @@
 and exactly the params it reads, so that editing a module or a param re-runs exactly the stages
 that use it."""
 
-import ast
-from pathlib import Path
-
 import stage_scripts
 import yaml
 from helpers import REPO
@@ -12,27 +9,7 @@ from pydantic import BaseModel
 
 from auvid.errors import run_stage
 from auvid.params import load_params
-
-
-def auvid_imports(path: Path) -> set[str]:
-    found = set()
-    for node in ast.walk(ast.parse(path.read_text())):
-        names = [node.module] if isinstance(node, ast.ImportFrom) and node.module else []
-        names += [a.name for a in node.names] if isinstance(node, ast.Import) else []
-        if isinstance(node, ast.ImportFrom) and node.module == "auvid":  # from auvid import x
-            names += [f"auvid.{a.name}" for a in node.names]
-        found |= {n.split(".")[1] for n in names if n.startswith("auvid.")}
-    return found
-
-
-def import_closure(script: Path) -> set[str]:
-    seen, todo = set(), list(auvid_imports(script))
-    while todo:
-        module = todo.pop()
-        if module not in seen:
-            seen.add(module)
-            todo += auvid_imports(REPO / "src/auvid" / f"{module}.py")
-    return seen
+from auvid.sources import import_closure
 
 
 def test_every_stage_depends_on_the_modules_it_imports():
