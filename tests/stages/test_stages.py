@@ -5,12 +5,16 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-from helpers import snapshot, write_params
+from helpers import REPO, snapshot, write_params
 from stage_scripts import prepare, simulate, window
 
+from auvid.cleaning import clean_log
 from auvid.errors import run_stage
+from auvid.logformat import read_log, write_log
+from auvid.params import load_params
 from auvid.scaling import MinMaxScaler
-from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
+from auvid.simulation import add_sensor_noise, simulate_trial
+from auvid.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
 
 
 def test_the_three_stages_write_their_outputs(built):
@@ -51,6 +55,36 @@ def test_a_field_log_is_cleaned_and_its_tail_held_out(built):
     assert metrics["ident_nan_rows"] == injected["dropout"]
     test = pd.read_csv(built / "data/prepared/test.csv")
     assert len(test) == pytest.approx(0.2 * 400, abs=1)
+
+
+def test_the_simulators_noise_free_logs_are_not_repaired(built):
+    cfg = load_params(built / "params.yaml").prepare
+    for name in ["ident_truth", "test_truth"]:
+        _, counts = clean_log(read_log(built / f"data/raw/{name}.csv"), cfg)
+        assert counts["frozen_cells"] == counts["spike_cells"] == counts["repaired_rows"] == 0
+
+
+def test_a_5000_row_field_log_runs_through_with_the_default_split(built):
+    params = load_params(REPO / "params.yaml")
+    rng = np.random.default_rng(11)
+    truth = simulate_trial(VehicleModel(), params.simulate, 5000, rng, "field")
+    (built / "data/external").mkdir(parents=True, exist_ok=True)
+    write_log(
+        add_sensor_noise(truth, params.simulate.noise, rng), built / "data/external/trial.csv"
+    )
+    write_params(  # the default split and windows; the tiny params elsewhere
+        built / "params.yaml",
+        **{"prepare.source": "data/external/trial.csv", "window.n_train": "paper"},
+        **{"search.space.time_step": params.search.space.time_step},
+    )
+    assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 0
+    assert run_stage(window.main, "data/prepared", "data/windows") == 0
+    with (
+        np.load(built / "data/windows/train.npz") as train,
+        np.load(built / "data/windows/val.npz") as val,
+    ):
+        n_train, n_val = len(train["targets"]), len(val["targets"])
+    assert n_train == round((n_train + n_val) * 4000 / 4990) and n_val > 0
 
 
 @pytest.mark.parametrize(
