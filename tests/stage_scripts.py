@@ -15,3 +15,33 @@ train_hybrid = importlib.import_module("train_hybrid")
 evaluate = importlib.import_module("evaluate")
 compare = importlib.import_module("compare")
 report = importlib.import_module("report")
+
+STAGE_ARGS = {  # each stage's paths, in pipeline order, as in dvc.yaml
+    "simulate": ["data/raw"],
+    "prepare": ["data/raw", "data/prepared", "reports/prepare/metrics.json"],
+    "window": ["data/prepared", "data/windows"],
+    "train_baseline": [
+        "data/windows",
+        "data/windows/scaler.json",
+        "models/baseline.pt",
+        "reports/train_baseline",
+    ],
+    "search": ["data/windows", "data/windows/scaler.json", "models/best.pt", "reports/search"],
+    "train_hybrid": [
+        "data/windows",
+        "data/windows/scaler.json",
+        "reports/search/best.json",
+        "models/hybrid.pt",
+        "reports/train_hybrid",
+    ],
+    "evaluate": [
+        "data/windows",
+        "data/prepared",
+        "models/baseline.pt",
+        "models/best.pt",
+        "models/hybrid.pt",
+        "reports/evaluate",
+    ],
+    "compare": ["data/windows", "data/prepared", "reports/compare"],
+    "report": ["reports", "reports/REPORT.md", "reports/figures"],
+}

@@ -6,6 +6,7 @@ import stage_scripts
 import yaml
 from helpers import REPO
 from pydantic import BaseModel
+from stage_scripts import STAGE_ARGS
 
 from auvid.errors import run_stage
 from auvid.params import load_params
@@ -43,35 +44,6 @@ class Recorder:
         return value
 
 
-STAGE_ARGS = {  # as in dvc.yaml
-    "simulate": ["data/raw"],
-    "prepare": ["data/raw", "data/prepared", "reports/prepare/metrics.json"],
-    "window": ["data/prepared", "data/windows"],
-    "train_baseline": [
-        "data/windows",
-        "data/windows/scaler.json",
-        "models/baseline.pt",
-        "reports/train_baseline",
-    ],
-    "search": ["data/windows", "data/windows/scaler.json", "models/best.pt", "reports/search"],
-    "train_hybrid": [
-        "data/windows",
-        "data/windows/scaler.json",
-        "reports/search/best.json",
-        "models/hybrid.pt",
-        "reports/train_hybrid",
-    ],
-    "evaluate": [
-        "data/windows",
-        "data/prepared",
-        "models/baseline.pt",
-        "models/best.pt",
-        "models/hybrid.pt",
-        "reports/evaluate",
-    ],
-    "compare": ["data/windows", "data/prepared", "reports/compare"],
-    "report": ["reports", "reports/REPORT.md", "reports/figures"],
-}
 # Read only under other settings than the tiny params': the grid for a `random` baseline.
 CONDITIONAL = {"train_baseline": {"search.space"}}
 

@@ -6,17 +6,9 @@ import re
 
 import pandas as pd
 import pytest
+import stage_scripts
 from helpers import write_params
-from stage_scripts import (
-    compare,
-    evaluate,
-    prepare,
-    report,
-    search,
-    train_baseline,
-    train_hybrid,
-    window,
-)
+from stage_scripts import STAGE_ARGS, compare, prepare, report, window
 
 from auvid.errors import run_stage
 from auvid.reporting import STATE_FIGURES, reduction
@@ -35,41 +27,8 @@ FIGURES = {
 
 
 def run_after_window(folder) -> None:
-    steps = [
-        (
-            train_baseline.main,
-            "data/windows",
-            "data/windows/scaler.json",
-            "models/baseline.pt",
-            "reports/train_baseline",
-        ),
-        (
-            search.main,
-            "data/windows",
-            "data/windows/scaler.json",
-            "models/best.pt",
-            "reports/search",
-        ),
-        (
-            train_hybrid.main,
-            "data/windows",
-            "data/windows/scaler.json",
-            "reports/search/best.json",
-            "models/hybrid.pt",
-            "reports/train_hybrid",
-        ),
-        (
-            evaluate.main,
-            "data/windows",
-            "data/prepared",
-            "models/baseline.pt",
-            "models/best.pt",
-            "models/hybrid.pt",
-            "reports/evaluate",
-        ),
-        (compare.main, "data/windows", "data/prepared", "reports/compare"),
-        (report.main, "reports", "reports/REPORT.md", "reports/figures"),
-    ]
+    after = list(STAGE_ARGS)[list(STAGE_ARGS).index("window") + 1 :]
+    steps = [(getattr(stage_scripts, name).main, *STAGE_ARGS[name]) for name in after]
     for main, *args in steps:
         assert run_stage(main, *args) == 0, main.__module__
 
