@@ -12,7 +12,7 @@ import argparse
 
 import numpy as np
 
-from auvid.qlearning import AgentSettings, Grid, QSearch
+from auvid.qlearning import AgentSettings, Grid, QSearch, run
 
 GRID = Grid(
     {
@@ -54,11 +54,20 @@ def main() -> None:
         optimum = int(np.argmin(rewards))
         for name, (actions, start, steps) in AGENTS.items():
             settings = AgentSettings(
-                actions, start, 0.5, 0.5, 1.0, 0.1, 0.7, steps, args.budget, 10_000, 0
+                actions=actions,
+                start=start,
+                alpha=0.5,
+                gamma=0.5,
+                epsilon_start=1.0,
+                epsilon_end=0.1,
+                epsilon_decay=0.7,
+                steps_per_episode=steps,
+                max_trainings=args.budget,
+                max_episodes=10_000,
+                replay=0,
             )
             agent = QSearch(GRID, settings, seed)
-            while not agent.done():
-                agent.advance(rewards.__getitem__)
+            run(agent, rewards.__getitem__)
             results[name].append(evaluations(list(agent.mse), optimum, args.budget))
         order = list(np.random.default_rng(seed).permutation(GRID.size)[: args.budget])
         results["random search"].append(evaluations(order, optimum, args.budget))

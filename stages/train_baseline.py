@@ -13,7 +13,6 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from tqdm import tqdm
 
 from auvid.errors import stage_cli
 from auvid.families import Family
@@ -24,7 +23,7 @@ from auvid.params import load_params
 from auvid.reference import reference_metrics
 from auvid.scaling import MinMaxScaler
 from auvid.tracking import log_training
-from auvid.training import save_checkpoint, split_scores, train_model, train_settings
+from auvid.training import save_checkpoint, split_scores, train_settings, train_with_bar
 from auvid.windowing import TARGET_NAMES, load_windows
 
 
@@ -45,13 +44,7 @@ def main(
     settings = train_settings(params)
     family = Family.fit(splits["train"], scaler, params.prepare.dt)
 
-    with tqdm(total=settings.epochs, desc=f"train_baseline {config.label}", unit="epoch") as bar:
-
-        def progress(epoch: int, train_loss: float, val_loss: float) -> None:
-            bar.set_postfix(train=f"{train_loss:.3g}", val=f"{val_loss:.3g}")
-            bar.update()
-
-        result = train_model(family, config, splits["train"], splits["val"], settings, progress)
+    result = train_with_bar(family, config, splits, settings, f"train_baseline {config.label}")
 
     metrics = split_scores(result.model, family, splits)
     metrics |= reference_metrics(splits, config.time_step, cfg.ridge_alpha, span)

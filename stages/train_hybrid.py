@@ -14,7 +14,6 @@ from dataclasses import asdict
 from pathlib import Path
 
 import pandas as pd
-from tqdm import tqdm
 
 from auvid.errors import stage_cli
 from auvid.hybrid import HybridFamily
@@ -24,7 +23,7 @@ from auvid.outputs import staged_files
 from auvid.params import load_params
 from auvid.scaling import MinMaxScaler
 from auvid.tracking import log_training
-from auvid.training import save_checkpoint, split_scores, train_model, train_settings
+from auvid.training import save_checkpoint, split_scores, train_settings, train_with_bar
 from auvid.windowing import load_windows
 
 
@@ -50,13 +49,7 @@ def main(
     )
     settings = train_settings(params, epochs=cfg.epochs, patience=cfg.patience)
 
-    with tqdm(total=settings.epochs, desc=f"train_hybrid {config.label}", unit="epoch") as bar:
-
-        def progress(epoch: int, train_loss: float, val_loss: float) -> None:
-            bar.set_postfix(train=f"{train_loss:.3g}", val=f"{val_loss:.3g}")
-            bar.update()
-
-        result = train_model(family, config, splits["train"], splits["val"], settings, progress)
+    result = train_with_bar(family, config, splits, settings, f"train_hybrid {config.label}")
 
     metrics = split_scores(result.model, family, splits)
     metrics |= {"train_seconds": result.seconds, "best_epoch": result.best_epoch}

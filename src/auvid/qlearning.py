@@ -1,8 +1,10 @@
 """The paper's improved Q-learning hyperparameter search (Sec. 3.3, Eq. 26-27), as a pure state
-machine: no torch, no MLflow. It moves through a grid of configurations and asks a callback for
-the validation MSE of each configuration it reaches the first time; everything it knows (Q table,
-random generator, evaluations, position) is one JSON-able dict, so a search can stop after any
-step and resume exactly.
+machine: no torch, no MLflow. It moves through a grid of configurations and is driven by ask and
+tell, as Optuna's optimizers are: `ask()` gives the next configuration to evaluate (making, on
+the way, the moves to configurations it has evaluated before, which cost nothing: `revisits`),
+`tell(state, mse)` its validation MSE. Everything it knows (Q table, random generator,
+evaluations, position, the move it waits on) is one JSON-able dict, so a search can stop after
+any step and resume exactly.
 
 - State: a configuration, as its flat index into the grid.
 - Actions: `any` (the paper's literal reading: the action space is the state space, an action
@@ -16,6 +18,7 @@ step and resume exactly.
   nothing new makes the next one start at a random configuration not yet evaluated.
 """
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -91,6 +94,8 @@ class QSearch:
         self.state: int | None = None
         self.found_new = False  # in the current episode
         self.scale = 1.0  # the first configuration's MSE
+        self.pending: tuple | None = None  # the planned move: (state, action, next, epsilon)
+        self.revisits: list[Step] = []  # moves ask() made without an evaluation
 
     # -- the budget --------------------------------------------------------------------------
     @property
@@ -176,25 +181,47 @@ class QSearch:
             self.state = self.best
         self.found_new = False
 
-    def advance(self, evaluate: Callable[[int], float]) -> Step:
-        """Make one move (starting an episode first when the last one is over) and return it;
-        `evaluate(state)` is called only for a configuration not evaluated before."""
+    def ask(self) -> int | None:
+        """The next configuration (state) to evaluate, or None when the search is done. Moves to
+        configurations evaluated before are completed on the way and queued in `revisits`."""
+        while self.pending is None or self.pending[2] in self.mse:
+            if self.pending is not None:
+                self.revisits.append(self._complete(self.mse[self.pending[2]], new=False))
+            if self.done():
+                return None
+            self._plan()
+        return self.pending[2]
+
+    def tell(self, state: int, mse: float) -> Step:
+        """The validation MSE of the configuration `ask()` returned; the move it completes."""
+        if self.pending is None or self.pending[2] != state:
+            raise ValueError(f"tell({state}): not the configuration ask() returned")
+        return self._complete(float(mse), new=True)
+
+    def pop_revisits(self) -> list[Step]:
+        steps, self.revisits = self.revisits, []
+        return steps
+
+    def _plan(self) -> None:
+        """Choose the next move, starting an episode when the last one is over."""
         if self.state is None or self.step >= self.settings.steps_per_episode:
             self.start_episode()
-            if self.episode == 1:  # the first configuration sets the reward scale
-                self.mse[self.state] = float(evaluate(self.state))
-                self.scale = self.mse[self.state] or 1.0  # (a zero MSE would divide by zero)
-                self.found_new = True
-                return self._record(None, None, self.state, float("nan"), True)
+            if self.episode == 1:  # the first configuration: no move, it sets the reward scale
+                self.pending = (None, None, self.state, math.nan)
+                return
         epsilon = self.epsilon()
-        state = self.state
-        action = self.choose(state, epsilon)
-        next_state = self.move(state, action)
-        new = next_state not in self.mse
-        self.step, self.steps = self.step + 1, self.steps + 1  # (numbered before evaluating)
+        action = self.choose(self.state, epsilon)
+        self.step, self.steps = self.step + 1, self.steps + 1
+        self.pending = (self.state, action, self.move(self.state, action), epsilon)
+
+    def _complete(self, mse: float, new: bool) -> Step:
+        (state, action, next_state, epsilon), self.pending = self.pending, None
         if new:
-            self.mse[next_state] = float(evaluate(next_state))
+            self.mse[next_state] = mse
             self.found_new = True
+        if action is None:
+            self.scale = mse or 1.0  # (a zero MSE would divide by zero)
+            return self._record(None, None, next_state, epsilon, True)
         reward = -self.mse[next_state] / self.scale
         self.update(state, action, reward, next_state)
         self.transitions.append((state, action, reward, next_state))
@@ -229,6 +256,7 @@ class QSearch:
             "transitions": self.transitions,
             "position": [self.episode, self.step, self.steps, self.state, self.found_new],
             "scale": self.scale,
+            "pending": None if self.pending is None else list(self.pending),
         }
 
     def load_state_dict(self, data: dict) -> None:
@@ -238,3 +266,15 @@ class QSearch:
         self.transitions = [tuple(t) for t in data["transitions"]]
         self.episode, self.step, self.steps, self.state, self.found_new = data["position"]
         self.scale = data["scale"]
+        self.pending = None if data["pending"] is None else tuple(data["pending"])
+
+
+def run(agent: QSearch, evaluate: Callable[[int], float]) -> list[Step]:
+    """Drive an agent by ask and tell to its end; every step, revisits included, in order."""
+    steps = []
+    while True:
+        state = agent.ask()
+        steps += agent.pop_revisits()
+        if state is None:
+            return steps
+        steps.append(agent.tell(state, evaluate(state)))

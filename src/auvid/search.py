@@ -111,7 +111,8 @@ def run_search(
     bar = tqdm(total=budget, initial=agent.evaluations, desc="search", unit="training")
     trained_now, start, earlier = 0, time.perf_counter(), saved["seconds"] if saved else 0.0
 
-    def evaluate(state: int) -> float:
+    def objective(state: int) -> float:
+        """The validation MSE of a configuration: from the cache, or trained (and logged)."""
         nonlocal trained_now
         config = LSTMConfig(**grid.config(state))
         trial = cache.get(config)
@@ -148,23 +149,24 @@ def run_search(
         trials[state] = trial
         return trial.metrics["val_mse"]
 
+    def record(step: Step) -> None:
+        """A row of trials.csv, the parent's step metrics, and the checkpoint."""
+        rows.append(trial_row(agent, step, trials[step.next_state], parent))
+        log_step(parent, len(rows) - 1, {"reward": step.reward, "best_mse": step.best_mse})
+        seconds = earlier + time.perf_counter() - start
+        saved = {"parent_run_id": parent, "agent": agent.state_dict(), "rows": rows}
+        write_json(checkpoint, saved | {"seconds": seconds})
+        bar.update(int(step.new))
+        bar.set_postfix_str(f"episode {step.episode} step {step.step} best {step.best_mse:.3g}")
+
     try:
-        while not agent.done():
-            step = agent.advance(evaluate)
-            rows.append(trial_row(agent, step, trials[step.next_state], parent))
-            log_step(parent, agent.steps, {"reward": step.reward, "best_mse": step.best_mse})
-            seconds = earlier + time.perf_counter() - start
-            write_json(
-                checkpoint,
-                {
-                    "parent_run_id": parent,
-                    "agent": agent.state_dict(),
-                    "rows": rows,
-                    "seconds": seconds,
-                },
-            )
-            bar.update(int(step.new))
-            bar.set_postfix_str(f"episode {step.episode} step {step.step} best {step.best_mse:.3g}")
+        while True:  # ask and tell; the moves to configurations evaluated before cost nothing
+            state = agent.ask()
+            for step in agent.pop_revisits():
+                record(step)
+            if state is None:
+                break
+            record(agent.tell(state, objective(state)))
     except BaseException as exc:  # Ctrl-C, a kill signal Python sees, or an error
         bar.close()
         with contextlib.suppress(AuvidError):  # keep the first error, not the store's

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
+from tqdm import tqdm
 
 from auvid.errors import AuvidError
 from auvid.families import Family, current_states, family_class
@@ -211,6 +212,23 @@ def train_model(
     scores = error_metrics(result.val_predictions, val["targets"])
     result.metrics = {f"val_{name}": value for name, value in scores.items()}
     return result
+
+
+def train_with_bar(
+    family: Family,
+    config: LSTMConfig,
+    splits: dict[str, dict[str, np.ndarray]],
+    settings: TrainSettings,
+    desc: str,
+) -> TrainResult:
+    """`train_model` on the train and val splits, with a progress bar of epochs and losses."""
+    with tqdm(total=settings.epochs, desc=desc, unit="epoch") as bar:
+
+        def progress(epoch: int, train_loss: float, val_loss: float) -> None:
+            bar.set_postfix(train=f"{train_loss:.3g}", val=f"{val_loss:.3g}")
+            bar.update()
+
+        return train_model(family, config, splits["train"], splits["val"], settings, progress)
 
 
 def save_checkpoint(path: str | Path, model: IdentificationLSTM, family: Family) -> None:

@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from auvid.qlearning import STAY, AgentSettings, Grid, QSearch
+from auvid.qlearning import STAY, AgentSettings, Grid, QSearch, run
 
 GRID = Grid({"n_n1": [50, 100, 150, 200], "n_n2": [50, 100, 150, 200],
              "batch_size": [8, 16, 32, 64], "time_step": [5, 10, 15, 20]})  # fmt: skip
@@ -33,8 +33,7 @@ def synthetic_table(seed: int) -> np.ndarray:
 def evaluations_to_optimum(agent: QSearch, table: np.ndarray) -> int:
     """Run the agent to the end of its budget; the number of evaluations at which it first
     evaluated the optimum (budget + 1 when it never did)."""
-    while not agent.done():
-        agent.advance(lambda state: table[state])
+    run(agent, table.__getitem__)
     order = list(agent.mse)
     optimum = int(np.argmin(table))
     return order.index(optimum) + 1 if optimum in order else agent.settings.max_trainings + 1
@@ -84,9 +83,8 @@ def test_neighbour_actions_stay_on_the_grid():
 def test_any_actions_are_the_state_space():
     agent = QSearch(GRID, settings(actions="any", steps_per_episode=1), seed=0)
     assert len(agent.actions(17)) == GRID.size and agent.move(17, 200) == 200
-    table = synthetic_table(0)
-    while not agent.done():
-        agent.advance(lambda state: table[state])
+    steps = run(agent, synthetic_table(0).__getitem__)
+    assert len(steps) == agent.steps + 1  # every move, and the first configuration
     # Q at zero and negative rewards: the greedy choice is any configuration not yet tried.
     assert len(agent.mse) == 60 and agent.steps >= 59
 
@@ -97,8 +95,10 @@ def test_checkpoint_resume_is_exact(actions):
     whole = QSearch(GRID, settings(actions=actions, max_trainings=40), seed=7)
     evaluations_to_optimum(whole, table)
     first = QSearch(GRID, settings(actions=actions, max_trainings=40), seed=7)
-    for _ in range(15):
-        first.advance(lambda state: table[state])
+    for _ in range(8):
+        state = first.ask()
+        first.tell(state, table[state])
+    first.ask()  # a move planned, its training cut short: the checkpoint holds it
     resumed = QSearch(GRID, settings(actions=actions, max_trainings=40), seed=99)
     resumed.load_state_dict(json.loads(json.dumps(first.state_dict())))  # as saved
     evaluations_to_optimum(resumed, table)
@@ -107,7 +107,7 @@ def test_checkpoint_resume_is_exact(actions):
 
 def test_a_stuck_episode_restarts_at_an_unvisited_configuration():
     agent = QSearch(GRID, settings(), seed=0)
-    agent.advance(lambda state: 1.0)
+    agent.tell(agent.ask(), 1.0)
     agent.step, agent.found_new = agent.settings.steps_per_episode, False
     agent.start_episode()
     assert agent.state not in agent.mse
@@ -127,3 +127,17 @@ def test_neighbour_best_start_finds_the_optimum_and_beats_random_starts():
     ]
     assert sum(n <= 40 for n in best) >= 40
     assert np.mean(best) <= np.mean(plain)
+
+
+def test_ask_and_tell():
+    agent = QSearch(GRID, settings(), seed=4)
+    state = agent.ask()
+    assert agent.ask() == state  # asked again before the answer: the same configuration
+    with pytest.raises(ValueError, match="not the configuration ask"):
+        agent.tell((state + 1) % GRID.size, 1.0)
+    first = agent.tell(state, 2.0)
+    assert first.new and first.action is None and agent.scale == 2.0
+    table = synthetic_table(4)
+    steps = [first] + run(agent, table.__getitem__)
+    assert sum(step.new for step in steps) == agent.evaluations == 60
+    assert [s.next_state for s in steps if s.new] == list(agent.mse)
