@@ -336,6 +336,7 @@ stages:
       - hybrid
       - evaluate
       - report
+      - table
     outs:
       - reports/REPORT.md:
           cache: false

@@ -99,3 +99,8 @@ evaluate:
 
 report:
   stretch_s: [0.0, 60.0]   # part of the test trajectory drawn in Figures 10-13, s from its start
+
+table:                     # the exhaustive table of the grid: dvc repro benchmarks/hpo/dvc.yaml
+  seeds: [2022, 1, 2]      # every configuration of search.space is trained once per seed
+  workers: 0               # local Ray workers (one CPU and one torch thread each); 0: one per core
+  address: null            # an existing Ray cluster, e.g. 10.0.0.1:6379 (RAY_ADDRESS overrides)

@@ -193,6 +193,12 @@ class Search(Section):
     replay: Annotated[int, Field(ge=0)]
 
 
+class Table(Section):
+    seeds: Annotated[list[Annotated[int, Field(ge=0)]], Field(min_length=1)]
+    workers: Annotated[int, Field(ge=0)]  # local Ray workers; 0: one per core
+    address: str | None  # an existing Ray cluster; RAY_ADDRESS overrides
+
+
 class Evaluate(Section):
     horizons: Annotated[list[Annotated[int, Field(ge=1)]], Field(min_length=1)]
 
@@ -221,6 +227,7 @@ class Params(Section):
     hybrid: Hybrid
     evaluate: Evaluate
     report: Report
+    table: Table
 
     @model_validator(mode="after")
     def _windows_fit(self) -> "Params":

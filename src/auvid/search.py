@@ -28,20 +28,13 @@ from auvid.qlearning import AgentSettings, Grid, QSearch, Step
 from auvid.scaling import MinMaxScaler
 from auvid.tracking import add_artifacts, close_parent, log_step, log_training, open_parent
 from auvid.training import (
-    pick_device,
+    TrainResult,
     save_checkpoint,
     split_scores,
     train_model,
     train_settings,
 )
-from auvid.trialcache import (
-    Trial,
-    TrialCache,
-    code_fingerprint,
-    data_fingerprint,
-    digest,
-    state_folder,
-)
+from auvid.trialcache import Trial, TrialCache, digest, state_folder, trial_cache
 
 
 @dataclass
@@ -86,16 +79,9 @@ def run_search(
     train = params.train
     settings = train_settings(params)
     family = Family.fit(splits["train"], scaler, params.prepare.dt)
-    context = train.model_dump() | {
-        "seed": params.seed,
-        "device": pick_device(train.device).type,
-        "family": family.settings(),
-        "code": code_fingerprint(),
-    }
-    fingerprint = data_fingerprint(splits["train"], splits["val"])
     state_dir = Path(state_dir or state_folder())
-    cache = TrialCache(state_dir / "trials", fingerprint, context)
-    key = digest({"search": params.search.model_dump(), "data": fingerprint, **context})
+    cache = trial_cache(train, params.seed, family, splits, state_dir)
+    key = digest({"search": params.search.model_dump(), **cache.context})
     checkpoint = state_dir / "searches" / f"{key}.json"
 
     grid = Grid(params.search.space.model_dump())
@@ -122,29 +108,8 @@ def run_search(
                 bar.set_postfix_str(f"{config.label} epoch {epoch}/{train.epochs}")
 
             result = train_model(family, config, splits["train"], splits["val"], settings, progress)
-            save_checkpoint(cache.model_path(config), result.model, family)
-            run_id = log_training(
-                config.label,
-                config.as_dict() | context,
-                {"train_loss": result.train_loss, "val_loss": result.val_loss},
-                split_scores(result.model, family, splits)
-                | {"train_seconds": result.seconds, "best_epoch": result.best_epoch},
-                [],
-                result.span,
-                tags={"episode": str(agent.episode), "step": str(agent.step), "stage": "search"},
-                parent_run_id=parent,
-            )
-            trial = Trial(
-                config.as_dict(),
-                result.train_loss,
-                result.val_loss,
-                result.metrics,
-                result.best_epoch,
-                result.seconds,
-                run_id,
-                parent,
-            )
-            cache.put(config, trial)
+            tags = {"episode": str(agent.episode), "step": str(agent.step), "stage": "search"}
+            trial = store_training(cache, family, config, result, splits, tags, parent)
             trained_now += 1
         trials[state] = trial
         return trial.metrics["val_mse"]
@@ -182,6 +147,44 @@ def run_search(
     return SearchOutcome(
         agent, rows, trials, cache, family, checkpoint, parent, seconds, trained_now
     )
+
+
+def store_training(
+    cache: TrialCache,
+    family: Family,
+    config: LSTMConfig,
+    result: TrainResult,
+    splits: dict[str, dict[str, np.ndarray]],
+    tags: dict[str, str],
+    parent_run_id: str,
+) -> Trial:
+    """A finished training into the trial cache (checkpoint, then the record) and MLflow (a run
+    nested under the search's or the table's, with the training's own start and end)."""
+    save_checkpoint(cache.model_path(config), result.model, family)
+    scores = split_scores(result.model, family, splits)
+    run_id = log_training(
+        config.label,
+        config.as_dict() | cache.context,
+        {"train_loss": result.train_loss, "val_loss": result.val_loss},
+        scores | {"train_seconds": result.seconds, "best_epoch": result.best_epoch},
+        [],
+        result.span,
+        tags=tags,
+        parent_run_id=parent_run_id,
+    )
+    trial = Trial(
+        config=config.as_dict(),
+        train_loss=result.train_loss,
+        val_loss=result.val_loss,
+        metrics=result.metrics,
+        best_epoch=result.best_epoch,
+        seconds=result.seconds,
+        run_id=run_id,
+        parent_run_id=parent_run_id,
+        scores=scores,
+    )
+    cache.put(config, trial)
+    return trial
 
 
 def finish(outcome: SearchOutcome, artifacts: list[Path], model: Path) -> None:

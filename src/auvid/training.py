@@ -66,13 +66,15 @@ class TrainResult:
 
 def pick_device(name: str) -> torch.device:
     """`auto` is CUDA when present, else the CPU with one thread per core (at most 8: the
-    matrices of this model are too small to feed more)."""
+    matrices of this model are too small to feed more), or OMP_NUM_THREADS where that is set
+    (Ray sets it to a worker's CPU share)."""
     if name == "cuda" and not torch.cuda.is_available():
         raise AuvidError("train.device: cuda, but no CUDA device is available; use auto or cpu")
     if name == "auto":
         name = "cuda" if torch.cuda.is_available() else "cpu"
     if name == "cpu":
-        torch.set_num_threads(max(1, min(len(os.sched_getaffinity(0)), 8)))
+        cores = min(len(os.sched_getaffinity(0)), 8)
+        torch.set_num_threads(max(1, int(os.environ.get("OMP_NUM_THREADS") or cores)))
     else:  # same seed, same numbers on a GPU too, at some cost in speed
         torch.backends.cudnn.deterministic = True
         torch.backends.cudnn.benchmark = False

@@ -10,15 +10,17 @@ the MLflow run that trained it), written last, so that an entry cut short by a k
 import hashlib
 import json
 import os
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
 import torch
 
 from auvid import training
+from auvid.families import Family
 from auvid.model import LSTMConfig
 from auvid.outputs import write_json
+from auvid.params import Train
 from auvid.sources import import_closure
 from auvid.tracking import project_root
 
@@ -61,7 +63,9 @@ class Trial:
     best_epoch: int
     seconds: float
     run_id: str  # the MLflow run that trained it
-    parent_run_id: str | None  # the search it was trained in
+    parent_run_id: str | None  # the search (or table) it was trained in
+    # val and test, overall, per group and per state (split_scores); empty in older entries
+    scores: dict[str, float] = field(default_factory=dict)
 
 
 class TrialCache:
@@ -89,3 +93,17 @@ class TrialCache:
 
     def put(self, config: LSTMConfig, trial: Trial) -> None:
         write_json(self.entry(config) / "trial.json", asdict(trial) | {"context": self.context})
+
+
+def trial_cache(
+    train: Train, seed: int, family: Family, splits: dict, folder: Path | None = None
+) -> TrialCache:
+    """The cache of the trainings with these settings and seed on these train/val windows."""
+    context = train.model_dump() | {
+        "seed": seed,
+        "device": training.pick_device(train.device).type,
+        "family": family.settings(),
+        "code": code_fingerprint(),
+    }
+    fingerprint = data_fingerprint(splits["train"], splits["val"])
+    return TrialCache(Path(folder or state_folder()) / "trials", fingerprint, context)

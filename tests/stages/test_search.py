@@ -10,6 +10,7 @@ from mlflow import MlflowClient
 from stage_scripts import search
 
 import auvid.search
+import auvid.trialcache
 from auvid.errors import run_stage
 from auvid.tracking import EXPERIMENT
 from auvid.training import load_checkpoint
@@ -163,7 +164,7 @@ def test_bad_search_params_name_the_key(built, bad, capsys):
 
 def test_changed_network_code_makes_the_cache_stale(built, mlflow_store, monkeypatch):
     assert run_stage(search.main, *ARGS) == 0
-    monkeypatch.setattr(auvid.search, "code_fingerprint", lambda: "edited model.py")
+    monkeypatch.setattr(auvid.trialcache, "code_fingerprint", lambda: "edited model.py")
     assert run_stage(search.main, *ARGS) == 0
     assert set(trials(built)["source"]) == {"trained", "revisit"}
 

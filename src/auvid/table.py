@@ -1,0 +1,133 @@
+"""The exhaustive table of the search grid: every configuration of `search.space` trained with the
+`train` settings once per seed of `table.seeds`, so that optimizers can be replayed against it
+(the tabular benchmarks of NAS-Bench and HPOBench) instead of training again.
+
+Trainings are Ray tasks, one CPU and one torch thread each: a local Ray instance with a worker per
+core by default, or the cluster that RAY_ADDRESS (or `table.address`) names. They go through the
+search's trial cache: the driver stores each finished training there (checkpoint and scores) and
+logs it as an MLflow run nested under the table's parent run, so a configuration the search
+trained is not trained again and the search reuses the table's. The table file itself is the
+record across machines: a row is kept as long as its key (the cache entry) is unchanged, so a
+killed or moved build trains only what is missing.
+"""
+
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from tqdm import tqdm
+
+from auvid.families import Family
+from auvid.model import LSTMConfig
+from auvid.params import Params
+from auvid.qlearning import Grid
+from auvid.scaling import MinMaxScaler
+from auvid.search import store_training
+from auvid.tracking import close_parent, open_parent
+from auvid.training import TrainResult, TrainSettings, train_model, train_settings
+from auvid.trialcache import trial_cache
+from auvid.vehicle import STATE_GROUPS
+
+COLUMNS = ["n_n1", "n_n2", "batch_size", "time_step", "seed"]
+SCORES = [f"{s}_mse{g}" for s in ("val", "test") for g in ["", *(f"_{g}" for g in STATE_GROUPS)]]
+
+
+def train_one(
+    family: Family, config: LSTMConfig, splits: dict, settings: TrainSettings
+) -> TrainResult:
+    """One training in a Ray worker (its thread count is the worker's CPU share)."""
+    return train_model(family, config, splits["train"], splits["val"], settings)
+
+
+def table_row(config: LSTMConfig, seed: int, key: str, scores: dict, trial) -> dict:
+    return {
+        **config.as_dict(),
+        "seed": seed,
+        **{name: scores[name] for name in SCORES},
+        "seconds": trial.seconds,
+        "epochs": len(trial.val_loss),
+        "best_epoch": trial.best_epoch,
+        "key": key,
+    }
+
+
+def build_table(
+    params: Params, splits: dict, scaler: MinMaxScaler, out: Path, workers: int | None = None
+) -> pd.DataFrame:
+    """Train what the table at `out` lacks, writing it after every training; returns it."""
+    import ray
+
+    family = Family.fit(splits["train"], scaler, params.prepare.dt)
+    grid = Grid(params.search.space.model_dump())
+    done = pd.read_csv(out) if out.exists() else pd.DataFrame(columns=[*COLUMNS, "key"])
+    rows = {key: row for key, row in zip(done["key"], done.to_dict("records"), strict=True)}
+    todo = []  # (config, seed, cache) of every training the table lacks
+    for seed in params.table.seeds:
+        cache = trial_cache(params.train, seed, family, splits)
+        for state in range(grid.size):
+            config = LSTMConfig(**grid.config(state))
+            key = cache.entry(config).name
+            trial = cache.get(config)
+            if key not in rows and trial is not None and trial.scores:  # by the search, or before
+                rows[key] = table_row(config, seed, key, trial.scores, trial)
+            if key not in rows:
+                todo.append((config, seed, cache))
+    write_table(out, rows, grid)
+    if not todo:
+        return pd.read_csv(out)
+
+    address = os.environ.get("RAY_ADDRESS") or params.table.address
+    cpus = None if address else (workers or params.table.workers or os.cpu_count())
+    ray.init(address=address, num_cpus=cpus, include_dashboard=False, log_to_driver=False)
+    parent = open_parent("table", {"seeds": str(params.table.seeds), "trainings": len(todo)})
+    try:
+        remote = ray.remote(num_cpus=1)(train_one)
+        data = ray.put(splits)
+        pending = {}
+        for config, seed, cache in todo:
+            settings = train_settings(params, seed=seed)
+            pending[remote.remote(family, config, data, settings)] = (config, seed, cache)
+        with tqdm(total=len(todo), desc="table", unit="training") as bar:
+            while pending:
+                (ready,), _ = ray.wait(list(pending), num_returns=1)
+                config, seed, cache = pending.pop(ready)
+                result = ray.get(ready)
+                tags = {"stage": "table", "seed": str(seed)}
+                trial = store_training(cache, family, config, result, splits, tags, parent)
+                rows[cache.entry(config).name] = table_row(
+                    config, seed, cache.entry(config).name, trial.scores, trial
+                )
+                write_table(out, rows, grid)
+                bar.update()
+                bar.set_postfix_str(f"{config.label} seed {seed} val {trial.scores['val_mse']:.3g}")
+    except BaseException:
+        close_parent(parent, [], "KILLED")
+        raise
+    finally:
+        ray.shutdown()
+    close_parent(parent, [out])
+    return pd.read_csv(out)
+
+
+def write_table(out: Path, rows: dict[str, dict], grid: Grid) -> None:
+    """The table, sorted by configuration and seed, replacing the old file at once."""
+    table = pd.DataFrame(list(rows.values()))
+    if len(table):
+        table = table.sort_values(COLUMNS, kind="stable")
+    tmp = out.with_name(f".{out.name}.{os.getpid()}.{time.monotonic_ns()}")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    table.to_csv(tmp, index=False, float_format="%.6g")
+    tmp.replace(out)
+
+
+def seed_spread(table: pd.DataFrame) -> pd.DataFrame:
+    """Per configuration: the mean, standard deviation, min and max of the val MSE over seeds."""
+    grouped = table.groupby(COLUMNS[:4])["val_mse"]
+    return grouped.agg(["mean", "std", "min", "max", "count"]).reset_index()
+
+
+def mean_table(table: pd.DataFrame) -> np.ndarray:
+    """The seed-mean val MSE of every configuration, in grid order (NaN where missing)."""
+    return table.groupby(COLUMNS[:4])["val_mse"].mean().to_numpy()
