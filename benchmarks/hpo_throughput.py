@@ -2,7 +2,7 @@
 workers, on the same trainings, measured in one run (each in a fresh trial cache and MLflow
 store, so nothing is reused).
 
-    python benchmarks/hpo_throughput.py [--seeds 4]
+    python benchmarks/hpo_throughput.py [--seeds 8]
 
 Needs the windows of the default pipeline (`dvc repro window`). The trainings are 4
 configurations of the default grid (50 or 100 units in the first layer, 50 in the second, batch
@@ -25,7 +25,7 @@ SPACE = {"n_n1": [50, 100], "n_n2": [50], "batch_size": [32], "time_step": [5, 1
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seeds", type=int, default=4)
+    parser.add_argument("--seeds", type=int, default=8)
     args = parser.parse_args()
     raw = load_params("params.yaml").model_dump()
     raw["search"]["space"] = SPACE
