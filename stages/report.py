@@ -47,7 +47,6 @@ def main(reports_dir: str, report_path: str, figures_dir: str, params_path="para
     baseline, search = read("train_baseline/details.json"), read("search/summary.json")
     hybrid = read("train_hybrid/details.json")
     floor = baseline.get("noise_floor_mse")
-    truth = "test_truth_mse" in details["dr"]
 
     def table(split: str) -> dict:
         return {
@@ -80,14 +79,7 @@ def main(reports_dir: str, report_path: str, figures_dir: str, params_path="para
         lines += [rp.field_label(params.prepare.source), ""]
         lines += [rp.method_table(values, rp.PAPER_TABLE6), "", rp.PAPER_TABLE6_NOTE, ""]
         lines += [rp.improvement_sentence(values, "Proposed method", ["DR"]), ""]
-    lines += ["## One-step MSE per state group (test trajectory)", "", rp.GROUPS_NOTE, ""]
-    lines += ["Against the recorded states:", "", rp.group_table(details, "test"), ""]
-    if truth:
-        lines += ["Against the truth:", "", rp.group_table(details, "test", "_truth"), ""]
-    lines += ["## Multi-step error (test trajectory)", "", "Against the recorded states:", ""]
-    lines += [rp.multistep_table(multistep, "test"), ""]
-    if truth:
-        lines += ["Against the truth:", "", rp.multistep_table(multistep, "test", "truth"), ""]
+    lines += rp.accuracy_sections(details, multistep)
     lines += ["## Figures", "", *rp.figure_links(field), ""]
     lines += ["## Settings of this run", ""]
     lines += [rp.settings(params, baseline, search, hybrid, details), ""]

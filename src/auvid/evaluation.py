@@ -104,8 +104,10 @@ def score(
         for target, reference in references.items():
             for row in multistep_errors(path, changes, reference, scaler, starts, horizons):
                 rows.append({"method": name, "split": split, "target": target, **row})
-    chosen = np.unique(np.linspace(0, len(starts) - 1, N_PATHS).round().astype(int))
-    paths = open_loop_paths(name, path[chosen], tables["test"]["t"].to_numpy()[starts[chosen]])
+        if split == "test":
+            chosen = np.unique(np.linspace(0, len(starts) - 1, N_PATHS).round().astype(int))
+            start_t = tables["test"]["t"].to_numpy()[starts[chosen]]
+            paths = open_loop_paths(name, path[chosen], start_t)
     test = tables["test"]
     starts = start_rows(test, windows["test"]["t"], 1, windows["test"]["inputs"].shape[1])
     path, _ = rollout(predict, test, scaler, starts, 1, time_step)

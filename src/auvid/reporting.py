@@ -349,6 +349,21 @@ def multistep_table(multistep: pd.DataFrame, split: str, target: str = "recorded
     )
 
 
+def accuracy_sections(details: dict, multistep: pd.DataFrame) -> list[str]:
+    """The per-group and multi-step sections (test trajectory), against the recorded states and,
+    for a simulated log, against the truth."""
+    truth = "test_truth_mse" in details["dr"]
+    lines = ["## One-step MSE per state group (test trajectory)", "", GROUPS_NOTE, ""]
+    lines += ["Against the recorded states:", "", group_table(details, "test"), ""]
+    if truth:
+        lines += ["Against the truth:", "", group_table(details, "test", "_truth"), ""]
+    lines += ["## Multi-step error (test trajectory)", "", "Against the recorded states:", ""]
+    lines += [multistep_table(multistep, "test"), ""]
+    if truth:
+        lines += ["Against the truth:", "", multistep_table(multistep, "test", "truth"), ""]
+    return lines
+
+
 def state_figure_name(number: int) -> str:
     return f"fig{number}_{STATE_FIGURES[number][0].replace(' ', '_')}.png"
 
