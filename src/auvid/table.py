@@ -15,7 +15,6 @@ import os
 import time
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 from tqdm import tqdm
 
@@ -27,7 +26,7 @@ from auvid.scaling import MinMaxScaler
 from auvid.search import store_training
 from auvid.tracking import close_parent, open_parent
 from auvid.training import TrainResult, TrainSettings, train_model, train_settings
-from auvid.trialcache import trial_cache
+from auvid.trialcache import Trial, trial_cache
 from auvid.vehicle import STATE_GROUPS
 
 COLUMNS = ["n_n1", "n_n2", "batch_size", "time_step", "seed"]
@@ -41,11 +40,11 @@ def train_one(
     return train_model(family, config, splits["train"], splits["val"], settings)
 
 
-def table_row(config: LSTMConfig, seed: int, key: str, scores: dict, trial) -> dict:
+def table_row(config: LSTMConfig, seed: int, key: str, trial: Trial) -> dict:
     return {
         **config.as_dict(),
         "seed": seed,
-        **{name: scores[name] for name in SCORES},
+        **{name: trial.scores[name] for name in SCORES},
         "seconds": trial.seconds,
         "epochs": len(trial.val_loss),
         "best_epoch": trial.best_epoch,
@@ -71,10 +70,10 @@ def build_table(
             key = cache.entry(config).name
             trial = cache.get(config)
             if key not in rows and trial is not None and trial.scores:  # by the search, or before
-                rows[key] = table_row(config, seed, key, trial.scores, trial)
+                rows[key] = table_row(config, seed, key, trial)
             if key not in rows:
                 todo.append((config, seed, cache))
-    write_table(out, rows, grid)
+    write_table(out, rows)
     if not todo:
         return pd.read_csv(out)
 
@@ -96,10 +95,9 @@ def build_table(
                 result = ray.get(ready)
                 tags = {"stage": "table", "seed": str(seed)}
                 trial = store_training(cache, family, config, result, splits, tags, parent)
-                rows[cache.entry(config).name] = table_row(
-                    config, seed, cache.entry(config).name, trial.scores, trial
-                )
-                write_table(out, rows, grid)
+                key = cache.entry(config).name
+                rows[key] = table_row(config, seed, key, trial)
+                write_table(out, rows)
                 bar.update()
                 bar.set_postfix_str(f"{config.label} seed {seed} val {trial.scores['val_mse']:.3g}")
     except BaseException:
@@ -111,7 +109,7 @@ def build_table(
     return pd.read_csv(out)
 
 
-def write_table(out: Path, rows: dict[str, dict], grid: Grid) -> None:
+def write_table(out: Path, rows: dict[str, dict]) -> None:
     """The table, sorted by configuration and seed, replacing the old file at once."""
     table = pd.DataFrame(list(rows.values()))
     if len(table):
@@ -126,8 +124,3 @@ def seed_spread(table: pd.DataFrame) -> pd.DataFrame:
     """Per configuration: the mean, standard deviation, min and max of the val MSE over seeds."""
     grouped = table.groupby(COLUMNS[:4])["val_mse"]
     return grouped.agg(["mean", "std", "min", "max", "count"]).reset_index()
-
-
-def mean_table(table: pd.DataFrame) -> np.ndarray:
-    """The seed-mean val MSE of every configuration, in grid order (NaN where missing)."""
-    return table.groupby(COLUMNS[:4])["val_mse"].mean().to_numpy()
