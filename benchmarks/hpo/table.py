@@ -7,6 +7,7 @@ training; MLflow: a parent run `table` with a nested run per training. Run again
 it trains only what is missing.
 """
 
+import signal
 from pathlib import Path
 
 from auvid.errors import stage_cli
@@ -16,8 +17,13 @@ from auvid.table import build_table, seed_spread
 from auvid.windowing import load_windows
 
 
+def interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt  # a kill ends the build as Ctrl-C does: parent run KILLED, rows kept
+
+
 def main(windows_dir: str, scaler_path: str, out: str, params_path: str = "params.yaml") -> None:
     params = load_params(params_path)
+    signal.signal(signal.SIGTERM, interrupt)
     splits = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in ("train", "val", "test")}
     table = build_table(params, splits, MinMaxScaler.load(scaler_path), Path(out))
     spread = seed_spread(table)

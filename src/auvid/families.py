@@ -56,7 +56,7 @@ class Family:
         return self.inputs(windows["inputs"][:, -time_step:]), self.targets(windows)
 
     def loss(self, model: nn.Module, inputs: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
-        return F.mse_loss(model(inputs), targets)
+        return one_step_loss(model, inputs, targets)
 
     def changes(self, outputs: np.ndarray, states: np.ndarray) -> np.ndarray:
         """Network outputs and the current physical states (n, 12) -> normalised changes."""
@@ -75,6 +75,11 @@ class Family:
 
     def predictor(self, regress: Regressor) -> Predictor:
         return lambda windows, states: self.changes(regress(self.inputs(windows)), states)
+
+
+def one_step_loss(model: nn.Module, inputs: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
+    """The paper's loss (Eq. 17): the MSE of the one-step outputs."""
+    return F.mse_loss(model(inputs), targets)
 
 
 def current_states(windows: np.ndarray, scaler: MinMaxScaler) -> np.ndarray:

@@ -61,17 +61,19 @@ def build_table(
     family = Family.fit(splits["train"], scaler, params.prepare.dt)
     grid = Grid(params.search.space.model_dump())
     done = pd.read_csv(out) if out.exists() else pd.DataFrame(columns=[*COLUMNS, "key"])
-    rows = {key: row for key, row in zip(done["key"], done.to_dict("records"), strict=True)}
-    todo = []  # (config, seed, cache) of every training the table lacks
+    kept = dict(zip(done["key"], done.to_dict("records"), strict=True))
+    rows, todo = {}, []  # the table's rows by key; (config, seed, cache) of what it lacks
     for seed in params.table.seeds:
         cache = trial_cache(params.train, seed, family, splits)
         for state in range(grid.size):
             config = LSTMConfig(**grid.config(state))
             key = cache.entry(config).name
             trial = cache.get(config)
-            if key not in rows and trial is not None and trial.scores:  # by the search, or before
+            if key in kept:  # a row of this very training (other keys: stale, dropped)
+                rows[key] = kept[key]
+            elif trial is not None and trial.scores:  # trained by the search, or before
                 rows[key] = table_row(config, seed, key, trial)
-            if key not in rows:
+            else:
                 todo.append((config, seed, cache))
     write_table(out, rows)
     if not todo:

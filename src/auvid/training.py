@@ -16,10 +16,11 @@ from pathlib import Path
 
 import numpy as np
 import torch
+from torch import nn
 from tqdm import tqdm
 
 from auvid.errors import AuvidError
-from auvid.families import Family, current_states, family_class
+from auvid.families import Family, current_states, family_class, one_step_loss
 from auvid.metrics import error_metrics, summarize
 from auvid.model import IdentificationLSTM, LSTMConfig
 from auvid.rollout import Predictor
@@ -149,10 +150,10 @@ def train_epoch(
     targets: torch.Tensor,
     batch_size: int,
     shuffle: torch.Generator,
-    loss_of: Callable = Family.loss,
+    loss_of: Callable[[nn.Module, torch.Tensor, torch.Tensor], torch.Tensor] = one_step_loss,
 ) -> float:
     """One pass over the training windows in seeded random order; returns the mean batch loss.
-    `loss_of(model, inputs, targets)`: the family's loss (default one-step MSE)."""
+    `loss_of(model, inputs, targets)`: the family's loss (by default the paper's)."""
     model.train()
     n = len(inputs)
     order = torch.randperm(n, generator=shuffle).to(inputs.device)

@@ -41,6 +41,20 @@ def test_two_trainings_on_two_ray_workers_then_none(built, mlflow_store, capsys)
     assert len(client.search_runs([parent.info.experiment_id])) == len(runs)
 
 
+def test_a_stale_row_is_dropped_and_trained_again(built, mlflow_store, tmp_path, monkeypatch):
+    write_params(built / "params.yaml", **GRID, **{"table.seeds": [3], "table.workers": 2})
+    assert run_stage(table.main, *ARGS) == 0
+    path = built / "benchmarks/hpo/table.csv"
+    rows = pd.read_csv(path)
+    rows.loc[0, "key"] = "trained-by-older-code"
+    rows.to_csv(path, index=False)
+    monkeypatch.setenv("AUVID_STATE", str(tmp_path / "elsewhere"))  # another machine's cache
+    assert run_stage(table.main, *ARGS) == 0
+    again = pd.read_csv(path)
+    assert len(again) == 2 and "trained-by-older-code" not in set(again["key"])
+    assert again.loc[1, "key"] == rows.loc[1, "key"]  # kept without its cache entry
+
+
 def test_the_search_reuses_the_tables_trainings(built, mlflow_store):
     changes = {**GRID, "table.seeds": [2022], "table.workers": 2, "search.max_trainings": 2}
     write_params(built / "params.yaml", **changes)
