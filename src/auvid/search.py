@@ -43,7 +43,6 @@ class SearchOutcome:
     rows: list[dict]  # one per agent step: trials.csv
     trials: dict[int, Trial]  # every configuration evaluated, by state
     cache: TrialCache
-    family: Family
     checkpoint: Path
     parent_run_id: str
     seconds: float  # wall time over every execution of this search
@@ -144,9 +143,7 @@ def run_search(
         raise
     bar.close()
     seconds = earlier + time.perf_counter() - start
-    return SearchOutcome(
-        agent, rows, trials, cache, family, checkpoint, parent, seconds, trained_now
-    )
+    return SearchOutcome(agent, rows, trials, cache, checkpoint, parent, seconds, trained_now)
 
 
 def store_training(
