@@ -303,6 +303,57 @@ stages:
           cache: false
           persist: true
 
+  monitor:
+    cmd: >-
+      python stages/monitor.py data/raw data/windows data/prepared models/hybrid.pt
+      models/best.pt models/reidentified.pt reports/monitor
+    deps:
+      - stages/monitor.py
+      - data/raw
+      - data/external
+      - data/windows
+      - data/prepared
+      - models/hybrid.pt
+      - models/best.pt
+      - src/auvid/cleaning.py
+      - src/auvid/errors.py
+      - src/auvid/families.py
+      - src/auvid/hybrid.py
+      - src/auvid/kinematics.py
+      - src/auvid/logformat.py
+      - src/auvid/metrics.py
+      - src/auvid/model.py
+      - src/auvid/monitor.py
+      - src/auvid/outputs.py
+      - src/auvid/params.py
+      - src/auvid/reference.py
+      - src/auvid/rollout.py
+      - src/auvid/scaling.py
+      - src/auvid/tracking.py
+      - src/auvid/training.py
+      - src/auvid/vehicle.py
+      - src/auvid/windowing.py
+    params:
+      - seed
+      - prepare
+      - monitor
+    outs:
+      - models/reidentified.pt:
+          persist: true
+      - reports/monitor/checks.csv:
+          cache: false
+          persist: true
+      - reports/monitor/events.csv:
+          cache: false
+          persist: true
+      - reports/monitor/details.json:
+          cache: false
+          persist: true
+    metrics:
+      - reports/monitor/metrics.json:
+          cache: false
+          persist: true
+
   report:
     cmd: python stages/report.py reports reports/REPORT.md reports/figures
     deps:
@@ -321,6 +372,9 @@ stages:
       - reports/compare/multistep.csv
       - reports/compare/series.csv
       - reports/compare/trajectories.csv
+      - reports/monitor/checks.csv
+      - reports/monitor/events.csv
+      - reports/monitor/details.json
       - src/auvid/errors.py
       - src/auvid/outputs.py
       - src/auvid/params.py
@@ -335,6 +389,7 @@ stages:
       - search
       - hybrid
       - evaluate
+      - monitor
       - report
       - table
     outs:
@@ -366,3 +421,7 @@ plots:
       x: horizon
       y: position_error_m
       title: Position error against horizon, dead reckoning
+  - reports/monitor/checks.csv:
+      x: t
+      y: [score, score_never_retrained]
+      title: Monitor score against log time (alarm above monitor.sigma)

@@ -34,6 +34,12 @@ simulate:
     duplicate_rate: 0.005  # fraction of rows logged twice
     out_of_order_rate: 0.005  # fraction of rows swapped with their successor
     time_jitter_s: 0.0005  # 1-sigma timestamp jitter, s
+  change:                  # the changed-vehicle log data/raw/changed_*.csv that `monitor` replays
+    samples: 6000          # 600 s: five minutes before the change, five after
+    at_s: 300.0            # s from the log's start: the vehicle changes here
+    thrust: 0.7            # multipliers (1: unchanged): propeller thrust (a fouled propeller),
+    rudder: 1.0            # rudder lift (a damaged fin),
+    mass: 1.0              # mass and inertia (a payload; neutral buoyancy kept)
 
 prepare:
   source: simulated        # `simulated`, or a field log under data/external/, e.g. data/external/trial.csv
@@ -96,6 +102,20 @@ hybrid:                    # the physics-structured family (README "Model famili
 
 evaluate:
   horizons: [1, 5, 10, 20, 50, 100]  # multi-step rollout lengths (steps of prepare.dt), Eq. 25
+
+monitor:                   # online check and re-identification (README "Monitoring")
+  source: simulated        # simulated: data/raw/changed_recorded.csv | a log under data/external/
+  model: hybrid            # hybrid | optimized: the model it checks and re-identifies
+  check_every_s: 5.0       # s of log time between checks (a multiple of prepare.dt)
+  window_s: 20.0           # each check scores the last this many seconds
+  drift_s: 5.0             # length of the open-loop rollouts of the drift score
+  sigma: 3.0               # alarm above this multiple of the model's own validation error
+  min_data_s: 40.0         # a re-identification trains on at least this many seconds
+  holdout_s: 10.0          # the newest seconds, held back: the new model is kept if better there
+  ridge_alpha: 0.01        # hybrid: penalty of the ridge refit of its linear part (null: none)
+  epochs: 0                # then this many epochs of the network, from its current weights
+  learning_rate: 0.001
+  original_share: 1.0      # original training windows mixed in, per new window
 
 report:
   stretch_s: [0.0, 60.0]   # part of the test trajectory drawn in Figures 10-13, s from its start

@@ -2,10 +2,12 @@
 
 Reads params.yaml and REPORTS_DIR: train_baseline/ (loss.csv, details.json), search/
 (episodes.csv, losses.csv, summary.json), train_hybrid/details.json, evaluate/ and compare/
-(details.json, multistep.csv, series.csv, trajectories.csv). Writes REPORT (Tables 4, 5 and, for
+(details.json, multistep.csv, series.csv, trajectories.csv), monitor/ (checks.csv, events.csv,
+details.json). Writes REPORT (Tables 4, 5 and, for
 a field log, 6, each beside the paper's numbers; per-group and multi-step tables, against the
 recorded states and, for simulated logs, the truth; the run's settings) and FIGURES_DIR
-(Figures 7-13, the multi-step error against horizon, the open-loop trajectories).
+(Figures 7-13, the multi-step error against horizon, the open-loop trajectories, the monitor's
+score).
 """
 
 import json
@@ -80,6 +82,11 @@ def main(reports_dir: str, report_path: str, figures_dir: str, params_path="para
         lines += [rp.method_table(values, rp.PAPER_TABLE6), "", rp.PAPER_TABLE6_NOTE, ""]
         lines += [rp.improvement_sentence(values, "Proposed method", ["DR"]), ""]
     lines += rp.accuracy_sections(details, multistep)
+    monitor = read("monitor/details.json")
+    checks, events = (pd.read_csv(r / f"monitor/{n}.csv") for n in ("checks", "events"))
+    lines += ["## Monitoring: online accuracy check and re-identification", ""]
+    lines += [rp.monitor_intro(params.monitor), "", rp.monitor_table(monitor), ""]
+    lines += ["![monitor](figures/monitor.png)", ""]
     lines += ["## Figures", "", *rp.figure_links(field), ""]
     lines += ["## Settings of this run", ""]
     lines += [rp.settings(params, baseline, search, hybrid, details), ""]
@@ -106,6 +113,8 @@ def main(reports_dir: str, report_path: str, figures_dir: str, params_path="para
             )
         rp.multistep_figure(figures / "multistep.png", multistep, "test")
         rp.open_loop_figure(figures / "open_loop.png", paths, multistep, params.prepare.dt)
+        change_at = monitor.get("change_at_s")
+        rp.monitor_figure(figures / "monitor.png", checks, events, params.monitor.sigma, change_at)
         report.write_text("\n".join(lines))
     print(f"report: {report_path} and {len(list(Path(figures_dir).glob('*.png')))} figures")
 

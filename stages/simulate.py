@@ -4,6 +4,9 @@ Reads params.yaml (seed, simulate). Writes to OUT_DIR (data/raw/):
   ident_truth.csv, ident_recorded.csv  identification trajectory, noise-free and with sensor noise
   test_truth.csv, test_recorded.csv    independent test trajectory (its own excitation seed)
   ident_faulty.csv, ident_faulty.json  a faulty field-like copy of ident_recorded and its faults
+  changed_truth.csv, changed_recorded.csv, changed.json
+                                       a trial during which the vehicle changes (simulate.change),
+                                       and what changed when (for the monitor stage)
 """
 
 import numpy as np
@@ -13,10 +16,15 @@ from auvid.faults import inject_faults
 from auvid.logformat import write_log
 from auvid.outputs import staged_dir, write_json
 from auvid.params import load_params
-from auvid.simulation import add_sensor_noise, simulate_trial
+from auvid.simulation import add_sensor_noise, changed_vehicle, simulate_trial
 from auvid.vehicle import VehicleModel
 
-STREAMS = {"ident": 0, "test": 1, "faults": 2}  # one random stream per product, from one seed
+STREAMS = {
+    "ident": 0,
+    "test": 1,
+    "faults": 2,
+    "changed": 3,
+}  # one random stream per product, from one seed
 
 
 def main(out_dir: str, params_path: str = "params.yaml") -> None:
@@ -29,6 +37,11 @@ def main(out_dir: str, params_path: str = "params.yaml") -> None:
         truth = simulate_trial(model, cfg, n_samples, rng, name)
         logs[f"{name}_truth"] = truth
         logs[f"{name}_recorded"] = add_sensor_noise(truth, cfg.noise, rng)
+    change = cfg.change
+    changed = (round(change.at_s / cfg.dt), changed_vehicle(change))
+    rng = np.random.default_rng([params.seed, STREAMS["changed"]])
+    logs["changed_truth"] = simulate_trial(model, cfg, change.samples, rng, "changed", changed)
+    logs["changed_recorded"] = add_sensor_noise(logs["changed_truth"], cfg.noise, rng)
     rng = np.random.default_rng([params.seed, STREAMS["faults"]])
     logs["ident_faulty"], injected = inject_faults(logs["ident_recorded"], cfg.faults, rng)
 
@@ -36,6 +49,7 @@ def main(out_dir: str, params_path: str = "params.yaml") -> None:
         for name, table in logs.items():
             write_log(table, tmp / f"{name}.csv")
         write_json(tmp / "ident_faulty.json", injected)
+        write_json(tmp / "changed.json", change.model_dump() | {"at_sample": changed[0]})
     ident = logs["ident_truth"]
     print(
         f"simulate: {len(ident)} + {len(logs['test_truth'])} samples at {cfg.dt} s; "

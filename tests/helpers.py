@@ -44,6 +44,12 @@ TINY = {
     "train_baseline.config": [16, 16, 32, 10],
     "hybrid.epochs": 2,
     "hybrid.rollout_steps": 3,
+    "simulate.change.samples": 900,
+    "simulate.change.at_s": 45.0,
+    "monitor.window_s": 10.0,
+    "monitor.drift_s": 2.0,
+    "monitor.min_data_s": 15.0,
+    "monitor.holdout_s": 5.0,
 }
 
 

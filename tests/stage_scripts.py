@@ -14,6 +14,7 @@ search = importlib.import_module("search")
 train_hybrid = importlib.import_module("train_hybrid")
 evaluate = importlib.import_module("evaluate")
 compare = importlib.import_module("compare")
+monitor = importlib.import_module("monitor")
 report = importlib.import_module("report")
 
 STAGE_ARGS = {  # each stage's paths, in pipeline order, as in dvc.yaml
@@ -43,5 +44,14 @@ STAGE_ARGS = {  # each stage's paths, in pipeline order, as in dvc.yaml
         "reports/evaluate",
     ],
     "compare": ["data/windows", "data/prepared", "reports/compare"],
+    "monitor": [
+        "data/raw",
+        "data/windows",
+        "data/prepared",
+        "models/hybrid.pt",
+        "models/best.pt",
+        "models/reidentified.pt",
+        "reports/monitor",
+    ],
     "report": ["reports", "reports/REPORT.md", "reports/figures"],
 }

@@ -30,6 +30,17 @@ def _ascending(value: list[float]) -> list[float]:
     return value
 
 
+def _tracked(value: str | None) -> str | None:
+    """A log DVC tracks: under data/external/ (or the simulator's data/raw/)."""
+    if value in (None, "simulated") or Path(value).parts[:2] in TRACKED_LOGS:
+        return value
+    raise ValueError(
+        f"{value} is outside data/external/, which dvc.yaml tracks, so editing it later "
+        "would not re-run the pipeline; move the log under data/external/ and name it "
+        "relative to the project, e.g. data/external/trial.csv"
+    )
+
+
 class Excitation(Section):
     rpm: Range
     rudder_deg: Range
@@ -74,6 +85,14 @@ class Faults(Section):
     time_jitter_s: NonNegative
 
 
+class Change(Section):
+    samples: Annotated[int, Field(ge=50)]
+    at_s: Positive
+    thrust: Positive  # multipliers of the coefficients; 1: unchanged
+    rudder: Positive
+    mass: Positive
+
+
 class Simulate(Section):
     dt: Positive
     substeps: Annotated[int, Field(ge=2)]
@@ -85,6 +104,17 @@ class Simulate(Section):
     envelope: Envelope
     noise: Noise
     faults: Faults
+    change: Change
+
+    @model_validator(mode="after")
+    def _change_inside(self) -> "Simulate":
+        if not 0 < self.change.at_s < self.change.samples * self.dt:
+            raise ValueError(
+                f"change.at_s = {self.change.at_s} s is not inside the changed log "
+                f"({self.change.samples} samples of {self.dt} s); put it between 0 and "
+                f"{self.change.samples * self.dt:g} s"
+            )
+        return self
 
 
 class SpikeFloor(Section):  # SI units: m, rad, m/s, rad/s
@@ -110,17 +140,7 @@ class Prepare(Section):
     spike_floor: SpikeFloor
     frozen_samples: Annotated[int, Field(ge=0)]
 
-    @field_validator("source", "test_source")
-    @classmethod
-    def _tracked(cls, value: str | None) -> str | None:
-        """A log DVC tracks: under data/external/ (or the simulator's data/raw/)."""
-        if value in (None, "simulated") or Path(value).parts[:2] in TRACKED_LOGS:
-            return value
-        raise ValueError(
-            f"{value} is outside data/external/, which dvc.yaml tracks, so editing it later "
-            "would not re-run the pipeline; move the log under data/external/ and name it "
-            "relative to the project, e.g. data/external/trial.csv"
-        )
+    _check = field_validator("source", "test_source")(_tracked)
 
 
 class Window(Section):
@@ -210,6 +230,38 @@ class Evaluate(Section):
         return value
 
 
+class Monitor(Section):
+    source: str
+    model: Literal["hybrid", "optimized"]
+    check_every_s: Positive
+    window_s: Positive
+    drift_s: Positive
+    sigma: Annotated[float, Field(gt=1)]  # in units of the model's own validation error
+    min_data_s: Positive
+    holdout_s: Positive
+    ridge_alpha: Positive | None
+    epochs: Annotated[int, Field(ge=0)]
+    learning_rate: Positive
+    original_share: NonNegative
+
+    _check = field_validator("source")(_tracked)
+
+    @model_validator(mode="after")
+    def _spans(self) -> "Monitor":
+        for short, long in [("drift_s", "window_s"), ("drift_s", "holdout_s")]:
+            if getattr(self, short) >= getattr(self, long):
+                raise ValueError(
+                    f"{short} = {getattr(self, short)} must be shorter than {long} = "
+                    f"{getattr(self, long)}: its rollouts start and end inside that span"
+                )
+        if self.holdout_s >= self.min_data_s:
+            raise ValueError(
+                f"holdout_s = {self.holdout_s} must be shorter than min_data_s = "
+                f"{self.min_data_s}, so that a re-identification has data left to train on"
+            )
+        return self
+
+
 class Report(Section):
     stretch_s: Range  # [start, end] of the test trajectory shown in Figures 10-13
 
@@ -226,6 +278,7 @@ class Params(Section):
     search: Search
     hybrid: Hybrid
     evaluate: Evaluate
+    monitor: Monitor
     report: Report
     table: Table
 
@@ -236,6 +289,13 @@ class Params(Section):
             raise ValueError(
                 f"simulate.test_samples = {self.simulate.test_samples} leaves no test window at "
                 f"time step {longest}; raise it to at least {longest + 1}"
+            )
+        steps = self.monitor.check_every_s / self.prepare.dt
+        if abs(steps - round(steps)) > 1e-6:
+            raise ValueError(
+                f"monitor.check_every_s = {self.monitor.check_every_s} is not a multiple of "
+                f"prepare.dt = {self.prepare.dt}; checks fall on whole samples, e.g. "
+                f"{max(1, round(steps)) * self.prepare.dt:g}"
             )
         for key, config in [
             ("train_baseline", self.train_baseline.config),

@@ -414,3 +414,82 @@ def settings(params, baseline: dict, search: dict, hybrid: dict, details: dict) 
     return "\n".join(f"- {item}" for item in items) + (
         "\n\nReproduce: `make run` (or `dvc repro`) with this params.yaml:"
     )
+
+
+def monitor_figure(
+    path: Path, checks: pd.DataFrame, events: pd.DataFrame, sigma: float, change_at: float | None
+) -> None:
+    """The monitor's score against log time, sigma, the change and each re-identification."""
+
+    def draw(fig):
+        ax = fig.add_subplot(1, 1, 1)
+        ax.semilogy(
+            checks["t"], checks["score_never_retrained"], color="0.6", label="never retrained"
+        )
+        ax.semilogy(checks["t"], checks["score"], "b-", lw=1.5, label="model in use")
+        ax.axhline(sigma, color="r", ls="--", label=f"sigma = {sigma:g}")
+        if change_at is not None:
+            ax.axvline(change_at, color="k", ls=":", lw=2, label="the vehicle changes")
+        for kind, color in [("swap", "g"), ("keep", "orange")]:
+            for k, t in enumerate(events.loc[events["event"] == kind, "t"]):
+                label = f"re-identified ({'swapped in' if kind == 'swap' else 'kept the old'})"
+                ax.axvline(t, color=color, alpha=0.7, label=label if k == 0 else None)
+        ax.set(xlabel="log time (s)", ylabel="score (x the model's validation error)")
+        ax.set_title("Online accuracy check and re-identification")
+        ax.legend(fontsize=8)
+
+    _figure(path, draw, size=(9.0, 4.0))
+
+
+def monitor_intro(cfg) -> str:
+    simulated = "the simulated log of a vehicle that changes part-way"
+    source = simulated if cfg.source == "simulated" else cfg.source
+    return (
+        f"The {cfg.model} model is checked every {cfg.check_every_s:g} s on the last "
+        f"{cfg.window_s:g} s of {source}, received as a vehicle receives it. Its score is in "
+        "units of its own validation error: the larger of the worst channel's one-step MSE "
+        f"ratio and the ratio of the position error of {cfg.drift_s:g} s open-loop rollouts. "
+        f"Above sigma = {cfg.sigma:g} it is re-identified on the data received since the last "
+        f"time (at least {cfg.min_data_s:g} s), and swapped in only if it scores better on "
+        f"the newest {cfg.holdout_s:g} s, which it did not train on."
+    )
+
+
+def monitor_table(metrics: dict) -> str:
+    """The monitor's figures as a two-column table (what is not applicable is left out)."""
+    rows = [
+        ("checks (alarmed)", f"{metrics['checks']} ({metrics['alarms']})"),
+        ("re-identifications (swapped in)", f"{metrics['reidentifications']} ({metrics['swaps']})"),
+    ]
+    if "change_at_s" in metrics:
+        delay = metrics["detection_delay_s"]
+        rows += [
+            ("the vehicle changes at", f"{metrics['change_at_s']:g} s"),
+            ("false alarms before the change (checks)", str(metrics["false_alarms"])),
+            ("detection delay", "not detected" if delay is None else f"{delay:g} s"),
+        ]
+    for span, title in [
+        ("after_change", "after the change"),
+        ("after_first_swap", "after the first swap"),
+    ]:
+        if f"{span}_score" in metrics:
+            score, never = metrics[f"{span}_score"], metrics[f"{span}_score_never_retrained"]
+            rows.append(
+                (
+                    f"mean score {title}: re-identified / never retrained",
+                    f"{score:.2f} / {never:.2f} ({never / score:.1f}x lower)",
+                )
+            )
+            mse, never_mse = metrics[f"{span}_mse"], metrics[f"{span}_mse_never_retrained"]
+            rows.append(
+                (f"mean one-step MSE {title} (12 changes)", f"{fmt(mse)} / {fmt(never_mse)}")
+            )
+    if metrics["reidentifications"]:
+        rows += [
+            ("longest re-identification", f"{metrics['reidentify_seconds_max']:.2f} s"),
+            (
+                "its seconds per second of data covered (worst)",
+                f"{metrics['reidentify_seconds_per_data_second_max']:.3f}",
+            ),
+        ]
+    return markdown(pd.DataFrame(rows, columns=["", "value"]))

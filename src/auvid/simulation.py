@@ -6,16 +6,17 @@ stern-plane command so that long runs stay in the envelope; the sum is what the 
 """
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
 from tqdm import tqdm
 
 from auvid.errors import AuvidError
+from auvid.params import Change as ChangeParams
 from auvid.params import Noise as NoiseParams
 from auvid.params import Simulate as SimulateParams
-from auvid.vehicle import CONTROL_NAMES, STATE_GROUPS, STATE_NAMES, VehicleModel
+from auvid.vehicle import CONTROL_NAMES, STATE_GROUPS, STATE_NAMES, Sailfish, VehicleModel
 
 
 class EnvelopeError(AuvidError):
@@ -80,8 +81,10 @@ def simulate(
     depth_hold: DepthHold | None = None,
     envelope: Envelope | None = None,
     progress: str | None = None,
+    changed: tuple[int, VehicleModel] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Integrate from `initial` (15 numbers) under `commands` (N, 3), one row held per sample.
+    """Integrate from `initial` (15 numbers) under `commands` (N, 3), one row held per sample;
+    with `changed` (k, other model), the vehicle is the other model from sample k on.
 
     Returns the states at the N sample times (N, 15) and the commands actually applied (N, 3),
     which include the depth-hold correction and are clipped to the actuator limits.
@@ -91,6 +94,8 @@ def simulate(
     state = np.asarray(initial, dtype=float).copy()
     h = dt / substeps
     for k in tqdm(range(len(commands)), desc=progress, disable=progress is None, mininterval=1):
+        if changed is not None and k == changed[0]:
+            model = changed[1]
         _check_envelope(state, k * dt, envelope)
         states[k] = state
         command = np.array(commands[k], dtype=float)
@@ -132,9 +137,15 @@ def to_log(states: np.ndarray, commands: np.ndarray, dt: float) -> pd.DataFrame:
 
 
 def simulate_trial(
-    model: VehicleModel, cfg: SimulateParams, n_samples: int, rng: np.random.Generator, name: str
+    model: VehicleModel,
+    cfg: SimulateParams,
+    n_samples: int,
+    rng: np.random.Generator,
+    name: str,
+    changed: tuple[int, VehicleModel] | None = None,
 ) -> pd.DataFrame:
-    """One random-excitation trial from the `simulate` params: the noise-free truth log."""
+    """One random-excitation trial from the `simulate` params: the noise-free truth log (the
+    vehicle becomes `changed[1]` at sample `changed[0]`, if given)."""
     exc = cfg.excitation
     excitation = Excitation(
         rpm=tuple(exc.rpm),
@@ -157,6 +168,7 @@ def simulate_trial(
             DepthHold(hold.z_ref, hold.depth_gain, hold.pitch_gain),
             envelope,
             progress=f"simulate {name}",
+            changed=changed,
         )
     except EnvelopeError as exc:
         raise EnvelopeError(f"{name} trajectory: {exc}") from None
@@ -170,3 +182,26 @@ def add_sensor_noise(truth: pd.DataFrame, noise: NoiseParams, rng: np.random.Gen
         sigma = getattr(noise, group)
         recorded[list(names)] += rng.normal(0.0, sigma, (len(truth), len(names)))
     return recorded
+
+
+def changed_vehicle(change: ChangeParams) -> VehicleModel:
+    """The vehicle after `simulate.change`: propeller thrust (K_T) and rudder lift (CL_delta)
+    scaled, and a payload that scales the rigid-body mass and inertia while the hull's
+    hydrodynamics (added mass, damping) and its righting moment stay as they were."""
+    base = Sailfish()
+    hull = VehicleModel(base)
+    scale = change.mass
+    vehicle = VehicleModel(
+        replace(
+            base,
+            k_t=tuple(change.thrust * k for k in base.k_t),
+            cl_delta_rudder=change.rudder * base.cl_delta_rudder,
+            mass_kg=scale * base.mass_kg,
+            inertia_cg_kgm2=tuple(scale * i for i in base.inertia_cg_kgm2),
+        )
+    )
+    vehicle.added_mass, vehicle.linear_damping = hull.added_mass, hull.linear_damping
+    vehicle.righting_nm = hull.righting_nm
+    vehicle.mass = vehicle.m_rb + np.diag(hull.added_mass)
+    vehicle.mass_inv = np.linalg.inv(vehicle.mass)
+    return vehicle

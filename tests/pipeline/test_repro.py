@@ -52,6 +52,7 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
         "train_hybrid",
         "evaluate",
         "compare",
+        "monitor",
         "report",
     ]:
         assert f"Running stage '{stage}'" in first
@@ -71,7 +72,8 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     assert (project / "models/hybrid.pt").is_file()
     assert "## Table 5." in (project / "reports/REPORT.md").read_text()
     shown = sh("dvc", "metrics", "show", cwd=project)
-    for name in ["prepare", "train_baseline", "search", "train_hybrid", "evaluate", "compare"]:
+    stages = ["prepare", "train_baseline", "search", "train_hybrid", "evaluate", "compare"]
+    for name in [*stages, "monitor"]:
         assert f"reports/{name}/metrics.json" in shown
     assert "optimized.val_mse_x1e6" in shown and "best_val_mse_x1e6" in shown
     assert "dr.test_position_error_m_h20" in shown and "e-0" not in shown  # readable at DVC's

@@ -7,8 +7,8 @@ import re
 import pandas as pd
 import pytest
 import stage_scripts
-from helpers import write_params
-from stage_scripts import STAGE_ARGS, compare, prepare, report, window
+from helpers import snapshot, write_params
+from stage_scripts import STAGE_ARGS, compare, monitor, prepare, report, window
 
 from auvid.errors import run_stage
 from auvid.reporting import STATE_FIGURES, reduction
@@ -23,6 +23,7 @@ FIGURES = {
     "fig13_attitude.png",
     "multistep.png",
     "open_loop.png",
+    "monitor.png",
 }
 
 
@@ -155,3 +156,44 @@ def test_bad_evaluate_and_report_params_are_clear_errors(reported, capsys, stage
     }[stage]
     assert run_stage(main, *args) == 1
     assert key in capsys.readouterr().err
+
+
+def test_monitor_writes_its_checks_and_a_nested_run_per_reidentification(reported):
+    from mlflow import MlflowClient
+
+    from auvid.tracking import experiment_id, tracking_uri
+
+    metrics = json.loads((reported / "reports/monitor/details.json").read_text())
+    checks = pd.read_csv(reported / "reports/monitor/checks.csv")
+    assert metrics["checks"] == len(checks) > 0 and metrics["change_at_s"] == 45.0
+    assert {"false_alarms", "detection_delay_s", "alarms"} <= set(metrics)
+    assert (reported / "models/reidentified.pt").is_file()
+    client = MlflowClient(tracking_uri())
+    runs = client.search_runs([experiment_id()], "tags.stage = 'monitor'")
+    (parent,) = runs
+    children = client.search_runs(
+        [experiment_id()], f"tags.mlflow.parentRunId = '{parent.info.run_id}'"
+    )
+    assert len(children) == metrics["reidentifications"]
+    assert "## Monitoring" in (reported / "reports/REPORT.md").read_text()
+
+
+def test_a_bad_monitor_log_is_the_error_prepare_gives(reported, capsys):
+    bad = reported / "data/external/bad.csv"
+    bad.parent.mkdir(parents=True, exist_ok=True)
+    raw = pd.read_csv(reported / "data/raw/changed_recorded.csv").drop(columns="psi")
+    raw.to_csv(bad, index=False)
+    write_params(reported / "params.yaml", **{"prepare.source": "data/external/bad.csv"})
+    assert run_stage(prepare.main, *STAGE_ARGS["prepare"]) == 1
+    expected = capsys.readouterr().err
+    write_params(reported / "params.yaml", **{"monitor.source": "data/external/bad.csv"})
+    before = snapshot(reported / "reports/monitor", reported / "models")
+    assert run_stage(monitor.main, *STAGE_ARGS["monitor"]) == 1
+    assert capsys.readouterr().err == expected and "psi" in expected
+    assert snapshot(reported / "reports/monitor", reported / "models") == before
+
+
+def test_a_monitor_window_longer_than_the_log_is_a_clear_error(reported, capsys):
+    write_params(reported / "params.yaml", **{"monitor.window_s": 500.0})
+    assert run_stage(monitor.main, *STAGE_ARGS["monitor"]) == 1
+    assert "monitor.window_s = 500.0 s" in capsys.readouterr().err

@@ -34,6 +34,12 @@ def test_the_repository_params_are_valid():
         ({"search.space.time_step": []}, "search.space.time_step: List should have at least 1"),
         ({"train.epochs": True}, "train.epochs: Input should be a valid integer"),
         ({"prepare.spike_treshold": 3}, "prepare.spike_treshold: unknown key"),
+        ({"monitor.check_every_s": 0.25}, "monitor.check_every_s = 0.25 is not a multiple"),
+        ({"monitor.sigma": 0.5}, "monitor.sigma: Input should be greater than 1"),
+        ({"monitor.drift_s": 30.0}, "monitor: drift_s = 30.0 must be shorter than window_s"),
+        ({"monitor.holdout_s": 50.0}, "monitor: holdout_s = 50.0 must be shorter than min_data"),
+        ({"monitor.source": "/tmp/log.csv"}, "monitor.source: /tmp/log.csv is outside data/ext"),
+        ({"simulate.change.at_s": 900.0}, "change.at_s = 900.0 s is not inside the changed log"),
     ],
 )
 def test_bad_values_name_the_key(tmp_path, changes, expected):

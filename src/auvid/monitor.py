@@ -1,0 +1,296 @@
+"""Online accuracy check and re-identification (the paper's Sec. 3.4, Fig. 6).
+
+A log is replayed as the vehicle would receive it. Every `check_every_s` the current model is
+scored on the last `window_s` seconds that have arrived; when the score exceeds `sigma`, the model
+is fine-tuned from its own weights on the data received since the last re-identification (with
+some of its original training windows mixed in, so that what has not changed is not forgotten)
+and swapped in only if it scores better on the newest `holdout_s` seconds, which it did not train
+on.
+
+The score is in units of the model's own validation error, so it needs no tuning on a new
+vehicle: the larger of
+  - the worst channel's one-step MSE over the window divided by that channel's validation MSE. A
+    change shows in a few channels (surge after a thrust loss, yaw rate after a fin loss); the
+    mean over all 12 would dilute it among the channels that sensor noise dominates;
+  - the mean position error of `drift_s`-second open-loop rollouts from the window's rows,
+    divided by the same on the validation data: a small persistent bias in the dynamics, lost
+    in one step's noise, adds up along a rollout.
+At time t the monitor reads only the rows with time <= t: each check cleans the log received so
+far, as `prepare` would, and every window, rollout and training set ends at or before t.
+"""
+
+import copy
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+import torch
+
+from auvid.cleaning import clean_log
+from auvid.families import Family, current_states
+from auvid.hybrid import HybridFamily
+from auvid.model import IdentificationLSTM
+from auvid.params import Monitor, Prepare
+from auvid.reference import RidgeOneStep
+from auvid.rollout import Predictor, multistep_errors, rollout, start_rows
+from auvid.training import make_optimiser, predictor, train_epoch
+from auvid.windowing import TARGET_NAMES, make_windows
+
+DRIFT_START_EVERY = 5  # rows between rollout starts: neighbouring rollouts are nearly the same
+
+
+@dataclass
+class Model:
+    """A model as the monitor uses it, with its validation errors: the scale of every score."""
+
+    network: IdentificationLSTM
+    family: Family
+    channel_mse: np.ndarray  # (12,) one-step validation MSE per normalised change
+    drift_m: float  # mean position error of a drift_s rollout on the validation data
+
+    @property
+    def time_step(self) -> int:
+        return self.network.config.time_step
+
+    @property
+    def predict(self) -> Predictor:
+        return predictor(self.network, self.family)
+
+
+def calibrate(
+    network: IdentificationLSTM,
+    family: Family,
+    val: dict[str, np.ndarray],
+    ident: pd.DataFrame,
+    drift_s: float,
+) -> Model:
+    """The model with its validation errors (the validation windows, and rollouts from them on
+    the prepared identification log they come from)."""
+    model = Model(network, family, np.ones(12), 1.0)
+    model.channel_mse = channel_errors(model, val).mean(axis=0)
+    model.drift_m = drift(model, ident, val["t"][::DRIFT_START_EVERY], drift_s)
+    return model
+
+
+def channel_errors(model: Model, windows: dict[str, np.ndarray]) -> np.ndarray:
+    """Squared one-step errors (n, 12) of the normalised changes."""
+    inputs = windows["inputs"][:, -model.time_step :].astype(np.float64)
+    predicted = model.predict(inputs, current_states(inputs, model.family.scaler))
+    return (predicted - windows["targets"]) ** 2
+
+
+def drift(model: Model, table: pd.DataFrame, times: np.ndarray, seconds: float) -> float:
+    """Mean position error (m) after `seconds` of open-loop rollout from the rows at `times`."""
+    steps = round(seconds / model.family.dt)
+    starts = start_rows(table, times, steps, model.time_step)
+    if len(starts) == 0:
+        return float("nan")
+    scaler = model.family.scaler
+    states, changes = rollout(model.predict, table, scaler, starts, steps, model.time_step)
+    (row,) = multistep_errors(states, changes, table, scaler, starts, [steps])
+    return row["position_error_m"]
+
+
+def span_windows(
+    table: pd.DataFrame, model: Model, since: float, until: float
+) -> dict[str, np.ndarray]:
+    """The windows of the model's time step whose last row lies after `since` and whose next row
+    (the target) has arrived by `until`."""
+    history = model.time_step * model.family.dt + 1e-9
+    rows = table[(table["t"] > since - history) & (table["t"] <= until)]
+    windows = make_windows(rows.reset_index(drop=True), model.family.scaler, model.time_step)
+    keep = windows["t"] > since
+    return {k: v[keep] for k, v in windows.items()}
+
+
+def score(model: Model, table: pd.DataFrame, since: float, until: float, drift_s: float) -> dict:
+    """The score (see the module's doc) of the rows since < t <= until, its two parts, the worst
+    channel and the plain one-step MSE over all 12 changes."""
+    windows = span_windows(table, model, since, until)
+    if len(windows["t"]) == 0:
+        return {"score": np.nan, "one_step": np.nan, "drift": np.nan, "mse": np.nan}
+    errors = channel_errors(model, windows)
+    ratio = errors.mean(axis=0) / model.channel_mse
+    starts = windows["t"][windows["t"] <= until - drift_s + 1e-9][::DRIFT_START_EVERY]
+    drift_ratio = drift(model, table, starts, drift_s) / model.drift_m
+    worst = int(np.argmax(ratio))
+    return {
+        "score": float(np.nanmax([ratio[worst], drift_ratio])),
+        "one_step": float(ratio[worst]),
+        "drift": float(drift_ratio),
+        "mse": float(errors.mean()),
+        "worst_channel": TARGET_NAMES[worst],
+    }
+
+
+@dataclass
+class Reidentification:
+    t: float  # when it ran (s of log time)
+    since: float  # start of the data it trained on
+    candidate: Model
+    train_loss: list[float]
+    windows: int  # new windows trained on
+    original_windows: int  # original training windows mixed in
+    seconds: float
+    before: float  # the current model's score on the held-back seconds
+    after: float  # the candidate's
+
+    @property
+    def swapped(self) -> bool:
+        return self.after < self.before
+
+
+def fine_tune(
+    model: Model,
+    windows: dict[str, np.ndarray],
+    original: tuple[np.ndarray, np.ndarray],
+    cfg: Monitor,
+    seed: int,
+) -> tuple[Model, list[float], int]:
+    """A re-identified copy of the model: for a family with a linear part (the hybrid's
+    structured ridge), that part is first corrected by a ridge fit of the model's one-step
+    residual on the new windows; then the network trains on from its weights for `cfg.epochs`
+    on the new windows plus `cfg.original_share` as many of the original training arrays
+    (inputs, targets). Returns it, its epoch losses and the number of original samples mixed in."""
+    family, network = copy.copy(model.family), copy.deepcopy(model.network)
+    if isinstance(family, HybridFamily) and cfg.ridge_alpha is not None:
+        family.base = linear_correction(network, family, windows, model.time_step, cfg.ridge_alpha)
+    x_new, y_new = family.training_arrays(windows, model.time_step)
+    rng = np.random.default_rng(seed)
+    count = min(len(original[0]), round(cfg.original_share * len(x_new)))
+    pick = rng.choice(len(original[0]), size=count, replace=False)
+    x = torch.from_numpy(np.concatenate([x_new, original[0][pick]]))
+    y = torch.from_numpy(np.concatenate([y_new, original[1][pick]]))
+    torch.manual_seed(seed)
+    optimiser = make_optimiser(network, cfg.learning_rate)
+    shuffle = torch.Generator().manual_seed(seed)
+    batch = network.config.batch_size
+    losses = [
+        train_epoch(network, optimiser, x, y, batch, shuffle, family.loss)
+        for _ in range(cfg.epochs)
+    ]
+    network.eval()
+    return Model(network, family, model.channel_mse, model.drift_m), losses, count
+
+
+@torch.no_grad()
+def linear_correction(
+    network: IdentificationLSTM,
+    family: HybridFamily,
+    windows: dict[str, np.ndarray],
+    time_step: int,
+    alpha: float,
+) -> dict[str, list]:
+    """The hybrid's linear part plus a ridge fit of the model's one-step residual on `windows`:
+    closed form, and with a strong penalty it shifts the dynamics the new data show without
+    following their noise."""
+    inputs = family.inputs(windows["inputs"][:, -time_step:])
+    network.eval()
+    residual = family.targets(windows) - family.forward(network, torch.from_numpy(inputs)).numpy()
+    fit = RidgeOneStep(alpha).fit(inputs, residual).linear()
+    old = family.base or {"weights": np.zeros_like(fit["weights"]), "bias": np.zeros(6)}
+    return {k: (np.asarray(old[k]) + np.asarray(fit[k])).tolist() for k in ("weights", "bias")}
+
+
+def replay(
+    log: pd.DataFrame,
+    model: Model,
+    original: tuple[np.ndarray, np.ndarray],
+    cfg: Monitor,
+    prepare: Prepare,
+    seed: int,
+    source: str = "the log",
+    on_reidentify: Callable[[Reidentification], None] | None = None,
+) -> tuple[pd.DataFrame, list[dict], Model]:
+    """Replay a raw log (the log format, before cleaning) check by check. Returns the checks (t,
+    the current model's score and its parts, the never-retrained model's, alarm, model version),
+    the events (alarm, reidentify with swap or keep) and the model in use at the end."""
+    first = log["t"].min()
+    times = first + np.arange(cfg.window_s, log["t"].max() - first + 1e-9, cfg.check_every_s)
+    active, version, since, alarmed = model, 0, None, False
+    checks, events = [], []
+    for t in times:
+        table, _ = clean_log(log[log["t"] <= t + 1e-9], prepare, source)  # what has arrived
+        now = score(active, table, t - cfg.window_s, t, cfg.drift_s)
+        base = now if version == 0 else score(model, table, t - cfg.window_s, t, cfg.drift_s)
+        alarm = bool(now["score"] > cfg.sigma)
+        checks.append(
+            {"t": t - first, "version": version, "alarm": alarm, **now}
+            | {f"{k}_never_retrained": v for k, v in base.items() if k != "worst_channel"}
+        )
+        if alarm and not alarmed:
+            events.append({"t": t - first, "event": "alarm", "score": now["score"]})
+            since = max(since or -np.inf, t - cfg.window_s)  # the window that saw the change
+        alarmed = alarm
+        if not alarm or t - since < cfg.min_data_s:
+            continue
+        start = time.perf_counter()
+        trainable = span_windows(table, active, since, t - cfg.holdout_s)
+        candidate, losses, mixed = fine_tune(active, trainable, original, cfg, seed + len(events))
+        held_back = (t - cfg.holdout_s, t)
+        before = score(active, table, *held_back, cfg.drift_s)["score"]
+        after = score(candidate, table, *held_back, cfg.drift_s)["score"]
+        result = Reidentification(
+            t - first,
+            since - first,
+            candidate,
+            losses,
+            len(trainable["t"]),
+            mixed,
+            time.perf_counter() - start,
+            before,
+            after,
+        )
+        events.append(
+            {"t": t - first, "event": "swap" if result.swapped else "keep", "score": after}
+            | {"score_before": before, "since": since - first, "seconds": result.seconds}
+        )
+        if on_reidentify is not None:
+            on_reidentify(result)
+        if result.swapped:
+            active, version = candidate, version + 1
+            since = t - cfg.holdout_s  # the held-back seconds train the next one
+    return pd.DataFrame(checks), events, active
+
+
+def summary(
+    checks: pd.DataFrame, events: list[dict], change_at: float | None, cfg: Monitor
+) -> dict:
+    """The figures of a replay: false alarms (alarmed checks whose window ends before the
+    change), detection delay, the mean score and one-step MSE after the first swap and over the
+    windows wholly after the change, with and without re-identification, and the cost of each
+    re-identification against the seconds of data it covers."""
+    out: dict = {"checks": len(checks), "alarms": int(checks["alarm"].sum())}
+    runs = [e for e in events if e["event"] in ("swap", "keep")]
+    out |= {"reidentifications": len(runs), "swaps": sum(e["event"] == "swap" for e in runs)}
+    if runs:
+        ratios = [e["seconds"] / (e["t"] - e["since"] - cfg.holdout_s) for e in runs]
+        out["reidentify_seconds_max"] = max(e["seconds"] for e in runs)
+        out["reidentify_seconds_per_data_second_max"] = max(ratios)
+    if change_at is not None:
+        before, after = checks[checks["t"] <= change_at], checks[checks["t"] > change_at]
+        out |= {"change_at_s": change_at, "false_alarms": int(before["alarm"].sum())}
+        detected = after[after["alarm"]]
+        out["detection_delay_s"] = (
+            float(detected["t"].iloc[0] - change_at) if len(detected) else None
+        )
+        changed = checks[checks["t"] - cfg.window_s >= change_at]
+        out |= _compare("after_change", changed)
+    swaps = [e["t"] for e in runs if e["event"] == "swap"]
+    if swaps:
+        out |= {"first_swap_s": swaps[0]} | _compare(
+            "after_first_swap", checks[checks["t"] > swaps[0]]
+        )
+    return out
+
+
+def _compare(name: str, checks: pd.DataFrame) -> dict:
+    """Mean score and MSE of the checks, with re-identification and never retrained."""
+    out = {}
+    for key in ("score", "mse"):
+        out[f"{name}_{key}"] = float(checks[key].mean())
+        out[f"{name}_{key}_never_retrained"] = float(checks[f"{key}_never_retrained"].mean())
+    out[f"{name}_score_reduction"] = out[f"{name}_score_never_retrained"] / out[f"{name}_score"]
+    return out

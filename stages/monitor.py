@@ -1,0 +1,122 @@
+"""Replay a log as a vehicle receives it: check the model's accuracy online and re-identify it
+when the vehicle changes (README "Monitoring").
+
+Reads params.yaml (seed, prepare for reading and cleaning the log, monitor), the log
+(monitor.source: `simulated` is RAW_DIR/changed_recorded.csv, the vehicle that changes part-way,
+with RAW_DIR/changed.json saying when), WINDOWS_DIR/{train,val}.npz and PREPARED_DIR/ident.csv
+(the validation errors that scale the score, the original data mixed into a fine-tuning), and
+the model (monitor.model: HYBRID or BEST). Writes OUT_DIR (reports/monitor/): checks.csv (one row
+per check), events.csv (alarms, re-identifications: swap or keep), details.json (every figure
+of the replay) and metrics.json (a few of them); MODEL
+(models/reidentified.pt: the model in use at the end of the log); MLflow: a run `monitor` with a
+nested run per re-identification.
+"""
+
+import json
+import time
+from pathlib import Path
+
+import pandas as pd
+
+from auvid.errors import AuvidError, stage_cli
+from auvid.logformat import read_log
+from auvid.monitor import calibrate, replay, summary
+from auvid.outputs import staged_files
+from auvid.params import load_params
+from auvid.tracking import close_parent, log_training, open_parent
+from auvid.training import load_checkpoint, pick_device, save_checkpoint
+from auvid.windowing import load_windows
+
+HEADLINE = [  # metrics.json; details.json has every figure of `monitor.summary`
+    "false_alarms",
+    "detection_delay_s",
+    "after_change_score",
+    "after_change_score_never_retrained",
+    "reidentify_seconds_max",
+    "reidentify_seconds_per_data_second_max",
+]
+
+
+def main(
+    raw_dir: str,
+    windows_dir: str,
+    prepared_dir: str,
+    hybrid_path: str,
+    best_path: str,
+    model_path: str,
+    out_dir: str,
+    params_path: str = "params.yaml",
+) -> None:
+    params = load_params(params_path)
+    cfg, prep = params.monitor, params.prepare
+    change_at, options = None, {}
+    if cfg.source == "simulated":
+        source = Path(raw_dir) / "changed_recorded.csv"
+        change_at = json.loads((Path(raw_dir) / "changed.json").read_text())["at_s"]
+    else:
+        source = Path(cfg.source)
+        options = {"columns": prep.columns, "angle_unit": prep.angle_unit}
+        options["propeller_unit"] = prep.propeller_unit
+    log = read_log(source, min_rows=prep.min_rows, time_unit=prep.time_unit, dt=prep.dt, **options)
+    duration = log["t"].max() - log["t"].min()
+    if cfg.window_s + cfg.check_every_s > duration:
+        raise AuvidError(
+            f"monitor.window_s = {cfg.window_s} s plus one check interval is longer than "
+            f"{source} ({duration:.1f} s); shorten monitor.window_s or use a longer log"
+        )
+    pick_device("cpu")  # what a vehicle's computer would run it on
+    kind, path = ("hybrid", hybrid_path) if cfg.model == "hybrid" else ("lstm", best_path)
+    network, family = load_checkpoint(path, kind)
+    windows = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in ("train", "val")}
+    ident = pd.read_csv(Path(prepared_dir) / "ident.csv")
+    model = calibrate(network, family, windows["val"], ident, cfg.drift_s)
+    original = family.training_arrays(windows["train"], model.time_step)
+
+    parent = open_parent("monitor", {"source": str(source)} | cfg.model_dump())
+
+    def log_run(r) -> None:
+        end = time.time()
+        metrics = {"score_before": r.before, "score_after": r.after, "seconds": r.seconds}
+        metrics |= {"swapped": float(r.swapped), "data_s": r.t - r.since - cfg.holdout_s}
+        run_params = {"t_s": r.t, "since_s": r.since, "epochs": cfg.epochs, "windows": r.windows}
+        run_params["original_windows"] = r.original_windows
+        name = f"reidentify t={r.t:.0f}s"
+        span = (end - r.seconds, end)
+        log_training(
+            name, run_params, {"train_loss": r.train_loss}, metrics, [], span, None, parent
+        )
+
+    checks, events, final = replay(
+        log, model, original, cfg, prep, params.seed, str(source), log_run
+    )
+    metrics = summary(checks, events, change_at, cfg)
+    names = ["checks.csv", "events.csv", "details.json", "metrics.json"]
+    with staged_files(model_path, *(Path(out_dir) / n for n in names)) as files:
+        save_checkpoint(files[0], final.network, final.family)
+        checks.to_csv(files[1], index=False)
+        pd.DataFrame(
+            events, columns=["t", "event", "score", "score_before", "since", "seconds"]
+        ).to_csv(files[2], index=False)
+        files[3].write_text(json.dumps(metrics, indent=2) + "\n")
+        headline = {k: metrics[k] for k in HEADLINE if k in metrics}
+        files[4].write_text(json.dumps(headline, indent=2) + "\n")
+        close_parent(parent, files[1:])
+    print(
+        f"monitor {cfg.model} on {source}: {metrics['alarms']} alarmed checks of "
+        f"{metrics['checks']}, {metrics['reidentifications']} re-identifications "
+        f"({metrics['swaps']} swapped in) -> {out_dir}"
+    )
+
+
+if __name__ == "__main__":
+    stage_cli(
+        main,
+        __doc__,
+        "raw_dir",
+        "windows_dir",
+        "prepared_dir",
+        "hybrid",
+        "best",
+        "model",
+        "out_dir",
+    )

@@ -1,0 +1,99 @@
+"""The online check: quiet on an unchanged vehicle, an alarm and a better model after a change,
+and no decision at time t that depends on data after t."""
+
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+from helpers import params_dict
+
+from auvid.cleaning import clean_log
+from auvid.hybrid import HybridFamily
+from auvid.model import LSTMConfig
+from auvid.monitor import calibrate, replay, score
+from auvid.params import Params
+from auvid.scaling import MinMaxScaler
+from auvid.simulation import add_sensor_noise, changed_vehicle, simulate_trial
+from auvid.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
+from auvid.windowing import make_windows, split
+
+PARAMS = Params.model_validate(params_dict())
+CFG = PARAMS.monitor.model_copy(update={"window_s": 20.0, "min_data_s": 30.0})
+CHANGE_AT = 60.0
+
+
+def recorded(samples: int, seed: int, **change) -> pd.DataFrame:
+    """A noisy log of the vehicle; with `change` (e.g. thrust=0.6), it changes at CHANGE_AT."""
+    cfg = PARAMS.simulate
+    changed = None
+    if change:
+        factors = cfg.change.model_copy(update={"thrust": 1.0} | change)
+        changed = (round(CHANGE_AT / cfg.dt), changed_vehicle(factors))
+    rng = np.random.default_rng(seed)
+    truth = simulate_trial(VehicleModel(), cfg, samples, rng, "test", changed)
+    return add_sensor_noise(truth, cfg.noise, rng)
+
+
+@pytest.fixture(scope="module")
+def model():
+    """The structured ridge alone (the network's head is zero): a fair model of the vehicle,
+    fitted in a second."""
+    table, _ = clean_log(recorded(2500, 11), PARAMS.prepare)
+    scaler = MinMaxScaler.fit(table, STATE_NAMES + CONTROL_NAMES)
+    config = LSTMConfig(8, 8, 32, 10)
+    train, val = split(make_windows(table, scaler, config.time_step), 2000)
+    family = HybridFamily.fit(train, scaler, 0.1, 1, 1e-6, config.time_step)
+    network = family.build(config)
+    with torch.no_grad():
+        network.head.weight.zero_()
+        network.head.bias.zero_()
+    original = family.training_arrays(train, config.time_step)
+    return calibrate(network, family, val, table, CFG.drift_s), original
+
+
+def run(model, log: pd.DataFrame):
+    network, original = model
+    return replay(log, network, original, CFG, PARAMS.prepare, 0)
+
+
+def test_an_unchanged_vehicle_raises_no_alarm(model):
+    checks, events, final = run(model, recorded(1200, 5))
+    assert len(checks) == 20 and not checks["alarm"].any()
+    assert events == [] and final is model[0]
+    assert checks["score"].max() < CFG.sigma
+
+
+def test_a_thrust_loss_alarms_and_the_swapped_model_scores_better(model):
+    log = recorded(1500, 6, thrust=0.6)
+    checks, events, final = run(model, log)
+    before = checks[checks["t"] <= CHANGE_AT]
+    assert not before["alarm"].any()
+    alarms = checks[checks["alarm"]]
+    assert CHANGE_AT < alarms["t"].iloc[0] <= CHANGE_AT + 20
+    swaps = [e for e in events if e["event"] == "swap"]
+    assert swaps and swaps[0]["score"] < swaps[0]["score_before"]
+    table, _ = clean_log(log, PARAMS.prepare)
+    late = (swaps[-1]["t"], log["t"].max())
+    assert (
+        score(final, table, *late, CFG.drift_s)["score"]
+        < score(model[0], table, *late, CFG.drift_s)["score"]
+    )
+
+
+def test_no_decision_reads_the_future(model):
+    log = recorded(1500, 6, thrust=0.6)
+    cut = 95.0
+    corrupted = log.copy()
+    future = corrupted["t"] > cut
+    corrupted.loc[future, ["u", "v", "r"]] *= 1.5  # still valid readings, nonsense dynamics
+    corrupted.loc[future, "n"] = 700.0
+    checks, events, _ = run(model, log)
+    checks_c, events_c, _ = run(model, corrupted)
+    past = checks["t"] <= cut
+    pd.testing.assert_frame_equal(checks[past], checks_c[past])
+
+    def decisions(events):  # all but the wall-clock seconds
+        return [{k: v for k, v in e.items() if k != "seconds"} for e in events if e["t"] <= cut]
+
+    assert decisions(events) and decisions(events) == decisions(events_c)
+    assert not checks[~past].equals(checks_c[~past])  # the corruption is seen once it arrives
