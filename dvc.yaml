@@ -355,9 +355,12 @@ stages:
           persist: true
 
   report:
-    cmd: python stages/report.py reports reports/REPORT.md reports/figures
+    cmd: python stages/report.py reports reports/REPORT.md reports/figures benchmarks/hpo
     deps:
       - stages/report.py
+      - benchmarks/hpo/spread.csv
+      - benchmarks/hpo/summary.csv
+      - reports/search/best.json
       - reports/train_baseline/loss.csv
       - reports/train_baseline/details.json
       - reports/search/episodes.csv

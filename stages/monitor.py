@@ -20,12 +20,11 @@ import pandas as pd
 
 from auvid.errors import AuvidError, stage_cli
 from auvid.logformat import read_log
-from auvid.monitor import calibrate, replay, summary
+from auvid.monitor import load_model, replay, summary
 from auvid.outputs import staged_files
 from auvid.params import load_params
 from auvid.tracking import close_parent, log_training, open_parent
-from auvid.training import load_checkpoint, pick_device, save_checkpoint
-from auvid.windowing import load_windows
+from auvid.training import pick_device, save_checkpoint
 
 HEADLINE = [  # metrics.json; details.json has every figure of `monitor.summary`
     "false_alarms",
@@ -66,11 +65,8 @@ def main(
         )
     pick_device("cpu")  # what a vehicle's computer would run it on
     kind, path = ("hybrid", hybrid_path) if cfg.model == "hybrid" else ("lstm", best_path)
-    network, family = load_checkpoint(path, kind)
-    windows = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in ("train", "val")}
-    ident = pd.read_csv(Path(prepared_dir) / "ident.csv")
-    model = calibrate(network, family, windows["val"], ident, cfg.drift_s)
-    original = family.training_arrays(windows["train"], model.time_step)
+    ident = Path(prepared_dir) / "ident.csv"
+    model, original = load_model(path, kind, windows_dir, ident, cfg.drift_s)
 
     parent = open_parent("monitor", {"source": str(source)} | cfg.model_dump())
 

@@ -7,7 +7,8 @@ details.json). Writes REPORT (Tables 4, 5 and, for
 a field log, 6, each beside the paper's numbers; per-group and multi-step tables, against the
 recorded states and, for simulated logs, the truth; the run's settings) and FIGURES_DIR
 (Figures 7-13, the multi-step error against horizon, the open-loop trajectories, the monitor's
-score).
+score). HPO_DIR (benchmarks/hpo/): spread.csv and summary.csv of the exhaustive table's replay,
+for the section "Is the search worth it?", if they are there.
 """
 
 import json
@@ -23,7 +24,13 @@ from auvid.outputs import staged_dir, staged_file
 from auvid.params import load_params
 
 
-def main(reports_dir: str, report_path: str, figures_dir: str, params_path="params.yaml") -> None:
+def main(
+    reports_dir: str,
+    report_path: str,
+    figures_dir: str,
+    hpo_dir: str,
+    params_path: str = "params.yaml",
+) -> None:
     params = load_params(params_path)
     r = Path(reports_dir)
 
@@ -87,6 +94,12 @@ def main(reports_dir: str, report_path: str, figures_dir: str, params_path="para
     lines += ["## Monitoring: online accuracy check and re-identification", ""]
     lines += [rp.monitor_intro(params.monitor), "", rp.monitor_table(monitor), ""]
     lines += ["![monitor](figures/monitor.png)", ""]
+    hpo = [Path(hpo_dir) / n for n in ("spread.csv", "summary.csv")]
+    spread, bench = (pd.read_csv(p) if p.exists() else None for p in hpo)
+    label = details["unoptimized"]["configuration"]  # "(50, 50, 8, 10)"
+    base = (tuple(int(v) for v in label.strip("()").split(",")), baseline["val_mse"])
+    winner = read("search/best.json")["configuration"]
+    lines += rp.search_worth_section(spread, bench, winner, base, search["best_val_mse"])
     lines += ["## Figures", "", *rp.figure_links(field), ""]
     lines += ["## Settings of this run", ""]
     lines += [rp.settings(params, baseline, search, hybrid, details), ""]
@@ -120,4 +133,4 @@ def main(reports_dir: str, report_path: str, figures_dir: str, params_path="para
 
 
 if __name__ == "__main__":
-    stage_cli(main, __doc__, "reports_dir", "report", "figures_dir")
+    stage_cli(main, __doc__, "reports_dir", "report", "figures_dir", "hpo_dir")

@@ -53,5 +53,5 @@ STAGE_ARGS = {  # each stage's paths, in pipeline order, as in dvc.yaml
         "models/reidentified.pt",
         "reports/monitor",
     ],
-    "report": ["reports", "reports/REPORT.md", "reports/figures"],
+    "report": ["reports", "reports/REPORT.md", "reports/figures", "benchmarks/hpo"],
 }

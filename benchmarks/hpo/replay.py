@@ -4,9 +4,11 @@ the chance to have trained a top-1 % configuration, and the seed-to-seed spread.
     python benchmarks/hpo/replay.py [--repeats 200] [--budget 100]
 
 Writes benchmarks/hpo/regret.csv (per optimizer and budget: median and quartiles of the regret),
-benchmarks/hpo/summary.csv (median regret and top-1 % share at 10, 25, 50 and 100 trainings) and
-benchmarks/hpo/regret.png, and prints the summary, the seed spread, and the rank of the search's
-winner (reports/search/best.json) among the configurations. Needs the complete table.
+benchmarks/hpo/summary.csv (median regret and top-1 % share at 10, 25, 50 and 100 trainings),
+benchmarks/hpo/spread.csv (per configuration: the seed mean, std, min, max of the val MSE and its
+rank by the mean; the report reads it and summary.csv) and benchmarks/hpo/regret.png, and prints
+the summary, the seed spread, and the rank of the search's winner (reports/search/best.json)
+among the configurations. Needs the complete table.
 """
 
 import argparse
@@ -69,15 +71,16 @@ def main() -> None:
         f"{time.perf_counter() - start:.0f} s; seed-to-seed spread of the val MSE (std / mean), "
         f"median over configurations: {(spread['std'] / spread['mean']).median():.1%}"
     )
+    spread["rank"] = spread["mean"].rank(method="min").astype(int)
+    spread.sort_values("rank").to_csv(HERE / "spread.csv", index=False, float_format="%.6g")
     best = Path("reports/search/best.json")
     if best.exists():
         config = json.loads(best.read_text())["configuration"]
-        mean = spread.set_index(COLUMNS[:4])["mean"].sort_values()
-        rank = list(mean.index).index(tuple(config[c] for c in COLUMNS[:4])) + 1
         row = spread.set_index(COLUMNS[:4]).loc[tuple(config[c] for c in COLUMNS[:4])]
         print(
-            f"the search's winner {tuple(config.values())}: rank {rank} of {len(mean)} by seed "
-            f"mean, val MSE {row['mean']:.3g} +- {row['std']:.2g} over {int(row['count'])} seeds"
+            f"the search's winner {tuple(config.values())}: rank {int(row['rank'])} of "
+            f"{len(spread)} by seed mean, val MSE {row['mean']:.3g} +- {row['std']:.2g} over "
+            f"{int(row['count'])} seeds"
         )
 
 

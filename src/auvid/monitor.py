@@ -23,6 +23,7 @@ import copy
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -35,8 +36,8 @@ from auvid.model import IdentificationLSTM
 from auvid.params import Monitor, Prepare
 from auvid.reference import RidgeOneStep
 from auvid.rollout import Predictor, multistep_errors, rollout, start_rows
-from auvid.training import make_optimiser, predictor, train_epoch
-from auvid.windowing import TARGET_NAMES, make_windows
+from auvid.training import load_checkpoint, make_optimiser, predictor, train_epoch
+from auvid.windowing import TARGET_NAMES, load_windows, make_windows
 
 DRIFT_START_EVERY = 5  # rows between rollout starts: neighbouring rollouts are nearly the same
 
@@ -72,6 +73,17 @@ def calibrate(
     model.channel_mse = channel_errors(model, val).mean(axis=0)
     model.drift_m = drift(model, ident, val["t"][::DRIFT_START_EVERY], drift_s)
     return model
+
+
+def load_model(
+    path: str | Path, kind: str, windows_dir: str | Path, ident_path: str | Path, drift_s: float
+) -> tuple[Model, tuple[np.ndarray, np.ndarray]]:
+    """A checkpoint calibrated on its validation windows (WINDOWS_DIR/val.npz and the prepared
+    identification log), and its original training arrays (WINDOWS_DIR/train.npz)."""
+    network, family = load_checkpoint(path, kind)
+    val, train = (load_windows(Path(windows_dir) / f"{s}.npz") for s in ("val", "train"))
+    model = calibrate(network, family, val, pd.read_csv(ident_path), drift_s)
+    return model, family.training_arrays(train, model.time_step)
 
 
 def channel_errors(model: Model, windows: dict[str, np.ndarray]) -> np.ndarray:

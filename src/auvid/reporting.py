@@ -493,3 +493,55 @@ def monitor_table(metrics: dict) -> str:
             ),
         ]
     return markdown(pd.DataFrame(rows, columns=["", "value"]))
+
+
+HPO_KEYS = ["n_n1", "n_n2", "batch_size", "time_step"]
+
+
+def search_worth_section(
+    spread: pd.DataFrame | None,
+    bench: pd.DataFrame | None,
+    winner: dict[str, int],
+    baseline: tuple[tuple[int, ...], float],
+    search_mse: float,
+) -> list[str]:
+    """ "Is the search worth it?": the replay's table and figure, the seed spread beside the
+    search's gain, and the ranks of the search's winner and of the baseline in the exhaustive
+    table (benchmarks/hpo/spread.csv, summary.csv). Without them, how to build them."""
+    lines = ["## Is the search worth it?", ""]
+    if spread is None or bench is None:
+        return lines + [
+            "The exhaustive table is not built: `dvc repro benchmarks/hpo/dvc.yaml`, then "
+            '`python benchmarks/hpo/replay.py` (README, "Is the search worth it?").',
+            "",
+        ]
+    spread = spread.set_index(HPO_KEYS)
+    relative = float((spread["std"] / spread["mean"]).median())
+    (base_config, base_mse), gain = baseline, 1 - search_mse / baseline[1]
+    lines += [
+        f"From the exhaustive table `benchmarks/hpo/table.csv`: {len(spread)} configurations x "
+        f"{int(spread['count'].max())} seeds at the `train` settings "
+        "(`dvc repro benchmarks/hpo/dvc.yaml`), and its replay (`python "
+        "benchmarks/hpo/replay.py`): each optimizer sees one seed's val MSE per configuration, "
+        "regret is on the seed mean, 0 for the best configuration and 1 for the grid's median.",
+        "",
+        markdown(bench.round(3)),
+        "",
+        "![regret curves](../benchmarks/hpo/regret.png)",
+        "",
+        f"- Seed-to-seed spread of the val MSE (std / mean), median over configurations: "
+        f"{relative:.1%}; this run's search lowered the val MSE by {gain:.1%} "
+        f"({fmt(base_mse)} to {fmt(search_mse)}) from the baseline.",
+    ]
+    winner_config = tuple(winner[k] for k in HPO_KEYS)
+    for name, config in [("search's winner", winner_config), ("baseline", base_config)]:
+        if config in spread.index:
+            row = spread.loc[config]
+            lines.append(
+                f"- The {name} {config}: rank {int(row['rank'])} of {len(spread)} by seed "
+                f"mean, val MSE {fmt(row['mean'])} +- {fmt(row['std'])} (seeds: "
+                f"{fmt(row['min'])} to {fmt(row['max'])})."
+            )
+        else:
+            lines.append(f"- The {name} {config} is not in the table's grid.")
+    return lines + [""]

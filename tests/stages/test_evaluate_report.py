@@ -152,7 +152,7 @@ def test_bad_evaluate_and_report_params_are_clear_errors(reported, capsys, stage
     write_params(reported / "params.yaml", **change)
     main, args = {
         "compare": (compare.main, ("data/windows", "data/prepared", "reports/compare")),
-        "report": (report.main, ("reports", "reports/REPORT.md", "reports/figures")),
+        "report": (report.main, STAGE_ARGS["report"]),
     }[stage]
     assert run_stage(main, *args) == 1
     assert key in capsys.readouterr().err
