@@ -18,8 +18,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from auvid.cleaning import read_source
 from auvid.errors import AuvidError, stage_cli
-from auvid.logformat import read_log
 from auvid.monitor import load_model, replay, summary
 from auvid.outputs import staged_files
 from auvid.params import load_params
@@ -48,15 +48,13 @@ def main(
 ) -> None:
     params = load_params(params_path)
     cfg, prep = params.monitor, params.prepare
-    change_at, options = None, {}
-    if cfg.source == "simulated":
+    field, change_at = cfg.source != "simulated", None
+    if field:
+        source = Path(cfg.source)
+    else:
         source = Path(raw_dir) / "changed_recorded.csv"
         change_at = json.loads((Path(raw_dir) / "changed.json").read_text())["at_s"]
-    else:
-        source = Path(cfg.source)
-        options = {"columns": prep.columns, "angle_unit": prep.angle_unit}
-        options["propeller_unit"] = prep.propeller_unit
-    log = read_log(source, min_rows=prep.min_rows, time_unit=prep.time_unit, dt=prep.dt, **options)
+    log = read_source(source, prep, field)
     duration = log["t"].max() - log["t"].min()
     if cfg.window_s + cfg.check_every_s > duration:
         raise AuvidError(
@@ -82,9 +80,13 @@ def main(
             name, run_params, {"train_loss": r.train_loss}, metrics, [], span, None, parent
         )
 
-    checks, events, final = replay(
-        log, model, original, cfg, prep, params.seed, str(source), log_run
-    )
+    try:
+        checks, events, final = replay(
+            log, model, original, cfg, prep, params.seed, str(source), log_run
+        )
+    except BaseException:
+        close_parent(parent, [], "FAILED")
+        raise
     metrics = summary(checks, events, change_at, cfg)
     names = ["checks.csv", "events.csv", "details.json", "metrics.json"]
     with staged_files(model_path, *(Path(out_dir) / n for n in names)) as files:

@@ -10,7 +10,7 @@ the scores against the truth); METRICS (rows in and out, per log) and beside it 
 
 from pathlib import Path
 
-from auvid.cleaning import clean_log, hold_out_tail, truth_at
+from auvid.cleaning import clean_log, hold_out_tail, read_source, truth_at
 from auvid.errors import stage_cli
 from auvid.logformat import read_log, write_log
 from auvid.outputs import staged_dir, write_json
@@ -22,25 +22,22 @@ HEADLINE = ["ident_rows_in", "ident_rows_out", "ident_segments", "test_rows_in",
 def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "params.yaml") -> None:
     params = load_params(params_path)
     cfg = params.prepare
-    if cfg.source == "simulated":
+    field = cfg.source != "simulated"
+    if not field:
         sources = {"ident": Path(raw_dir) / "ident_recorded.csv"}
         sources["test"] = Path(raw_dir) / "test_recorded.csv"
-        options = {}
     else:
         sources = {"ident": Path(cfg.source)}
         if cfg.test_source is not None:
             sources["test"] = Path(cfg.test_source)
-        options = {"columns": cfg.columns}
-        options |= {"angle_unit": cfg.angle_unit, "propeller_unit": cfg.propeller_unit}
 
     tables, metrics = {}, {}
     for name, path in sources.items():
-        log = read_log(path, min_rows=cfg.min_rows, time_unit=cfg.time_unit, dt=cfg.dt, **options)
-        tables[name], counts = clean_log(log, cfg, str(path))
+        tables[name], counts = clean_log(read_source(path, cfg, field), cfg, str(path))
         metrics |= {f"{name}_{reason}": n for reason, n in counts.items()}
     if "test" not in tables:
         tables["ident"], tables["test"] = hold_out_tail(tables["ident"], cfg.test_fraction)
-    if cfg.source == "simulated":
+    if not field:
         for name in list(tables):
             path = Path(raw_dir) / f"{name}_truth.csv"
             tables[f"{name}_truth"] = truth_at(tables[name], read_log(path), cfg.dt, str(path))

@@ -12,11 +12,13 @@ it ends a segment, and windows never cross segments. Every row or cell touched i
 its reason.
 """
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 
 from auvid.errors import AuvidError
-from auvid.logformat import LOG_COLUMNS
+from auvid.logformat import LOG_COLUMNS, read_log
 from auvid.params import Prepare
 from auvid.vehicle import CONTROL_NAMES, STATE_GROUPS, STATE_NAMES
 
@@ -24,6 +26,16 @@ ON_GRID = 0.25  # a sample within this fraction of dt of a grid time is a readin
 GROUP_OF = {n: g for g, names in STATE_GROUPS.items() for n in names}  # state -> its group
 NATURAL_REPEATS = 0.05  # a channel whose readings repeat this often is constant or quantised
 MAX_BLANKED = 0.05  # more spikes than this in one channel is an error, not a repair
+
+
+def read_source(path: str | Path, cfg: Prepare, field: bool = True) -> pd.DataFrame:
+    """A log read and validated with the `prepare` settings; a field log (not the simulator's)
+    also with its column names and units."""
+    options = {}
+    if field:
+        options = {"columns": cfg.columns, "angle_unit": cfg.angle_unit}
+        options["propeller_unit"] = cfg.propeller_unit
+    return read_log(path, min_rows=cfg.min_rows, time_unit=cfg.time_unit, dt=cfg.dt, **options)
 
 
 def clean_log(

@@ -234,7 +234,8 @@ def replay(
         )
         if alarm and not alarmed:
             events.append({"t": t - first, "event": "alarm", "score": now["score"]})
-            since = max(since or -np.inf, t - cfg.window_s)  # the window that saw the change
+            opened = t - cfg.window_s  # the start of the window that saw the change
+            since = opened if since is None else max(since, opened)
         alarmed = alarm
         if not alarm or t - since < cfg.min_data_s:
             continue
