@@ -254,6 +254,11 @@ class Monitor(Section):
                     f"{short} = {getattr(self, short)} must be shorter than {long} = "
                     f"{getattr(self, long)}: its rollouts start and end inside that span"
                 )
+        if self.model == "optimized" and self.epochs == 0:
+            raise ValueError(
+                "epochs = 0 would leave the paper's LSTM unchanged (only the hybrid has a linear "
+                "part that re-identification refits); set epochs, e.g. 10"
+            )
         if self.holdout_s >= self.min_data_s:
             raise ValueError(
                 f"holdout_s = {self.holdout_s} must be shorter than min_data_s = "
