@@ -544,4 +544,34 @@ def search_worth_section(
             )
         else:
             lines.append(f"- The {name} {config} is not in the table's grid.")
-    return lines + [""]
+    return lines + ["", search_reading(spread, bench, relative), ""]
+
+
+def search_reading(spread: pd.DataFrame, bench: pd.DataFrame, relative: float) -> str:
+    """The plain sentence on what the replay says about the paper's claim, from the numbers."""
+    rows = bench.set_index("optimizer")
+    agent, random, tpe = (
+        rows.loc[name]
+        for name in ("Q-learning, improved (default)", "random search", "TPE (Optuna)")
+    )
+    top = 1 - spread["mean"].min() / spread["mean"].median()
+    at = "median regret @25"
+
+    others = {"random search": random, "TPE": tpe}
+    beaten = [name for name, other in others.items() if agent[at] < other[at] - 0.02]
+    claim = {
+        0: "holds against the unoptimised baseline, not against random search or TPE",
+        1: f"holds against the unoptimised baseline and {''.join(beaten)}, not the other",
+        2: "holds: it beats random search and TPE as well as the unoptimised baseline",
+    }[len(beaten)]
+    return (
+        f"Reading: the seed-to-seed spread ({relative:.1%} of the MSE) is of the size of the "
+        f"whole top of the grid (the best configuration is {top:.1%} below the median), so an "
+        "optimizer that ranks configurations by one seed's MSE cannot tell the best ones apart. "
+        f"At 25 trainings the improved Q-learning's median regret is {agent[at]:.3f}, random "
+        f"search's {random[at]:.3f} and TPE's {tpe[at]:.3f} (a difference under 0.02 is "
+        "within the noise of 200 repeats); it trained a top-1 % configuration in "
+        f"{agent['top-1% trained @25']:.0%} of the repeats (random search "
+        f"{random['top-1% trained @25']:.0%}, TPE {tpe['top-1% trained @25']:.0%}). The "
+        f"paper's claim that its Q-learning finds better hyperparameters {claim}."
+    )

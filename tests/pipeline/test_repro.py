@@ -73,7 +73,9 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     assert not (project / ".mlflow").exists()  # the test's store, never the project's
     assert (project / "models/best.pt").is_file() and (project / ".auvid/trials").is_dir()
     assert (project / "models/hybrid.pt").is_file()
-    assert "## Table 5." in (project / "reports/REPORT.md").read_text()
+    text = (project / "reports/REPORT.md").read_text()
+    assert "## Table 5." in text and "## Monitoring" in text
+    assert "## Is the search worth it?" in text and "Reading: the seed-to-seed spread" in text
     shown = sh("dvc", "metrics", "show", cwd=project)
     stages = ["prepare", "train_baseline", "search", "train_hybrid", "evaluate", "compare"]
     for name in [*stages, "monitor"]:
