@@ -2,10 +2,10 @@
 
 A log is replayed as the vehicle would receive it. Every `check_every_s` the current model is
 scored on the last `window_s` seconds that have arrived; when the score exceeds `sigma`, the model
-is fine-tuned from its own weights on the data received since the last re-identification (with
-some of its original training windows mixed in, so that what has not changed is not forgotten)
-and swapped in only if it scores better on the newest `holdout_s` seconds, which it did not train
-on.
+is re-identified from its current state on the data received since the last re-identification
+(`fine_tune`: the hybrid's linear part refitted to its residual, then optionally epochs of the
+network with some original training windows mixed in) and swapped in only if it scores better
+on the newest `holdout_s` seconds, which it did not train on.
 
 The score is in units of the model's own validation error, so it needs no tuning on a new
 vehicle: the larger of
