@@ -20,6 +20,7 @@ import pandas as pd
 
 from auvid.cleaning import read_source
 from auvid.errors import AuvidError, stage_cli
+from auvid.metrics import headline
 from auvid.monitor import load_model, replay, summary
 from auvid.outputs import staged_files
 from auvid.params import load_params
@@ -96,8 +97,7 @@ def main(
             events, columns=["t", "event", "score", "score_before", "since", "seconds"]
         ).to_csv(files[2], index=False)
         files[3].write_text(json.dumps(metrics, indent=2) + "\n")
-        headline = {k: metrics[k] for k in HEADLINE if k in metrics}
-        files[4].write_text(json.dumps(headline, indent=2) + "\n")
+        files[4].write_text(json.dumps(headline(metrics, HEADLINE), indent=2) + "\n")
         close_parent(parent, files[1:])
     print(
         f"monitor {cfg.model} on {source}: {metrics['alarms']} alarmed checks of "

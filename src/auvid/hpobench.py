@@ -52,15 +52,9 @@ class LocalSearch:
             return None
         if self.seen:
             best = min(self.seen, key=self.seen.get)
-            index = np.array(np.unravel_index(best, self.grid.shape))
-            for dim in range(len(index)):
-                for step in (-1, 1):
-                    moved = index.copy()
-                    moved[dim] += step
-                    if 0 <= moved[dim] < self.grid.shape[dim]:
-                        state = int(np.ravel_multi_index(moved, self.grid.shape))
-                        if state not in self.seen:
-                            return state
+            untried = [s for s in self.grid.neighbours(best) if s not in self.seen]
+            if untried:
+                return untried[0]
         untried = [s for s in range(self.grid.size) if s not in self.seen]
         return int(self.rng.choice(untried))
 

@@ -30,13 +30,19 @@ import pandas as pd
 import torch
 
 from auvid.cleaning import clean_log
-from auvid.families import Family, current_states
+from auvid.families import Family
 from auvid.hybrid import HybridFamily
 from auvid.model import IdentificationLSTM
 from auvid.params import Monitor, Prepare
 from auvid.reference import RidgeOneStep
 from auvid.rollout import Predictor, multistep_errors, rollout, start_rows
-from auvid.training import load_checkpoint, make_optimiser, predictor, train_epoch
+from auvid.training import (
+    load_checkpoint,
+    make_optimiser,
+    predict_windows,
+    predictor,
+    train_epoch,
+)
 from auvid.windowing import TARGET_NAMES, load_windows, make_windows
 
 DRIFT_START_EVERY = 5  # rows between rollout starts: neighbouring rollouts are nearly the same
@@ -69,8 +75,8 @@ def calibrate(
 ) -> Model:
     """The model with its validation errors (the validation windows, and rollouts from them on
     the prepared identification log they come from)."""
-    model = Model(network, family, np.ones(12), 1.0)
-    model.channel_mse = channel_errors(model, val).mean(axis=0)
+    channel_mse = ((predict_windows(network, family, val) - val["targets"]) ** 2).mean(axis=0)
+    model = Model(network, family, channel_mse, 1.0)
     model.drift_m = drift(model, ident, val["t"][::DRIFT_START_EVERY], drift_s)
     return model
 
@@ -84,13 +90,6 @@ def load_model(
     val, train = (load_windows(Path(windows_dir) / f"{s}.npz") for s in ("val", "train"))
     model = calibrate(network, family, val, pd.read_csv(ident_path), drift_s)
     return model, family.training_arrays(train, model.time_step)
-
-
-def channel_errors(model: Model, windows: dict[str, np.ndarray]) -> np.ndarray:
-    """Squared one-step errors (n, 12) of the normalised changes."""
-    inputs = windows["inputs"][:, -model.time_step :].astype(np.float64)
-    predicted = model.predict(inputs, current_states(inputs, model.family.scaler))
-    return (predicted - windows["targets"]) ** 2
 
 
 def drift(model: Model, table: pd.DataFrame, times: np.ndarray, seconds: float) -> float:
@@ -123,7 +122,7 @@ def score(model: Model, table: pd.DataFrame, since: float, until: float, drift_s
     windows = span_windows(table, model, since, until)
     if len(windows["t"]) == 0:
         return {"score": np.nan, "one_step": np.nan, "drift": np.nan, "mse": np.nan}
-    errors = channel_errors(model, windows)
+    errors = (predict_windows(model.network, model.family, windows) - windows["targets"]) ** 2
     ratio = errors.mean(axis=0) / model.channel_mse
     starts = windows["t"][windows["t"] <= until - drift_s + 1e-9][::DRIFT_START_EVERY]
     drift_ratio = drift(model, table, starts, drift_s) / model.drift_m

@@ -60,6 +60,19 @@ class Grid:
         index = [v.index(config[n]) for n, v in zip(self.names, self.values, strict=True)]
         return int(np.ravel_multi_index(index, self.shape))
 
+    def neighbours(self, state: int) -> list[int]:
+        """The configurations one grid step away in one hyperparameter, down then up, in the
+        order of the hyperparameters."""
+        index = np.unravel_index(state, self.shape)
+        out = []
+        for dim, (k, n) in enumerate(zip(index, self.shape, strict=True)):
+            for moved in (k - 1, k + 1):
+                if 0 <= moved < n:
+                    at = list(index)
+                    at[dim] = moved
+                    out.append(int(np.ravel_multi_index(at, self.shape)))
+        return out
+
     def label(self, state: int) -> str:
         return "(" + ", ".join(str(v) for v in self.config(state).values()) + ")"
 
@@ -269,12 +282,24 @@ class QSearch:
         self.pending = None if data["pending"] is None else tuple(data["pending"])
 
 
-def run(agent: QSearch, evaluate: Callable[[int], float]) -> list[Step]:
-    """Drive an agent by ask and tell to its end; every step, revisits included, in order."""
+def run(
+    agent: QSearch,
+    evaluate: Callable[[int], float],
+    on_step: Callable[[Step], None] | None = None,
+) -> list[Step]:
+    """Drive an agent by ask and tell to its end; every step, revisits included, in order, each
+    also handed to `on_step` as soon as it is made (revisits before the next evaluation)."""
     steps = []
+
+    def made(step: Step) -> None:
+        steps.append(step)
+        if on_step is not None:
+            on_step(step)
+
     while True:
         state = agent.ask()
-        steps += agent.pop_revisits()
+        for step in agent.pop_revisits():
+            made(step)
         if state is None:
             return steps
-        steps.append(agent.tell(state, evaluate(state)))
+        made(agent.tell(state, evaluate(state)))

@@ -24,7 +24,7 @@ from auvid.families import Family
 from auvid.model import LSTMConfig
 from auvid.outputs import write_json
 from auvid.params import Params, Search
-from auvid.qlearning import AgentSettings, Grid, QSearch, Step
+from auvid.qlearning import AgentSettings, Grid, QSearch, Step, run
 from auvid.scaling import MinMaxScaler
 from auvid.tracking import add_artifacts, close_parent, log_step, log_training, open_parent
 from auvid.training import (
@@ -124,13 +124,7 @@ def run_search(
         bar.set_postfix_str(f"episode {step.episode} step {step.step} best {step.best_mse:.3g}")
 
     try:
-        while True:  # ask and tell; the moves to configurations evaluated before cost nothing
-            state = agent.ask()
-            for step in agent.pop_revisits():
-                record(step)
-            if state is None:
-                break
-            record(agent.tell(state, objective(state)))
+        run(agent, objective, record)  # ask and tell; revisited configurations cost nothing
     except BaseException as exc:  # Ctrl-C, a kill signal Python sees, or an error
         bar.close()
         with contextlib.suppress(AuvidError):  # keep the first error, not the store's

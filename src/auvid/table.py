@@ -68,10 +68,9 @@ def build_table(
         for state in range(grid.size):
             config = LSTMConfig(**grid.config(state))
             key = cache.entry(config).name
-            trial = cache.get(config)
             if key in kept:  # a row of this very training (other keys: stale, dropped)
                 rows[key] = kept[key]
-            elif trial is not None and trial.scores:  # trained by the search, or before
+            elif (trial := cache.get(config)) is not None and trial.scores:  # the search's
                 rows[key] = table_row(config, seed, key, trial)
             else:
                 todo.append((config, seed, cache))
