@@ -13,6 +13,9 @@ ridge model (`base`: it learns what the linear model misses), and a multi-step t
 of system identification), which sees the slow drift that a one-step loss drowns in noise.
 """
 
+import hashlib
+import json
+
 import numpy as np
 import torch
 import torch.nn.functional as F
@@ -25,6 +28,10 @@ from auvid.scaling import MinMaxScaler
 from auvid.windowing import FEATURE_NAMES, TARGET_NAMES
 
 VELOCITIES = slice(6, 12)  # u v w p q r among the 12 states
+
+
+def base_digest(base: dict) -> str:
+    return hashlib.sha256(json.dumps(base, sort_keys=True).encode()).hexdigest()[:20]
 
 
 class HybridFamily(Family):
@@ -111,7 +118,8 @@ class HybridFamily(Family):
     def settings(self) -> dict:
         return super().settings() | {
             "rollout_steps": self.rollout_steps,
-            "base": self.base is not None,
+            # the base's coefficients: they carry its penalty, time step and training windows
+            "base": None if self.base is None else base_digest(self.base),
         }
 
     @classmethod

@@ -7,8 +7,11 @@ core by default, or the cluster that RAY_ADDRESS (or `table.address`) names. The
 search's trial cache: the driver stores each finished training there (checkpoint and scores) and
 logs it as an MLflow run nested under the table's parent run, so a configuration the search
 trained is not trained again and the search reuses the table's. The table file itself is the
-record across machines: a row is kept as long as its key (the cache entry) is unchanged, so a
-killed or moved build trains only what is missing.
+record across machines, and it never loses a row: every row carries its key (the cache entry)
+and its provenance (torch, device, threads, code, data: `TrialCache.provenance`), a build trains
+only the keys it lacks, and a build under another provenance (other code, another torch, a GPU)
+adds its rows beside the rows it cannot reproduce. Readers take the rows of one provenance
+(`one_provenance`), never a mix.
 """
 
 import os
@@ -18,6 +21,7 @@ from pathlib import Path
 import pandas as pd
 from tqdm import tqdm
 
+from auvid.errors import AuvidError
 from auvid.families import Family
 from auvid.model import LSTMConfig
 from auvid.params import Params
@@ -26,21 +30,24 @@ from auvid.scaling import MinMaxScaler
 from auvid.search import store_training
 from auvid.tracking import close_parent, open_parent
 from auvid.training import TrainResult, TrainSettings, train_model, train_settings
-from auvid.trialcache import Trial, trial_cache
+from auvid.trialcache import Trial, TrialCache, trial_cache
 from auvid.vehicle import STATE_GROUPS
 
 COLUMNS = ["n_n1", "n_n2", "batch_size", "time_step", "seed"]
 SCORES = [f"{s}_mse{g}" for s in ("val", "test") for g in ["", *(f"_{g}" for g in STATE_GROUPS)]]
+PROVENANCE = ["provenance", "torch", "device", "threads", "code", "data", "test"]
+THREADS = 1  # torch threads per training: a Ray task has one CPU
 
 
 def train_one(
     family: Family, config: LSTMConfig, splits: dict, settings: TrainSettings
 ) -> TrainResult:
-    """One training in a Ray worker (its thread count is the worker's CPU share)."""
+    """One training in a Ray worker, with the thread count its cache key holds."""
+    os.environ["OMP_NUM_THREADS"] = str(THREADS)
     return train_model(family, config, splits["train"], splits["val"], settings)
 
 
-def table_row(config: LSTMConfig, seed: int, key: str, trial: Trial) -> dict:
+def table_row(config: LSTMConfig, seed: int, cache: TrialCache, trial: Trial) -> dict:
     return {
         **config.as_dict(),
         "seed": seed,
@@ -48,35 +55,83 @@ def table_row(config: LSTMConfig, seed: int, key: str, trial: Trial) -> dict:
         "seconds": trial.seconds,
         "epochs": len(trial.val_loss),
         "best_epoch": trial.best_epoch,
-        "key": key,
+        "key": cache.entry(config).name,
+        **cache.provenance(),
     }
+
+
+def read_table(path: Path) -> pd.DataFrame:
+    """The table at `path` (every provenance), or an empty one."""
+    if not path.exists():
+        return pd.DataFrame(columns=[*COLUMNS, "key", *PROVENANCE])
+    text = {name: str for name in ["key", *PROVENANCE] if name != "threads"}
+    table = pd.read_csv(path, dtype=text)
+    missing = [name for name in [*COLUMNS, "key", *PROVENANCE] if name not in table]
+    if missing:
+        raise AuvidError(
+            f"{path}: no column {', '.join(missing)}; a table without provenance cannot be "
+            "extended safely: rebuild it elsewhere or restore it from git"
+        )
+    return table
+
+
+def one_provenance(table: pd.DataFrame, provenance: str | None = None) -> tuple[pd.DataFrame, str]:
+    """The rows of one provenance and a line that says which: the one whose digest starts with
+    `provenance`, or by default the one with the most rows (a tie is refused: name one)."""
+    counts = table["provenance"].value_counts()
+    listing = "; ".join(f"{name} ({n} rows)" for name, n in counts.items())
+    if provenance is not None:
+        names = [name for name in counts.index if str(name).startswith(provenance)]
+        if len(names) != 1:
+            raise AuvidError(
+                f"provenance {provenance!r} matches {len(names)} of the table's provenances "
+                f"({listing}): give a longer prefix of one"
+            )
+        name = names[0]
+    elif len(counts) == 0:
+        raise AuvidError("the table has no rows: build it (dvc repro benchmarks/hpo/dvc.yaml)")
+    elif len(counts) > 1 and counts.iloc[0] == counts.iloc[1]:
+        raise AuvidError(f"the table holds provenances of equal size ({listing}): name one")
+    else:
+        name = counts.index[0]
+    rows = table[table["provenance"] == name]
+    first = rows.iloc[0]
+    line = (
+        f"provenance {name}: {len(rows)} rows, torch {first['torch']} on {first['device']} "
+        f"(threads {first['threads']}), "
+        f"code {first['code']}, data {first['data']}"
+    )
+    others = len(table) - len(rows)
+    return rows, line + (
+        f" (the table's other {others} rows left out: {listing})" if others else ""
+    )
 
 
 def build_table(
     params: Params, splits: dict, scaler: MinMaxScaler, out: Path, workers: int | None = None
 ) -> pd.DataFrame:
-    """Train what the table at `out` lacks, writing it after every training; returns it."""
+    """Train what the table at `out` lacks under this provenance, writing it after every
+    training (the rows of other provenances kept); returns this provenance's rows."""
     import ray
 
     family = Family.fit(splits["train"], scaler, params.prepare.dt)
     grid = Grid(params.search.space.model_dump())
-    done = pd.read_csv(out) if out.exists() else pd.DataFrame(columns=[*COLUMNS, "key"])
-    kept = dict(zip(done["key"], done.to_dict("records"), strict=True))
-    rows, todo = {}, []  # the table's rows by key; (config, seed, cache) of what it lacks
+    done = read_table(out)
+    rows = dict(zip(done["key"], done.to_dict("records"), strict=True))  # every row, kept
+    todo = []  # (config, seed, cache) of the trainings this provenance lacks
     for seed in params.table.seeds:
-        cache = trial_cache(params.train, seed, family, splits)
+        cache = trial_cache(params.train, seed, family, splits, threads=THREADS)
         for state in range(grid.size):
             config = LSTMConfig(**grid.config(state))
-            key = cache.entry(config).name
-            if key in kept:  # a row of this very training (other keys: stale, dropped)
-                rows[key] = kept[key]
-            elif (trial := cache.get(config)) is not None and trial.scores:  # the search's
-                rows[key] = table_row(config, seed, key, trial)
+            if cache.entry(config).name in rows:
+                continue
+            if (trial := cache.get(config)) is not None and trial.scores:  # the search's
+                rows[cache.entry(config).name] = table_row(config, seed, cache, trial)
             else:
                 todo.append((config, seed, cache))
     write_table(out, rows)
     if not todo:
-        return pd.read_csv(out)
+        return own_rows(out, cache)
 
     address = os.environ.get("RAY_ADDRESS") or params.table.address
     cpus = None if address else (workers or params.table.workers or os.cpu_count())
@@ -96,8 +151,7 @@ def build_table(
                 result = ray.get(ready)
                 tags = {"stage": "table", "seed": str(seed)}
                 trial = store_training(cache, family, config, result, splits, tags, parent)
-                key = cache.entry(config).name
-                rows[key] = table_row(config, seed, key, trial)
+                rows[cache.entry(config).name] = table_row(config, seed, cache, trial)
                 write_table(out, rows)
                 bar.update()
                 bar.set_postfix_str(f"{config.label} seed {seed} val {trial.scores['val_mse']:.3g}")
@@ -107,18 +161,27 @@ def build_table(
     finally:
         ray.shutdown()
     close_parent(parent, [out])
-    return pd.read_csv(out)
+    return own_rows(out, cache)
+
+
+def own_rows(out: Path, cache: TrialCache) -> pd.DataFrame:
+    table = read_table(out)
+    return table[table["provenance"] == cache.provenance()["provenance"]]
 
 
 def write_table(out: Path, rows: dict[str, dict]) -> None:
-    """The table, sorted by configuration and seed, replacing the old file at once."""
+    """The table, sorted by provenance, configuration and seed, replacing the old file at once:
+    a kill during the write leaves the previous file."""
     table = pd.DataFrame(list(rows.values()))
     if len(table):
-        table = table.sort_values(COLUMNS, kind="stable")
+        table = table.sort_values(["provenance", *COLUMNS], kind="stable")
     tmp = out.with_name(f".{out.name}.{os.getpid()}.{time.monotonic_ns()}")
     out.parent.mkdir(parents=True, exist_ok=True)
-    table.to_csv(tmp, index=False, float_format="%.6g")
-    tmp.replace(out)
+    try:
+        table.to_csv(tmp, index=False, float_format="%.6g")
+        tmp.replace(out)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 def seed_spread(table: pd.DataFrame) -> pd.DataFrame:

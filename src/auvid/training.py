@@ -65,17 +65,29 @@ class TrainResult:
     metrics: dict[str, float] = field(default_factory=dict)  # val_mae, val_mse, val_rmse
 
 
-def pick_device(name: str) -> torch.device:
-    """`auto` is CUDA when present, else the CPU with one thread per core (at most 8: the
-    matrices of this model are too small to feed more), or OMP_NUM_THREADS where that is set
-    (Ray sets it to a worker's CPU share)."""
+def device_type(name: str) -> str:
+    """`train.device` resolved without side effects: `auto` is CUDA when present, else the CPU."""
     if name == "cuda" and not torch.cuda.is_available():
         raise AuvidError("train.device: cuda, but no CUDA device is available; use auto or cpu")
     if name == "auto":
-        name = "cuda" if torch.cuda.is_available() else "cpu"
+        return "cuda" if torch.cuda.is_available() else "cpu"
+    return name
+
+
+def cpu_threads() -> int:
+    """The torch threads a CPU training here uses: OMP_NUM_THREADS where that is set (Ray sets
+    it to a worker's CPU share), else one per core, at most 8 (the matrices of this model are
+    too small to feed more)."""
+    cores = min(len(os.sched_getaffinity(0)), 8)
+    return max(1, int(os.environ.get("OMP_NUM_THREADS") or cores))
+
+
+def pick_device(name: str) -> torch.device:
+    """The device of `device_type(name)`, set up for training: on the CPU `cpu_threads()`
+    threads; on a GPU the deterministic kernels."""
+    name = device_type(name)
     if name == "cpu":
-        cores = min(len(os.sched_getaffinity(0)), 8)
-        torch.set_num_threads(max(1, int(os.environ.get("OMP_NUM_THREADS") or cores)))
+        torch.set_num_threads(cpu_threads())
     else:  # same seed, same numbers on a GPU too, at some cost in speed
         torch.backends.cudnn.deterministic = True
         torch.backends.cudnn.benchmark = False

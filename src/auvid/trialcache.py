@@ -71,11 +71,20 @@ class Trial:
 class TrialCache:
     def __init__(self, folder: Path, fingerprint: str, settings: dict):
         """`settings`: everything besides the configuration and data that changes a training's
-        result (epochs, learning rate, patience, seed, device type, code)."""
+        result or what it stores (epochs, learning rate, patience, seed, device type, threads,
+        family, code, the test split it is scored on)."""
         self.folder, self.context = Path(folder), {"data": fingerprint, **settings}
 
     def entry(self, config: LSTMConfig) -> Path:
         return self.folder / digest({"config": config.as_dict(), **self.context})
+
+    def provenance(self) -> dict[str, str | int | None]:
+        """What a table row records of where its training came from: the digest of the whole
+        context but the seed (rows of one provenance differ only in configuration and seed),
+        and its parts a reader can check."""
+        context = {k: v for k, v in self.context.items() if k != "seed"}
+        parts = {k: self.context.get(k) for k in ("device", "threads", "code", "data", "test")}
+        return {"provenance": digest(context), "torch": torch.__version__, **parts}
 
     def get(self, config: LSTMConfig) -> Trial | None:
         path = self.entry(config) / "trial.json"
@@ -96,14 +105,25 @@ class TrialCache:
 
 
 def trial_cache(
-    train: Train, seed: int, family: Family, splits: dict, folder: Path | None = None
+    train: Train,
+    seed: int,
+    family: Family,
+    splits: dict,
+    folder: Path | None = None,
+    threads: int | None = None,
 ) -> TrialCache:
-    """The cache of the trainings with these settings and seed on these train/val windows."""
+    """The cache of the trainings with these settings and seed on these windows (train and val
+    train and select; test is scored and stored). `threads`: the torch threads the trainings
+    run with, by default this process's (`training.cpu_threads`); on a GPU none."""
+    device = training.device_type(train.device)
     context = train.model_dump() | {
         "seed": seed,
-        "device": training.pick_device(train.device).type,
+        "device": device,
+        # 1, 2 threads give bit-identical trainings here, 8 do not (docs/definitions.md)
+        "threads": (threads or training.cpu_threads()) if device == "cpu" else None,
         "family": family.settings(),
         "code": code_fingerprint(),
+        "test": data_fingerprint(splits["test"]) if "test" in splits else None,
     }
     fingerprint = data_fingerprint(splits["train"], splits["val"])
     return TrialCache(Path(folder or state_folder()) / "trials", fingerprint, context)

@@ -10,6 +10,7 @@ from mlflow import MlflowClient
 from stage_scripts import search
 
 import auvid.search
+import auvid.training
 import auvid.trialcache
 from auvid.errors import run_stage
 from auvid.tracking import EXPERIMENT
@@ -178,3 +179,32 @@ def test_a_failing_training_marks_the_parent_run_failed(built, mlflow_store, mon
         run_stage(search.main, *ARGS)
     (parent,) = runs(mlflow_store)
     assert parent.info.run_name == "search" and parent.info.status == "FAILED"
+
+
+def test_the_trial_key_covers_test_split_threads_and_family(built, monkeypatch):
+    from auvid.families import Family
+    from auvid.hybrid import HybridFamily
+    from auvid.model import LSTMConfig
+    from auvid.params import load_params
+    from auvid.scaling import MinMaxScaler
+    from auvid.windowing import load_windows
+
+    params = load_params("params.yaml")
+    splits = {s: load_windows(built / f"data/windows/{s}.npz") for s in ("train", "val", "test")}
+    scaler = MinMaxScaler.load(built / "data/windows/scaler.json")
+    config, family = LSTMConfig(8, 8, 64, 5), Family.fit(splits["train"], scaler, 0.1)
+
+    def key(family=family, splits=splits, **kwargs) -> str:
+        cache = auvid.trialcache.trial_cache(params.train, 1, family, splits, built, **kwargs)
+        return cache.entry(config).name
+
+    other_test = splits | {"test": splits["test"] | {"targets": splits["test"]["targets"] + 1}}
+    assert key() != key(splits=other_test)  # the cache stores test scores
+    assert key(threads=1) != key(threads=2)
+    hybrid = {"rollout_steps": 1, "time_step": 5}
+    penalties = [
+        HybridFamily.fit(splits["train"], scaler, 0.1, base_alpha=a, **hybrid) for a in (1e-6, 1.0)
+    ]
+    assert key(family=penalties[0]) != key(family=penalties[1])
+    monkeypatch.setenv("OMP_NUM_THREADS", "3")
+    assert key() == key(threads=3) and auvid.training.torch.get_num_threads() != 3  # no side effect
