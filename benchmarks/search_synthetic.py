@@ -3,14 +3,17 @@
 The table is a noisy bowl over the paper's 4 x 4 x 4 x 4 grid with its minimum at a random point
 (one table per seed), so the optimum is known and no network is trained. Prints, per agent, the
 share of seeds that evaluated the optimum within 20, 30, 40 and 60 evaluations and the median
-number of evaluations (a search that never found it counts as budget + 1).
+number of evaluations (a search that never found it counts as budget + 1), and writes them to
+benchmarks/search_synthetic.csv (the README quotes that file).
 
-    python benchmarks/search_synthetic.py [--seeds 100] [--budget 60]
+    python benchmarks/search_synthetic.py [--seeds 100] [--budget 60] [--out FILE]
 """
 
 import argparse
+from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 from auvid.qlearning import AgentSettings, Grid, QSearch, run
 
@@ -47,6 +50,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=100)
     parser.add_argument("--budget", type=int, default=60)
+    parser.add_argument("--out", type=Path, default=Path(__file__).with_suffix(".csv"))
     args = parser.parse_args()
     results = {name: [] for name in [*AGENTS, "random search"]}
     for seed in range(args.seeds):
@@ -72,11 +76,15 @@ def main() -> None:
         order = list(np.random.default_rng(seed).permutation(GRID.size)[: args.budget])
         results["random search"].append(evaluations(order, optimum, args.budget))
     print(f"{args.seeds} synthetic tables, budget {args.budget} of {GRID.size} configurations")
-    print(f"{'agent':42s} <=20  <=30  <=40  <=60  median")
+    rows = []
     for name, found in results.items():
         found = np.array(found)
-        shares = "  ".join(f"{np.mean(found <= n):.2f}" for n in (20, 30, 40, 60))
-        print(f"{name:42s} {shares}  {np.median(found):g}")
+        shares = {f"share <= {n}": np.mean(found <= n) for n in (20, 30, 40, 60)}
+        rows.append({"agent": name, **shares, "median evaluations": np.median(found)})
+    summary = pd.DataFrame(rows)
+    summary.to_csv(args.out, index=False)
+    print(summary.to_string(index=False, float_format="%.2f"))
+    print(f"-> {args.out}")
 
 
 if __name__ == "__main__":
