@@ -1,43 +1,37 @@
 """Validate, clean and normalise the identification and test logs.
 
 Reads params.yaml (prepare) and either RAW_DIR/{ident,test}_recorded.csv (prepare.source:
-simulated) or a field log.
+simulated) or a field log, with prepare.test_source as its test log or, without one, its last
+prepare.test_fraction held out as test (cut on the raw log, before any cleaning).
 Writes OUT_DIR (data/prepared/): ident.csv, test.csv (cleaned, resampled, with a `segment`
 column), for simulated logs {ident,test}_truth.csv (the noise-free states at the same rows, for
-the scores against the truth); METRICS (rows in and out, per log) and beside it details.json
-(rows and cells per cleaning reason).
+the scores against the truth); METRICS (how the test split was made, `test_split`: independent,
+second_log or tail; rows in and out, per split) and beside it details.json (rows and cells per
+cleaning reason, per split).
 """
 
 from pathlib import Path
 
-from auvid.cleaning import clean_log, hold_out_tail, read_source, truth_at
+import pandas as pd
+
+from auvid.cleaning import clean_log, read_source, split_tail, truth_at
 from auvid.errors import stage_cli
 from auvid.logformat import read_log, write_log
 from auvid.outputs import staged_dir, write_json
-from auvid.params import load_params
+from auvid.params import Prepare, load_params
 
-HEADLINE = ["ident_rows_in", "ident_rows_out", "ident_segments", "test_rows_in", "test_rows_out"]
+HEADLINE = ["test_split", "ident_rows_in", "ident_rows_out", "ident_segments"]
+HEADLINE += ["test_rows_in", "test_rows_out", "test_segments"]
 
 
 def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "params.yaml") -> None:
-    params = load_params(params_path)
-    cfg = params.prepare
-    field = cfg.source != "simulated"
-    if not field:
-        sources = {"ident": Path(raw_dir) / "ident_recorded.csv"}
-        sources["test"] = Path(raw_dir) / "test_recorded.csv"
-    else:
-        sources = {"ident": Path(cfg.source)}
-        if cfg.test_source is not None:
-            sources["test"] = Path(cfg.test_source)
-
-    tables, metrics = {}, {}
-    for name, path in sources.items():
-        tables[name], counts = clean_log(read_source(path, cfg, field), cfg, str(path))
+    cfg = load_params(params_path).prepare
+    logs, sources, split = raw_logs(raw_dir, cfg)
+    tables, metrics = {}, {"test_split": split}
+    for name, log in logs.items():  # each split cleaned on its own rows only
+        tables[name], counts = clean_log(log, cfg, sources[name])
         metrics |= {f"{name}_{reason}": n for reason, n in counts.items()}
-    if "test" not in tables:
-        tables["ident"], tables["test"] = hold_out_tail(tables["ident"], cfg.test_fraction)
-    if not field:
+    if split == "independent":
         for name in list(tables):
             path = Path(raw_dir) / f"{name}_truth.csv"
             tables[f"{name}_truth"] = truth_at(tables[name], read_log(path), cfg.dt, str(path))
@@ -46,12 +40,28 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
         for name, table in tables.items():
             write_log(table, tmp / f"{name}.csv")
     write_json(Path(metrics_path).with_name("details.json"), metrics)
-    write_json(metrics_path, {k: metrics[k] for k in HEADLINE if k in metrics})
+    write_json(metrics_path, {k: metrics[k] for k in HEADLINE})
     print(
-        f"prepare: ident {metrics['ident_rows_in']} -> {len(tables['ident'])} rows "
-        f"({tables['ident']['segment'].nunique()} segments), test {len(tables['test'])} rows "
-        f"-> {out_dir}"
+        f"prepare: ident {metrics['ident_rows_in']} -> {metrics['ident_rows_out']} rows "
+        f"({metrics['ident_segments']} segments), test ({split}) {metrics['test_rows_in']} -> "
+        f"{metrics['test_rows_out']} rows -> {out_dir}"
     )
+
+
+def raw_logs(raw_dir: str, cfg: Prepare) -> tuple[dict[str, pd.DataFrame], dict[str, str], str]:
+    """The raw identification and test logs, read and validated; where each came from (for the
+    error messages); and how the test split was made: `independent` (the simulated test
+    trajectory), `second_log` (prepare.test_source) or `tail` (the last prepare.test_fraction of
+    the identification log)."""
+    if cfg.source == "simulated":
+        paths = {name: str(Path(raw_dir) / f"{name}_recorded.csv") for name in ("ident", "test")}
+        return {n: read_source(p, cfg, field=False) for n, p in paths.items()}, paths, "independent"
+    if cfg.test_source is not None:
+        paths = {"ident": cfg.source, "test": cfg.test_source}
+        return {n: read_source(p, cfg) for n, p in paths.items()}, paths, "second_log"
+    ident, test = split_tail(read_source(cfg.source, cfg), cfg, cfg.source)
+    sources = {"ident": cfg.source, "test": f"{cfg.source} (its held-out tail)"}
+    return {"ident": ident, "test": test}, sources, "tail"
 
 
 if __name__ == "__main__":

@@ -1,15 +1,19 @@
 """Cleaning what real sensors produce, on a log already in the log format.
 
+A single field log is first split in time (`split_tail`), on its raw rows, so that nothing of
+the test part reaches the cleaning of the identification part; each part is then cleaned alone.
 In order: drop rows without a time, sort out-of-order rows, drop duplicated timestamps, blank
 non-finite readings, unwrap the heading, blank frozen readings and spikes, then resample every
-channel onto the fixed grid t0 + k dt. A channel is judged by its own behaviour: one that is
-constant or quantised by nature (many readings repeat the previous one) is never frozen, and the
-spike filter's scale never falls below a floor per state group, so that a noise-free or filtered
-log is not "repaired" at every kink; more spikes than a small share of one channel is an error
-naming the channel and the params keys. A gap up to `max_gap_s` is bridged by interpolation
-(zero-order hold for the commands, which are piecewise constant); a longer gap is never bridged:
-it ends a segment, and windows never cross segments. Every row or cell touched is counted under
-its reason.
+channel onto the fixed grid t0 + k dt. A run of identical readings is frozen only where something
+says the channel should have moved: its own noise (a noisy sensor never repeats exactly by
+chance) or, for a position or an angle, the velocities or rates it integrates; a still vehicle,
+a steady turn or a command held at its limit is not a stuck sensor. A constant or quantised
+channel (many readings repeat the previous one) is never frozen, and the spike filter's scale
+never falls below a floor per state group, so that a noise-free or filtered log is not
+"repaired" at every kink; more spikes than a small share of one channel is an error naming the
+channel and the params keys. A gap up to `max_gap_s` is bridged by interpolation (zero-order
+hold for the commands, which are piecewise constant); a longer gap is never bridged: it ends a
+segment, and windows never cross segments. Every row or cell touched is counted under its reason.
 """
 
 from pathlib import Path
@@ -18,6 +22,7 @@ import numpy as np
 import pandas as pd
 
 from auvid.errors import AuvidError
+from auvid.kinematics import body_to_ned, euler_rate_matrix
 from auvid.logformat import LOG_COLUMNS, read_log
 from auvid.params import Prepare
 from auvid.vehicle import CONTROL_NAMES, STATE_GROUPS, STATE_NAMES
@@ -26,6 +31,7 @@ ON_GRID = 0.25  # a sample within this fraction of dt of a grid time is a readin
 GROUP_OF = {n: g for g, names in STATE_GROUPS.items() for n in names}  # state -> its group
 NATURAL_REPEATS = 0.05  # a channel whose readings repeat this often is constant or quantised
 MAX_BLANKED = 0.05  # more spikes than this in one channel is an error, not a repair
+INTEGRATED = ("x", "y", "z", "phi", "theta", "psi")  # channels whose rate the others give
 
 
 def read_source(path: str | Path, cfg: Prepare, field: bool = True) -> pd.DataFrame:
@@ -93,11 +99,11 @@ def blank_bad_readings(
     sensors = log[list(STATE_NAMES)].copy()
     psi = sensors["psi"]
     sensors.loc[psi.notna(), "psi"] = np.unwrap(psi.dropna().to_numpy())
-    frozen = frozen_mask(sensors, cfg.frozen_samples)  # at most NATURAL_REPEATS of a channel
+    t = log["t"].to_numpy()
+    frozen = frozen_mask(sensors, cfg.frozen_samples, t)  # the commands are never judged
     sensors = sensors.mask(frozen)
     # Spikes are judged on the log's own sampling grid, so that a missing row is a gap to the
     # filter, not a jump.
-    t = log["t"].to_numpy()
     slot = np.round((t - t[0]) / np.median(np.diff(t))).astype(int)
     on_grid = pd.DataFrame(np.nan, index=range(slot[-1] + 1), columns=sensors.columns)
     on_grid.iloc[slot] = sensors.to_numpy()
@@ -118,18 +124,81 @@ def blank_bad_readings(
     return sensors.mask(spikes)
 
 
-def frozen_mask(sensors: pd.DataFrame, run_length: int) -> pd.DataFrame:
-    """True for every reading that repeats the previous one in a run of at least `run_length`
-    identical readings (the first of the run is the last genuine one), in a channel that
-    otherwise varies: one whose readings repeat the previous one more often than
-    NATURAL_REPEATS (a constant or quantised channel) is never frozen. 0 turns it off."""
+def frozen_mask(sensors: pd.DataFrame, run_length: int, t: np.ndarray) -> pd.DataFrame:
+    """True for every reading that repeats the previous one in a frozen run: at least
+    `run_length` identical readings (the first of the run is the last genuine one) where the
+    channel should have moved, because it is noisy (`zigzags`) or because the velocities or rates
+    that it integrates moved it, over the run, by more than its typical change in one sample. A
+    constant or quantised channel (readings repeat more often than NATURAL_REPEATS) is never
+    frozen; a velocity or rate holds in a steady state, so only its noise judges it. `t` gives
+    the readings' times. 0 turns it off."""
     same = sensors.eq(sensors.shift())
+    frozen = pd.DataFrame(False, index=sensors.index, columns=sensors.columns)
     if run_length == 0:
-        return same & False
-    run_id = (~same).cumsum()
-    sizes = run_id.apply(lambda ids: ids.map(ids.value_counts()))
-    varies = same.mean() <= NATURAL_REPEATS
-    return same & (sizes >= run_length) & varies
+        return frozen
+    rates = implied_rates(sensors)
+    for name in sensors.columns:
+        runs = repeated_runs(same[name].to_numpy(), run_length)
+        if not runs or same[name].mean() > NATURAL_REPEATS:
+            continue
+        readings = sensors[name].to_numpy()
+        noisy, step = zigzags(readings), typical_step(readings)
+        for first, last in runs:
+            moved = name in INTEGRATED and change_over(rates[name], t, first, last) > step
+            if noisy or moved:
+                frozen.iloc[first + 1 : last + 1, frozen.columns.get_loc(name)] = True
+    return frozen
+
+
+def repeated_runs(same: np.ndarray, run_length: int) -> list[tuple[int, int]]:
+    """(first, last) positions of each run of at least `run_length` identical readings, from
+    `same` (a reading equals the previous one): `first` is the genuine reading, the rest repeat
+    it."""
+    edges = np.diff(np.r_[0, same.astype(int), 0])
+    starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    return [(a - 1, b - 1) for a, b in zip(starts, stops, strict=True) if b - a + 1 >= run_length]
+
+
+def distinct(readings: np.ndarray) -> np.ndarray:
+    """The readings without NaN and without those that repeat the previous one."""
+    x = readings[~np.isnan(readings)]
+    return x[np.r_[True, np.diff(x) != 0]]
+
+
+def zigzags(readings: np.ndarray) -> bool:
+    """True for a channel whose changes are noise, not motion: away from repeats, its third
+    differences are larger than its second (differencing white noise makes it larger, by 1.8 in
+    the median; a smooth motion, noise-free or filtered, smaller)."""
+    x = distinct(readings)
+    if len(x) < 4:
+        return False
+    return bool(np.median(np.abs(np.diff(x, 3))) > np.median(np.abs(np.diff(x, 2))))
+
+
+def typical_step(readings: np.ndarray) -> float:
+    """The median change from one reading to the next, away from repeats (inf if none)."""
+    x = distinct(readings)
+    return float(np.median(np.abs(np.diff(x)))) if len(x) > 1 else np.inf
+
+
+def implied_rates(sensors: pd.DataFrame) -> pd.DataFrame:
+    """The rates of the positions and angles that the body velocities and rates give (Eq. 2 and
+    4), row by row: what a frozen position or angle contradicts."""
+    phi, theta, psi = (sensors[n].to_numpy() for n in ("phi", "theta", "psi"))
+    velocity = sensors[["u", "v", "w"]].to_numpy()
+    rates = sensors[["p", "q", "r"]].to_numpy()
+    ned = np.einsum("nij,nj->ni", body_to_ned(phi, theta, psi), velocity)
+    euler = np.einsum("nij,nj->ni", euler_rate_matrix(phi, theta), rates)
+    return pd.DataFrame(np.hstack([ned, euler]), index=sensors.index, columns=list(INTEGRATED))
+
+
+def change_over(rate: pd.Series, t: np.ndarray, first: int, last: int) -> float:
+    """How far a channel moves from reading `first` to `last` at the median of its implied
+    `rate` there (robust to a spike in one velocity; 0 where the rate is unknown)."""
+    during = rate.to_numpy()[first : last + 1]
+    if np.isnan(during).all():
+        return 0.0
+    return float(abs(np.nanmedian(during)) * (t[last] - t[first]))
 
 
 def spike_mask(
@@ -179,12 +248,31 @@ def resample(
     return np.where(filled, values, np.nan), filled, bridged
 
 
-def hold_out_tail(table: pd.DataFrame, fraction: float) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Split a cleaned log in time: the last `fraction` of its rows become a separate test log."""
-    cut = int(round(len(table) * (1 - fraction)))
-    head, tail = table.iloc[:cut].copy(), table.iloc[cut:].reset_index(drop=True)
-    tail["segment"] -= tail["segment"].iloc[0] if len(tail) else 0
-    return head, tail
+def split_tail(
+    log: pd.DataFrame, cfg: Prepare, source: str = "the log"
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Split a raw log in time, before any cleaning: (identification part, test part), the test
+    part the last `prepare.test_fraction` of it. The cut is set on the raw times' span, t0 to
+    t_end (their minimum and maximum, so that out-of-order rows do not move it): of the N grid
+    times t0 + k dt that span the log, the first round((1 - test_fraction) N) are
+    identification, and the cut lies halfway to the next, so that jitter and duplicated rows
+    stay on one side. A row without a time goes with the row before it (the first rows, with the
+    row after)."""
+    t = log["t"]
+    t0, span = t.min(), t.max() - t.min()
+    grid_times = int(round(span / cfg.dt)) + 1
+    cut = t0 + (round((1 - cfg.test_fraction) * grid_times) - 0.5) * cfg.dt
+    in_test = (t >= cut).astype(float).where(t.notna()).ffill().bfill().astype(bool)
+    parts = log[~in_test].reset_index(drop=True), log[in_test].reset_index(drop=True)
+    for name, part in zip(("identification", "test"), parts, strict=True):
+        if len(part) < cfg.min_rows:
+            raise AuvidError(
+                f"{source}: holding out the last prepare.test_fraction = {cfg.test_fraction:g} "
+                f"as test leaves {len(part)} rows in the {name} part, fewer than "
+                f"prepare.min_rows = {cfg.min_rows}; change prepare.test_fraction or give a "
+                "second log as prepare.test_source"
+            )
+    return parts
 
 
 def truth_at(table: pd.DataFrame, truth: pd.DataFrame, dt: float, path: str) -> pd.DataFrame:

@@ -51,8 +51,9 @@ def test_a_field_log_is_cleaned_and_its_tail_held_out(built):
     assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 0
     metrics = json.loads((built / "reports/prepare/details.json").read_text())
     injected = json.loads((built / "data/raw/ident_faulty.json").read_text())["counts"]
-    assert metrics["ident_duplicate_rows"] == injected["duplicate"]
-    assert metrics["ident_nan_rows"] == injected["dropout"]
+    for reason, kind in [("duplicate_rows", "duplicate"), ("nan_rows", "dropout")]:
+        assert metrics[f"ident_{reason}"] + metrics[f"test_{reason}"] == injected[kind]
+    assert metrics["test_split"] == "tail"
     test = pd.read_csv(built / "data/prepared/test.csv")
     assert len(test) == pytest.approx(0.2 * 400, abs=1)
 

@@ -5,12 +5,19 @@ import pandas as pd
 import pytest
 from helpers import params_dict
 
-from auvid.cleaning import blank_bad_readings, clean_log, order_rows
+from auvid.cleaning import (
+    NATURAL_REPEATS,
+    blank_bad_readings,
+    clean_log,
+    order_rows,
+    repeated_runs,
+)
 from auvid.errors import AuvidError
 from auvid.faults import inject_faults
+from auvid.kinematics import body_to_ned, euler_rate_matrix
 from auvid.logformat import ANGLE_COLUMNS, LOG_COLUMNS, read_log, write_log
 from auvid.params import Params
-from auvid.simulation import add_sensor_noise, simulate_trial
+from auvid.simulation import DepthHold, add_sensor_noise, simulate, simulate_trial, to_log
 from auvid.vehicle import STATE_GROUPS, STATE_NAMES, VehicleModel
 
 PARAMS = Params.model_validate(params_dict())
@@ -64,6 +71,89 @@ def test_spikes_and_frozen_readings_are_found_where_they_were_injected(logs):
     cells = [f for f in record["faults"] if f["kind"] in ("spike", "frozen")]
     injected = {(round(f["t"], 1), f["column"]) for f in cells}
     assert found == injected
+
+
+def still_channels(log: pd.DataFrame) -> list[str]:
+    """The channels the old frozen rule blanked: runs of frozen_samples identical readings in a
+    channel that repeats no more than NATURAL_REPEATS."""
+    same = log[list(STATE_NAMES)].eq(log[list(STATE_NAMES)].shift())
+    runs = {c: repeated_runs(same[c].to_numpy(), PARAMS.prepare.frozen_samples) for c in same}
+    return [c for c in same if runs[c] and same[c].mean() <= NATURAL_REPEATS]
+
+
+def test_a_noise_free_vehicle_that_sits_still_in_some_channels_loses_nothing(tmp_path):
+    """The simulator, no noise: a straight start (no rudder, so the lateral states and rates are
+    exactly 0), the rudder driven into its limit, the propeller stopped twice; as a CSV, where a
+    steady state repeats exactly (10 digits)."""
+    legs = [(0, 4, 1200, 0.0), (4, 30, 1200, 0.5), (30, 50, 0, 0.5), (50, 80, 1300, -0.1)]
+    legs += [
+        (80, 110, 1500, -0.5),
+        (110, 140, 0, 0.0),
+        (140, 170, 1400, 0.2),
+        (170, 200, 1000, -0.3),
+    ]
+    t = np.arange(2000) * PARAMS.prepare.dt
+    commands = np.zeros((len(t), 3))
+    for start, end, rpm, rudder in legs:  # 0.5 rad: beyond the 15 deg limit
+        commands[(t >= start) & (t < end), :2] = rpm, rudder
+    initial = np.zeros(15)
+    initial[[2, 6, 12]] = 50.0, 1.5, 1200.0
+    hold = DepthHold(50.0, 0.02, 0.3)
+    states, applied = simulate(VehicleModel(), initial, commands, PARAMS.prepare.dt, 5, hold)
+    write_log(to_log(states, applied, PARAMS.prepare.dt), tmp_path / "still.csv")
+    log = read_log(tmp_path / "still.csv")
+    assert {"y", "psi", "u", "p"} <= set(still_channels(log))
+    cleaned, counts = clean_log(log, PARAMS.prepare)
+    assert counts["frozen_cells"] == 0 and counts["spike_cells"] == 0
+    assert counts["rows_out"] == len(log) and counts["segments"] == 1
+    np.testing.assert_allclose(cleaned[list(LOG_COLUMNS)], log[list(LOG_COLUMNS)], rtol=1e-9)
+
+
+def kinematic_log(seconds: float = 200.0) -> pd.DataFrame:
+    """A noise-free log integrated from its velocities and rates (Eq. 2 and 4): smooth turns
+    with the rudder at its limit, three 3 s straight legs on which every rate, v and w are
+    exactly 0 (so the angles hold exactly), and the propeller stopped for 20 s."""
+    dt = PARAMS.prepare.dt
+    t = np.arange(round(seconds / dt)) * dt
+    leg_starts = np.array([40.0, 100.0, 160.0])
+    to_leg = np.min(np.abs(t[:, None] - (leg_starts[:, None] + [0.0, 3.0]).ravel()), axis=1)
+    on_leg = np.any((t[:, None] >= leg_starts) & (t[:, None] < leg_starts + 3.0), axis=1)
+    turning = np.where(on_leg, 0.0, np.clip(to_leg / 2.0, 0.0, 1.0))  # ramps onto each leg
+    r = 0.15 * np.sin(2 * np.pi * t / 37) * turning
+    rates = np.c_[0.02 * np.sin(2 * np.pi * t / 11), 0.01 * np.sin(2 * np.pi * t / 23), r]
+    rates[:, :2] *= turning[:, None]
+    velocity = np.c_[1.5 + 0.2 * np.sin(2 * np.pi * t / 60), -0.3 * r, 0.5 * rates[:, 1]]
+    pose = np.zeros((len(t), 6))
+    pose[0] = 0.0, 0.0, 50.0, 0.05, -0.02, 0.3
+    for k in range(len(t) - 1):
+        phi, theta, psi = pose[k, 3:]
+        pose[k + 1, :3] = pose[k, :3] + body_to_ned(phi, theta, psi) @ velocity[k] * dt
+        pose[k + 1, 3:] = pose[k, 3:] + euler_rate_matrix(phi, theta) @ rates[k] * dt
+    log = pd.DataFrame(np.c_[t, pose, velocity, rates], columns=["t", *STATE_NAMES])
+    return log.assign(
+        n=np.where((t >= 120) & (t < 140), 0.0, 1200.0),
+        delta_r=np.clip(4 * r, -np.radians(15), np.radians(15)),
+        delta_s=0.0,
+    )
+
+
+def test_straight_legs_are_kept_and_a_stuck_position_or_angle_is_found():
+    log = kinematic_log()
+    assert {"phi", "psi", "v", "r"} <= set(still_channels(log))
+    _, counts = clean_log(log, PARAMS.prepare)
+    assert counts["frozen_cells"] == 0 and counts["rows_out"] == len(log)
+    stuck = log.copy()
+    stuck.loc[700:703, "x"] = stuck.loc[699, "x"]  # moving at 1.5 m/s
+    turn = int(np.argmax(np.abs(log["r"].to_numpy()[800:]))) + 800
+    stuck.loc[turn : turn + 3, "psi"] = stuck.loc[turn - 1, "psi"]  # turning hardest
+    counts = {}
+    ordered = order_rows(stuck, PARAMS.prepare.dt, counts)
+    blanked = blank_bad_readings(ordered, PARAMS.prepare, counts).isna()
+    assert counts["frozen_cells"] == 8 and counts["spike_cells"] == 0
+    assert list(np.flatnonzero(blanked["x"])) == [700, 701, 702, 703]
+    assert list(np.flatnonzero(blanked["psi"])) == list(range(turn, turn + 4))
+    _, counts = clean_log(stuck, PARAMS.prepare)
+    assert counts["rows_out"] == len(log) and counts["segments"] == 1
 
 
 def test_a_long_gap_splits_the_log_instead_of_being_interpolated(logs):
