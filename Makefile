@@ -29,6 +29,8 @@ test: setup
 
 ui: setup
 	mkdir -p $(MLFLOW_STORE)/artifacts
+# A project folder that was moved or copied: point the store's runs at its own artifacts.
+	MLFLOW_TRACKING_URI=sqlite:///$(MLFLOW_STORE)/mlflow.db $(BIN)/python -m auvid.tracking
 	@echo "open http://127.0.0.1:5000/#/experiments?workflowType=machine_learning (the runs, not GenAI)"
 	MLFLOW_SERVER_ENABLE_JOB_EXECUTION=false mlflow ui --host 127.0.0.1 --port 5000 \
 		--backend-store-uri sqlite:///$(MLFLOW_STORE)/mlflow.db \

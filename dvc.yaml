@@ -101,12 +101,11 @@ stages:
       - reports/train_baseline/details.json:
           cache: false
           persist: true
-    metrics:
-      - reports/train_baseline/metrics.json:
+      - reports/train_baseline/loss.csv:
           cache: false
           persist: true
-    plots:
-      - reports/train_baseline/loss.csv:
+    metrics:
+      - reports/train_baseline/metrics.json:
           cache: false
           persist: true
 
@@ -159,12 +158,11 @@ stages:
       - reports/search/summary.json:
           cache: false
           persist: true
-    metrics:
-      - reports/search/metrics.json:
+      - reports/search/episodes.csv:
           cache: false
           persist: true
-    plots:
-      - reports/search/episodes.csv:
+    metrics:
+      - reports/search/metrics.json:
           cache: false
           persist: true
 
@@ -203,12 +201,11 @@ stages:
       - reports/train_hybrid/details.json:
           cache: false
           persist: true
-    metrics:
-      - reports/train_hybrid/metrics.json:
+      - reports/train_hybrid/loss.csv:
           cache: false
           persist: true
-    plots:
-      - reports/train_hybrid/loss.csv:
+    metrics:
+      - reports/train_hybrid/metrics.json:
           cache: false
           persist: true
 
@@ -251,12 +248,14 @@ stages:
       - reports/evaluate/trajectories.csv:
           cache: false
           persist: true
-    metrics:
-      - reports/evaluate/metrics.json:
+      - reports/evaluate/multistep.csv:
           cache: false
           persist: true
-    plots:
-      - reports/evaluate/multistep.csv:
+      - reports/evaluate/position_error_test.csv:
+          cache: false
+          persist: true
+    metrics:
+      - reports/evaluate/metrics.json:
           cache: false
           persist: true
 
@@ -294,12 +293,14 @@ stages:
       - reports/compare/trajectories.csv:
           cache: false
           persist: true
-    metrics:
-      - reports/compare/metrics.json:
+      - reports/compare/multistep.csv:
           cache: false
           persist: true
-    plots:
-      - reports/compare/multistep.csv:
+      - reports/compare/position_error_test.csv:
+          cache: false
+          persist: true
+    metrics:
+      - reports/compare/metrics.json:
           cache: false
           persist: true
 
@@ -358,8 +359,10 @@ stages:
     cmd: python stages/report.py reports reports/REPORT.md reports/figures benchmarks/hpo
     deps:
       - stages/report.py
+      - benchmarks/hpo/repeats.csv
       - benchmarks/hpo/spread.csv
       - benchmarks/hpo/summary.csv
+      - reports/prepare/metrics.json
       - reports/search/best.json
       - reports/train_baseline/loss.csv
       - reports/train_baseline/details.json
@@ -379,8 +382,10 @@ stages:
       - reports/monitor/events.csv
       - reports/monitor/details.json
       - src/auvid/errors.py
+      - src/auvid/hpobench.py
       - src/auvid/outputs.py
       - src/auvid/params.py
+      - src/auvid/qlearning.py
       - src/auvid/reporting.py
     params:
       - seed
@@ -403,28 +408,58 @@ stages:
           cache: false
           persist: true
 
+# Each plot once, here; the files are the stages' ordinary outputs (a stage's `plots:` would draw
+# its file a second time, with DVC's guess of the axes). `dvc plots show` draws them.
 plots:
   - reports/train_baseline/loss.csv:
+      title: Baseline LSTM loss per epoch (paper Fig. 7)
       x: epoch
       y: [train_loss, val_loss]
-      title: Baseline LSTM loss (paper Fig. 7)
+      x_label: epoch
+      y_label: MSE of the normalised state changes
   - reports/search/episodes.csv:
+      title: Best validation MSE so far, per episode (paper Table 4)
       x: episode
       y: val_mse
-      title: Best validation MSE so far, per episode (paper Table 4)
+      x_label: episode
+      y_label: validation MSE of the normalised state changes
   - reports/train_hybrid/loss.csv:
+      title: Hybrid loss per epoch
       x: epoch
       y: [train_loss, val_loss]
-      title: Hybrid loss (its own units)
-  - reports/evaluate/multistep.csv:
+      x_label: epoch
+      y_label: loss (the hybrid's own units)
+  # One curve per method; the rows of multistep.csv, of the test split, widened by evaluate and
+  # compare (a DVC plot cannot filter rows).
+  - position_error_recorded:
+      title: Position error against horizon, test split, against the recorded states
       x: horizon
-      y: position_error_m
-      title: Position error against horizon, identified models (test and val)
-  - reports/compare/multistep.csv:
+      y:
+        reports/evaluate/position_error_test.csv:
+          - unoptimized_recorded
+          - optimized_recorded
+          - hybrid_recorded
+          - ridge_recorded
+          - ridge_structured_recorded
+        reports/compare/position_error_test.csv: dr_recorded
+      x_label: horizon (steps of prepare.dt)
+      y_label: position error (m)
+  - position_error_truth:  # a simulated log only: a field log has no truth to score against
+      title: Position error against horizon, test split, against the simulator's truth
       x: horizon
-      y: position_error_m
-      title: Position error against horizon, dead reckoning
+      y:
+        reports/evaluate/position_error_test.csv:
+          - unoptimized_truth
+          - optimized_truth
+          - hybrid_truth
+          - ridge_truth
+          - ridge_structured_truth
+        reports/compare/position_error_test.csv: dr_truth
+      x_label: horizon (steps of prepare.dt)
+      y_label: position error (m)
   - reports/monitor/checks.csv:
+      title: Monitor score against log time (alarm above monitor.sigma)
       x: t
       y: [score, score_never_retrained]
-      title: Monitor score against log time (alarm above monitor.sigma)
+      x_label: log time (s)
+      y_label: score (multiples of the model's validation error)

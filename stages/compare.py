@@ -2,8 +2,9 @@
 
 Reads params.yaml (prepare.dt, evaluate.horizons), WINDOWS_DIR ({val,test}.npz, scaler.json)
 and PREPARED_DIR (ident.csv, test.csv, their *_truth.csv for simulated logs). Writes OUT_DIR
-(reports/compare/): metrics.json (method_headline), details.json, multistep.csv, series.csv and
-trajectories.csv, in the formats of the evaluate stage (method `dr`).
+(reports/compare/): metrics.json (method_headline), details.json, multistep.csv,
+position_error_test.csv, series.csv and trajectories.csv, in the formats of the evaluate stage
+(method `dr`).
 """
 
 from pathlib import Path

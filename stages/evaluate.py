@@ -9,8 +9,10 @@ formulation) and `ridge_structured` (the hybrid's). Writes OUT_DIR (reports/eval
 metrics.json (per method: one-step val and test MSE x 1e6, the test position error at the
 longest horizon), details.json (every one-step score, per state group and state, against the
 recorded states and the truth), multistep.csv (method, split, target, horizon, m_h,
-state_mse_at_h, position_error_m, starts), series.csv (the recorded and one-step predicted test
-states) and trajectories.csv (open-loop test positions from a few start points, and the truth's).
+state_mse_at_h, position_error_m, starts), position_error_test.csv (its test position error
+by horizon, one column per method and target: the DVC plot), series.csv (the recorded and
+one-step predicted test states) and trajectories.csv (open-loop test positions from a few start
+points, and the truth's).
 """
 
 import pandas as pd

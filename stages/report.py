@@ -1,14 +1,16 @@
 """Render reports/REPORT.md and reports/figures/*.png in the paper's format (Sec. 4).
 
-Reads params.yaml and REPORTS_DIR: train_baseline/ (loss.csv, details.json), search/
+Reads params.yaml and REPORTS_DIR: prepare/metrics.json (`test_split`: how the test split is
+named), train_baseline/ (loss.csv, details.json), search/
 (episodes.csv, losses.csv, summary.json), train_hybrid/details.json, evaluate/ and compare/
 (details.json, multistep.csv, series.csv, trajectories.csv), monitor/ (checks.csv, events.csv,
 details.json). Writes REPORT (Tables 4, 5 and, for
 a field log, 6, each beside the paper's numbers; per-group and multi-step tables, against the
 recorded states and, for simulated logs, the truth; the run's settings) and FIGURES_DIR
 (Figures 7-13, the multi-step error against horizon, the open-loop trajectories, the monitor's
-score). HPO_DIR (benchmarks/hpo/): spread.csv and summary.csv of the exhaustive table's replay,
-for the section "Is the search worth it?", if they are there.
+score). HPO_DIR (benchmarks/hpo/): spread.csv, summary.csv and repeats.csv of the exhaustive
+table's replay, for the section "Is the search worth it?", if they are there (for a field log
+headed as the simulated AUV's, without this run's configurations looked up in it).
 """
 
 import json
@@ -45,13 +47,15 @@ def main(
         for name in ("multistep.csv", "trajectories.csv")
     )
     series = pd.read_csv(r / "evaluate/series.csv").merge(pd.read_csv(r / "compare/series.csv"))
+    metrics = r / "prepare/metrics.json"
+    split = rp.split_name(params, json.loads(metrics.read_text()), str(metrics))
     start, end = params.report.stretch_s
     t0 = series["t"].iloc[0]
     stretch = series[(series["t"] >= t0 + start) & (series["t"] <= t0 + end)]
     if len(stretch) < 2:
         raise AuvidError(
-            f"report.stretch_s: {params.report.stretch_s} s leaves under two samples of the test "
-            f"trajectory ({series['t'].iloc[-1] - t0:.1f} s long); choose a part of it"
+            f"report.stretch_s: {params.report.stretch_s} s leaves under two samples of the "
+            f"{split.short} ({series['t'].iloc[-1] - t0:.1f} s long); choose a part of it"
         )
     baseline, search = read("train_baseline/details.json"), read("search/summary.json")
     hybrid = read("train_hybrid/details.json")
@@ -67,12 +71,9 @@ def main(
     lines = ["# auvid report", "", rp.intro(params, field), ""]
     lines += ["## Table 4. Results of LSTM hyperparameter optimization (validation)", ""]
     lines += [rp.table4(stages), "", rp.table4_note(search), ""]
-    for split, title in [
-        ("val", "validation split (as the paper)"),
-        ("test", "independent test trajectory"),
-    ]:
-        values = table(split)
-        paper = rp.PAPER_TABLE5 if split == "val" else None
+    for part, title in [("val", "validation split (as the paper)"), ("test", split.title)]:
+        values = table(part)
+        paper = rp.PAPER_TABLE5 if part == "val" else None
         lines += [f"## Table 5. Error comparison of different methods: {title}", ""]
         lines += [rp.method_table(values, paper, floor), ""]
         lines += [rp.improvement_sentence(values, "Optimized method", ["Unoptimized", "DR"]), ""]
@@ -88,21 +89,20 @@ def main(
         lines += [rp.field_label(params.prepare.source), ""]
         lines += [rp.method_table(values, rp.PAPER_TABLE6), "", rp.PAPER_TABLE6_NOTE, ""]
         lines += [rp.improvement_sentence(values, "Proposed method", ["DR"]), ""]
-    lines += rp.accuracy_sections(details, multistep)
+    lines += rp.accuracy_sections(details, multistep, split.short)
     monitor = read("monitor/details.json")
     checks, events = (pd.read_csv(r / f"monitor/{n}.csv") for n in ("checks", "events"))
     lines += ["## Monitoring: online accuracy check and re-identification", ""]
     lines += [rp.monitor_intro(params.monitor), "", rp.monitor_table(monitor), ""]
     lines += ["![monitor](figures/monitor.png)", ""]
-    hpo = [Path(hpo_dir) / n for n in ("spread.csv", "summary.csv")]
-    spread, bench = (pd.read_csv(p) if p.exists() else None for p in hpo)
     label = details["unoptimized"]["configuration"]  # "(50, 50, 8, 10)"
-    base = (tuple(int(v) for v in label.strip("()").split(",")), baseline["val_mse"])
-    winner = read("search/best.json")["configuration"]
-    lines += rp.search_worth_section(spread, bench, winner, base, search["best_val_mse"])
+    base = tuple(int(v) for v in label.strip("()").split(","))
+    winner = tuple(read("search/best.json")["configuration"][k] for k in rp.HPO_KEYS)
+    run = rp.SearchRun(winner, base, baseline["val_mse"], search["best_val_mse"], field)
+    lines += rp.search_worth_section(rp.load_hpo(hpo_dir), run)
     lines += ["## Figures", "", *rp.figure_links(field), ""]
     lines += ["## Settings of this run", ""]
-    lines += [rp.settings(params, baseline, search, hybrid, details), ""]
+    lines += [rp.settings(params, baseline, search, hybrid, details, split.short), ""]
     lines += ["```yaml", yaml.safe_dump(params.model_dump(), sort_keys=False).strip(), "```", ""]
 
     with ExitStack() as stack:
@@ -123,9 +123,11 @@ def main(
                 number,
                 stretch,
                 ["unoptimized", "optimized", "dr", "hybrid"],
+                split.short,
             )
         rp.multistep_figure(figures / "multistep.png", multistep, "test")
-        rp.open_loop_figure(figures / "open_loop.png", paths, multistep, params.prepare.dt)
+        dt = params.prepare.dt
+        rp.open_loop_figure(figures / "open_loop.png", paths, multistep, dt, split.short)
         change_at = monitor.get("change_at_s")
         rp.monitor_figure(figures / "monitor.png", checks, events, params.monitor.sigma, change_at)
         report.write_text("\n".join(lines))

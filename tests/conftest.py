@@ -30,13 +30,14 @@ def built(tmp_path: Path, tiny_params: Path, monkeypatch) -> Path:
 @pytest.fixture(scope="session")
 def mlflow_template(tmp_path_factory) -> Path:
     """One MLflow SQLite store with the project's experiment, created once (it takes seconds)."""
-    import mlflow
+    from mlflow import MlflowClient
 
     from auvid.tracking import EXPERIMENT
 
     folder = tmp_path_factory.mktemp("mlflow")
-    mlflow.set_tracking_uri(f"sqlite:///{folder}/mlflow.db")
-    mlflow.create_experiment(EXPERIMENT, artifact_location=(folder / "artifacts").as_uri())
+    # a client, not mlflow.set_tracking_uri: that would export the URI to the whole session
+    client = MlflowClient(f"sqlite:///{folder}/mlflow.db")
+    client.create_experiment(EXPERIMENT, artifact_location=(folder / "artifacts").as_uri())
     return folder / "mlflow.db"
 
 

@@ -1,14 +1,17 @@
 """Replay the optimizers against the exhaustive table (benchmarks/hpo/table.csv): regret curves,
 the chance to have trained a top-1 % configuration, and the seed-to-seed spread.
 
-    python benchmarks/hpo/replay.py [--repeats 200] [--budget 100]
+    python benchmarks/hpo/replay.py [--repeats 200] [--budget 100] [--table T] [--out DIR]
 
-Writes benchmarks/hpo/regret.csv (per optimizer and budget: median and quartiles of the regret),
-benchmarks/hpo/summary.csv (median regret and top-1 % share at 10, 25, 50 and 100 trainings),
-benchmarks/hpo/spread.csv (per configuration: the seed mean, std, min, max of the val MSE and its
-rank by the mean; the report reads it and summary.csv) and benchmarks/hpo/regret.png, and prints
-the summary, the seed spread, and the rank of the search's winner (reports/search/best.json)
-among the configurations. Needs the complete table.
+Checks that the table holds every configuration of params.yaml's search.space once per seed of
+table.seeds (and nothing else), then writes to DIR (benchmarks/hpo/): regret.csv (per optimizer
+and budget: median and quartiles of the regret), summary.csv (median regret and top-1 % share at
+10, 25, 50 and 100 trainings), repeats.csv (the regret of every repeat at those budgets),
+differences.csv (the improved Q-learning's median regret minus random search's, TPE's and the
+baseline configuration's, with 95 % paired bootstrap intervals), spread.csv (per configuration:
+the seed mean, std, min, max of the val MSE and its rank by the mean) and regret.png; the report
+reads spread.csv, summary.csv and repeats.csv. Prints the summary, the differences, the seed
+spread and the rank of the search's winner (reports/search/best.json) among the configurations.
 """
 
 import argparse
@@ -21,7 +24,17 @@ import matplotlib
 import numpy as np
 import pandas as pd
 
-from auvid.hpobench import optimizers, replay, summary
+from auvid.errors import run_stage
+from auvid.hpobench import (
+    load_table,
+    median_differences,
+    optimizers,
+    regret_at,
+    regrets,
+    replay,
+    seed_matrix,
+    summary,
+)
 from auvid.params import load_params
 from auvid.qlearning import Grid
 from auvid.search import agent_settings
@@ -31,25 +44,25 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 HERE = Path(__file__).parent
+AT = (10, 25, 50, 100)  # the budgets of summary.csv and repeats.csv
+AGENT = "Q-learning, improved (default)"
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=200)
     parser.add_argument("--budget", type=int, default=100)
-    args = parser.parse_args()
-    params = load_params("params.yaml")
-    grid = Grid(params.search.space.model_dump())
-    table = pd.read_csv(HERE / "table.csv")
-    seeds = params.table.seeds
-    expected = grid.size * len(seeds)
-    if len(table) < expected:
-        sys.exit(
-            f"error: {HERE / 'table.csv'} has {len(table)} of {expected} trainings; complete it "
-            "with `dvc repro benchmarks/hpo/dvc.yaml`"
-        )
-    by_seed = table.pivot_table(index=COLUMNS[:4], columns="seed", values="val_mse")
-    by_seed = by_seed.sort_index()[seeds].to_numpy()  # grid order: sorted values, row-major
+    parser.add_argument("--table", default=str(HERE / "table.csv"))
+    parser.add_argument("--out", default=str(HERE))
+    parser.add_argument("--params", default="params.yaml")
+    parser.add_argument("--provenance", help="a prefix of the table's provenance to replay")
+    args = parser.parse_args(argv)
+    params, out = load_params(args.params), Path(args.out)
+    space, seeds = params.search.space.model_dump(), params.table.seeds
+    grid = Grid(space)
+    table, provenance = load_table(args.table, space, seeds, args.provenance)
+    print(f"table: {provenance}")
+    by_seed = seed_matrix(table, grid, seeds)
     start, results = time.perf_counter(), {}
     for name, make in optimizers(agent_settings(params.search), args.budget).items():
         results[name] = replay(make, grid, by_seed, args.budget, args.repeats, params.seed)
@@ -59,29 +72,47 @@ def main() -> None:
         for name, (r, _) in results.items()
         for t in range(args.budget)
     ]
-    pd.DataFrame(curves).to_csv(HERE / "regret.csv", index=False)
-    table_out = summary(results)
-    table_out.to_csv(HERE / "summary.csv", index=False)
-    figure(pd.DataFrame(curves), HERE / "regret.png")
+    out.mkdir(parents=True, exist_ok=True)
+    pd.DataFrame(curves).to_csv(out / "regret.csv", index=False)
+    table_out = summary(results, AT)
+    table_out.to_csv(out / "summary.csv", index=False)
+    repeats = regret_at(results, AT)
+    repeats.to_csv(out / "repeats.csv", index=False)
+    differences = median_differences(repeats, AGENT, versus(params, grid, by_seed))
+    differences.to_csv(out / "differences.csv", index=False, float_format="%.6g")
+    figure(pd.DataFrame(curves), out / "regret.png")
 
     spread = seed_spread(table)
     print(table_out.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
+    print(differences.to_string(index=False, float_format=lambda v: f"{v:+.3f}"))
     print(
         f"\n{args.repeats} repeats x {len(results)} optimizers in "
         f"{time.perf_counter() - start:.0f} s; seed-to-seed spread of the val MSE (std / mean), "
         f"median over configurations: {(spread['std'] / spread['mean']).median():.1%}"
     )
     spread["rank"] = spread["mean"].rank(method="min").astype(int)
-    spread.sort_values("rank").to_csv(HERE / "spread.csv", index=False, float_format="%.6g")
-    best = Path("reports/search/best.json")
-    if best.exists():
-        config = json.loads(best.read_text())["configuration"]
-        row = spread.set_index(COLUMNS[:4]).loc[tuple(config[c] for c in COLUMNS[:4])]
+    spread.sort_values("rank").to_csv(out / "spread.csv", index=False, float_format="%.6g")
+    best, spread = Path("reports/search/best.json"), spread.set_index(COLUMNS[:4])
+    config = json.loads(best.read_text())["configuration"] if best.exists() else {}
+    if (key := tuple(config.get(c) for c in COLUMNS[:4])) in spread.index:  # this grid's search
+        row = spread.loc[key]
         print(
             f"the search's winner {tuple(config.values())}: rank {int(row['rank'])} of "
             f"{len(spread)} by seed mean, val MSE {row['mean']:.3g} +- {row['std']:.2g} over "
             f"{int(row['count'])} seeds"
         )
+
+
+def versus(params, grid: Grid, by_seed: np.ndarray) -> dict[str, str | float]:
+    """What the improved agent is compared with: random search, TPE and, when it is a
+    configuration of the grid, the baseline's fixed regret (what not searching gets)."""
+    others: dict[str, str | float] = {"random search": "random search", "TPE": "TPE (Optuna)"}
+    config = params.train_baseline.config
+    if isinstance(config, list) and all(v in grid.values[i] for i, v in enumerate(config)):
+        state = grid.state(dict(zip(grid.names, config, strict=True)))
+        label = "(" + ", ".join(str(v) for v in config) + ")"
+        others[f"the baseline {label}"] = float(regrets(by_seed.mean(axis=1))[state])
+    return others
 
 
 def figure(curves: pd.DataFrame, path: Path) -> None:
@@ -99,4 +130,4 @@ def figure(curves: pd.DataFrame, path: Path) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_stage(main))

@@ -25,7 +25,14 @@ from auvid.scaling import MinMaxScaler
 from auvid.vehicle import STATE_NAMES
 from auvid.windowing import TARGET_NAMES, load_windows, state_changes
 
-FILES = ("metrics.json", "details.json", "multistep.csv", "series.csv", "trajectories.csv")
+FILES = (
+    "metrics.json",
+    "details.json",
+    "multistep.csv",
+    "position_error_test.csv",  # multistep.csv's test rows, a column per curve: the DVC plot
+    "series.csv",
+    "trajectories.csv",
+)
 N_PATHS = 4  # open-loop test trajectories drawn in the report, from evenly spaced start points
 SPLITS = {"val": "ident.csv", "test": "test.csv"}  # split: the prepared log its windows come from
 
@@ -51,14 +58,26 @@ class Scores(NamedTuple):
 def write_scores(
     out_dir: str, metrics: dict, details: dict, rows: list, series, paths: pd.DataFrame
 ) -> None:
-    """The five outputs, replacing the old ones together."""
+    """The six outputs, replacing the old ones together."""
     with staged_files(*(Path(out_dir) / name for name in FILES)) as staged:
         files = dict(zip(FILES, staged, strict=True))
         files["metrics.json"].write_text(json.dumps(metrics, indent=2) + "\n")
         files["details.json"].write_text(json.dumps(details, indent=2) + "\n")
         pd.DataFrame(rows).to_csv(files["multistep.csv"], index=False)
+        position_error_table(rows).to_csv(files["position_error_test.csv"], index=False)
         series.to_csv(files["series.csv"], index=False)
         paths.to_csv(files["trajectories.csv"], index=False)
+
+
+def position_error_table(rows: list[dict], split: str = "test") -> pd.DataFrame:
+    """multistep.csv's position error of one split, plot-ready (DVC plots cannot filter rows):
+    one row per horizon, one column `<method>_<target>` per curve, in the rows' order."""
+    table = pd.DataFrame(rows)
+    table = table[table["split"] == split]
+    wide = table.pivot(index="horizon", columns=["method", "target"], values="position_error_m")
+    wide = wide[list(dict.fromkeys(zip(table["method"], table["target"], strict=True)))]
+    wide.columns = [f"{method}_{target}" for method, target in wide.columns]
+    return wide.reset_index()
 
 
 def score(

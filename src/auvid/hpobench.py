@@ -9,15 +9,23 @@ normalised so that 0 is the grid's best seed-mean and 1 its median.
 Optimizers: the paper's literal Q-learning (`any`), the improved agent (the default
 `neighbour` + `start: best`), plain Q-learning (`start: random`), random search without
 replacement, grid order, Optuna's TPE, and a greedy local search.
+
+The table is read and checked against the grid by `load_table`; per-repeat regrets are compared
+by `median_differences` (a paired bootstrap: in a repeat every optimizer sees the same seeds).
 """
 
-from collections.abc import Callable
+import itertools
+from collections.abc import Callable, Sequence
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from auvid.errors import AuvidError
 from auvid.qlearning import AgentSettings, Grid, QSearch
+
+REBUILD = "rebuild it with `dvc repro benchmarks/hpo/dvc.yaml`"
 
 
 class RandomSearch:
@@ -120,6 +128,12 @@ def top_states(by_seed: np.ndarray, share: float = 0.01) -> set[int]:
     return {int(s) for s in np.argsort(by_seed.mean(axis=1), kind="stable")[:count]}
 
 
+def regrets(mean: np.ndarray) -> np.ndarray:
+    """Each configuration's regret from its seed-mean MSE: 0 for the best, 1 for the median."""
+    best, median = mean.min(), np.median(mean)
+    return (mean - best) / (median - best)
+
+
 def replay(
     make: Callable[[Grid, int], object],
     grid: Grid,
@@ -132,8 +146,7 @@ def replay(
     (configurations in grid order x seeds, val MSE): the regret of its incumbent after t
     trainings and whether it has trained a top-1 % configuration by then (NaN and the last value
     after an optimizer that stops early)."""
-    mean = by_seed.mean(axis=1)
-    best, median = mean.min(), np.median(mean)
+    regret_of = regrets(by_seed.mean(axis=1))
     top = top_states(by_seed)
     regret = np.full((repeats, budget), np.nan)
     found = np.zeros((repeats, budget), dtype=bool)
@@ -151,7 +164,7 @@ def replay(
             if incumbent is None or seen[state] < seen[incumbent]:
                 incumbent = state
             hit = hit or state in top
-            regret[r, t], found[r, t] = (mean[incumbent] - best) / (median - best), hit
+            regret[r, t], found[r, t] = regret_of[incumbent], hit
     return regret, found
 
 
@@ -167,4 +180,147 @@ def summary(
             row[f"median regret @{t}"] = float(np.nanmedian(regret[:, t - 1]))
             row[f"top-1% trained @{t}"] = float(found[:, t - 1].mean())
         rows.append(row)
+    return pd.DataFrame(rows)
+
+
+# -- the table -------------------------------------------------------------------------------
+def _examples(configs: Sequence[tuple], limit: int = 3) -> str:
+    shown = ", ".join("(" + ", ".join(str(v) for v in c) + ")" for c in sorted(configs)[:limit])
+    return shown + (f" and {len(configs) - limit} more" if len(configs) > limit else "")
+
+
+def one_provenance(table: pd.DataFrame, provenance: str | None = None) -> tuple[pd.DataFrame, str]:
+    """The rows of one provenance and a line that says which: the one whose digest starts with
+    `provenance`, or by default the one with the most rows (a tie is refused: name one)."""
+    counts = table["provenance"].value_counts()
+    listing = "; ".join(f"{name} ({n} rows)" for name, n in counts.items())
+    if provenance is not None:
+        names = [name for name in counts.index if str(name).startswith(provenance)]
+        if len(names) != 1:
+            raise AuvidError(
+                f"provenance {provenance!r} matches {len(names)} of the table's provenances "
+                f"({listing}): give a longer prefix of one"
+            )
+        name = names[0]
+    elif len(counts) == 0:
+        raise AuvidError("the table has no rows: build it (dvc repro benchmarks/hpo/dvc.yaml)")
+    elif len(counts) > 1 and counts.iloc[0] == counts.iloc[1]:
+        raise AuvidError(
+            f"the table holds provenances of equal size ({listing}): name one (--provenance)"
+        )
+    else:
+        name = counts.index[0]
+    rows = table[table["provenance"] == name]
+    first = rows.iloc[0]
+    keys = ("torch", "device", "threads", "code", "data")
+    parts = [f"{k} {first[k]}" for k in keys if k in rows and pd.notna(first[k])]
+    line = f"provenance {name}: {len(rows)} rows" + "".join(f", {part}" for part in parts)
+    others = len(table) - len(rows)
+    return rows, line + (
+        f" (the table's other {others} rows left out: {listing})" if others else ""
+    )
+
+
+def load_table(
+    path: str | Path, space: dict[str, list[int]], seeds: list[int], provenance: str | None = None
+) -> tuple[pd.DataFrame, str]:
+    """The rows of one provenance (`one_provenance`) of the exhaustive table at `path`, checked
+    to hold one val MSE per configuration of the grid `space` (params.yaml search.space) and
+    seed of `seeds` (table.seeds): the rows the replay uses, and the line that says whose.
+    Anything else is an AuvidError that names what differs."""
+    table = pd.read_csv(path, dtype={"provenance": str})
+    if "provenance" not in table:
+        raise AuvidError(f"{path}: no column provenance; {REBUILD}")
+    table, line = one_provenance(table, provenance)
+    names = list(space)
+    lacking = [c for c in [*names, "seed", "val_mse"] if c not in table.columns]
+    if lacking:
+        raise AuvidError(f"{path}: no column {', '.join(lacking)}; {REBUILD}")
+    if table[[*names, "seed", "val_mse"]].isna().any().any():
+        raise AuvidError(f"{path}: empty cells in {', '.join(names)}, seed or val_mse; {REBUILD}")
+    keys = [tuple(int(v) for v in row) for row in table[names].itertuples(index=False)]
+    grid = set(itertools.product(*(sorted(v) for v in space.values())))
+    present, problems = set(keys), []
+    if outside := present - grid:
+        problems.append(f"{len(outside)} configurations not in the grid: {_examples(outside)}")
+    if missing := grid - present:
+        problems.append(
+            f"{len(missing)} of the grid's configurations missing: {_examples(missing)}"
+        )
+    by_seed = pd.Series(keys).groupby(table["seed"].to_numpy()).agg(set)
+    for seed in seeds:
+        if lacks := (present & grid) - by_seed.get(seed, set()):
+            problems.append(f"seed {seed} lacks {len(lacks)} configurations: {_examples(lacks)}")
+    if extra := sorted(set(by_seed.index) - set(seeds)):
+        problems.append(f"seeds {extra} are not in table.seeds")
+    if (twice := pd.Series(list(zip(keys, table["seed"], strict=True))).duplicated()).any():
+        problems.append(f"{int(twice.sum())} (configuration, seed) pairs have more than one row")
+    if problems:
+        raise AuvidError(
+            f"{path} is not the table of search.space ({len(grid)} configurations) x "
+            f"table.seeds {seeds}: {'; '.join(problems)}. Restore those params or {REBUILD}"
+        )
+    return table, line
+
+
+def seed_matrix(table: pd.DataFrame, grid: Grid, seeds: list[int]) -> np.ndarray:
+    """The val MSE of a checked table as (configurations in grid order) x `seeds`."""
+    by_seed = np.full((grid.size, len(seeds)), np.nan)
+    column = {seed: j for j, seed in enumerate(seeds)}
+    for row in table.to_dict("records"):
+        state = grid.state({name: int(row[name]) for name in grid.names})
+        by_seed[state, column[row["seed"]]] = row["val_mse"]
+    return by_seed
+
+
+# -- comparing optimizers --------------------------------------------------------------------
+def paired_median_difference(
+    a: np.ndarray, b: np.ndarray, level: float = 0.95, resamples: int = 10_000, seed: int = 0
+) -> tuple[float, float, float]:
+    """median(a) - median(b) and its percentile bootstrap interval at `level`, resampling the
+    pairs (a[i], b[i]) together: the regrets of two optimizers in the same repeat, which saw the
+    same seed draws. Pairs with a NaN (an optimizer that had stopped) are left out."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.shape != b.shape or a.ndim != 1:
+        raise ValueError(f"paired samples need one shape, not {a.shape} and {b.shape}")
+    kept = ~(np.isnan(a) | np.isnan(b))
+    a, b = a[kept], b[kept]
+    if not len(a):
+        return np.nan, np.nan, np.nan
+    picks = np.random.default_rng(seed).integers(len(a), size=(resamples, len(a)))
+    spread = np.median(a[picks], axis=1) - np.median(b[picks], axis=1)
+    low, high = np.quantile(spread, [(1 - level) / 2, (1 + level) / 2])
+    return float(np.median(a) - np.median(b)), float(low), float(high)
+
+
+def regret_at(
+    results: dict[str, tuple[np.ndarray, np.ndarray]], at: Sequence[int] = (10, 25, 50, 100)
+) -> pd.DataFrame:
+    """The per-repeat rows behind `summary`: optimizer, repeat, trainings (of `at`), regret and
+    whether it had trained a top-1 % configuration."""
+    rows = [
+        {"optimizer": name, "repeat": r, "trainings": t}
+        | {"regret": float(regret[r, t - 1]), "top-1% trained": bool(found[r, t - 1])}
+        for name, (regret, found) in results.items()
+        for t in at
+        if t <= regret.shape[1]
+        for r in range(regret.shape[0])
+    ]
+    return pd.DataFrame(rows)
+
+
+def median_differences(
+    repeats: pd.DataFrame, optimizer: str, others: dict[str, str | float], level: float = 0.95
+) -> pd.DataFrame:
+    """Per other (the name of an optimizer of `repeats`, or a fixed regret per budget, e.g. a
+    configuration's) and budget: the median regret of `optimizer` minus the other's, with its
+    paired bootstrap interval. `repeats` as `regret_at` writes it."""
+    by = repeats.pivot(index=["trainings", "repeat"], columns="optimizer", values="regret")
+    rows = []
+    for versus, other in others.items():
+        for t, one in by.groupby(level="trainings"):
+            b = one[other].to_numpy() if isinstance(other, str) else np.full(len(one), other)
+            difference, low, high = paired_median_difference(one[optimizer].to_numpy(), b, level)
+            rows.append({"optimizer": optimizer, "versus": versus, "trainings": int(t)})
+            rows[-1] |= {"difference": difference, "low": low, "high": high}
     return pd.DataFrame(rows)

@@ -3,9 +3,14 @@ beside ours, the improvement sentence computed from the table, and Figures 7-13 
 (matplotlib, so that they show offline and on GitHub)."""
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
+
+from auvid.errors import AuvidError
+from auvid.hpobench import median_differences, regrets
 
 # The paper's published numbers (Tables 4-6), shown beside the reproduction.
 PAPER_TABLE4 = [
@@ -221,7 +226,10 @@ def stage_error_figure(path: Path, stages: pd.DataFrame) -> None:
     _figure(path, draw)
 
 
-def state_figure(path: Path, number: int, series: pd.DataFrame, methods: list[str]) -> None:
+def state_figure(
+    path: Path, number: int, series: pd.DataFrame, methods: list[str], split: str
+) -> None:
+    """Figure `number` over the test split, named `split` (SplitName.short)."""
     title, states, unit = STATE_FIGURES[number]
 
     def draw(fig):
@@ -238,16 +246,18 @@ def state_figure(path: Path, number: int, series: pd.DataFrame, methods: list[st
                     label=method,
                 )
             ax.set_ylabel(f"{state} ({unit})")
-        ax.set_xlabel("time on the test trajectory (s)")
-        fig.axes[0].set_title(f"One-step predicted {title}, test trajectory (paper Fig. {number})")
+        ax.set_xlabel(f"time on the {split} (s)")
+        fig.axes[0].set_title(f"One-step predicted {title}, {split} (paper Fig. {number})")
         fig.axes[0].legend(fontsize=8, ncol=4)
 
     _figure(path, draw, size=(8.0, 6.5))
 
 
-def open_loop_figure(path: Path, paths: pd.DataFrame, multistep: pd.DataFrame, dt: float) -> None:
-    """Open-loop test trajectories (north-east plane, depth) from a few start points, and the
-    position error against horizon of every method."""
+def open_loop_figure(
+    path: Path, paths: pd.DataFrame, multistep: pd.DataFrame, dt: float, split: str
+) -> None:
+    """Open-loop trajectories on the test split `split` (north-east plane, depth) from a few
+    start points, and the position error against horizon of every method."""
     shown = [
         m for m in ("truth", "recorded", "dr", "optimized", "hybrid") if m in set(paths.method)
     ]
@@ -263,7 +273,7 @@ def open_loop_figure(path: Path, paths: pd.DataFrame, multistep: pd.DataFrame, d
                 depth.plot(time, one["z"], style, color=color, lw=1.3)
         plane.set(xlabel="east (m)", ylabel="north (m)", title="open loop, north-east")
         plane.set_aspect("equal", adjustable="datalim")
-        depth.set(xlabel="time on the test trajectory (s)", ylabel="depth (m)", title="depth")
+        depth.set(xlabel=f"time on the {split} (s)", ylabel="depth (m)", title="depth")
         depth.invert_yaxis()
         rows = multistep[(multistep["split"] == "test") & (multistep["target"] == "recorded")]
         for method, group in rows.groupby("method", sort=False):
@@ -273,7 +283,7 @@ def open_loop_figure(path: Path, paths: pd.DataFrame, multistep: pd.DataFrame, d
         error.set(xlabel="horizon H (steps)", ylabel="position error at H (m)", title="error")
         plane.legend(fontsize=8)
         error.legend(fontsize=7)
-        fig.suptitle("Open-loop rollouts on the test trajectory")
+        fig.suptitle(f"Open-loop rollouts on the {split}")
 
     _figure(path, draw, size=(13.0, 4.5))
 
@@ -307,6 +317,36 @@ def intro(params, field: bool) -> str:
         "normalised units of Eq. 23-24 (the paper's scale), over all 12 state changes. The "
         "paper's numbers come from its own vehicle data and noise, so their size is not "
         "comparable one to one; the trends and ratios are."
+    )
+
+
+@dataclass(frozen=True)
+class SplitName:
+    """How the report names the test split: `title` in Table 5's heading, `short` elsewhere."""
+
+    kind: str  # independent | second_log | tail, as prepare writes it
+    title: str
+    short: str
+
+
+def split_name(params, prepare_metrics: dict, path: str) -> SplitName:
+    """The test split's names, from prepare's `test_split` key (or, in metrics written before
+    prepare wrote it, from params)."""
+    cfg = params.prepare
+    kind = prepare_metrics.get("test_split")
+    if kind is None:
+        simulated, second = cfg.source == "simulated", cfg.test_source is not None
+        kind = "independent" if simulated else "second_log" if second else "tail"
+    if kind == "independent":
+        return SplitName(kind, "independent test trajectory", "test trajectory")
+    if kind == "second_log":
+        return SplitName(kind, f"second log `{cfg.test_source}` (test)", "test log")
+    if kind == "tail":
+        held = f"last {cfg.test_fraction:.0%} of the identification log, held out"
+        return SplitName(kind, held, "held-out tail of the log")
+    raise AuvidError(
+        f"{path}: test_split {kind!r} is none of independent, second_log, tail; "
+        "run prepare again (dvc repro prepare)"
     )
 
 
@@ -349,15 +389,15 @@ def multistep_table(multistep: pd.DataFrame, split: str, target: str = "recorded
     )
 
 
-def accuracy_sections(details: dict, multistep: pd.DataFrame) -> list[str]:
-    """The per-group and multi-step sections (test trajectory), against the recorded states and,
-    for a simulated log, against the truth."""
+def accuracy_sections(details: dict, multistep: pd.DataFrame, split: str) -> list[str]:
+    """The per-group and multi-step sections on the test split, named `split`, against the
+    recorded states and, for a simulated log, against the truth."""
     truth = "test_truth_mse" in details["dr"]
-    lines = ["## One-step MSE per state group (test trajectory)", "", GROUPS_NOTE, ""]
+    lines = [f"## One-step MSE per state group ({split})", "", GROUPS_NOTE, ""]
     lines += ["Against the recorded states:", "", group_table(details, "test"), ""]
     if truth:
         lines += ["Against the truth:", "", group_table(details, "test", "_truth"), ""]
-    lines += ["## Multi-step error (test trajectory)", "", "Against the recorded states:", ""]
+    lines += [f"## Multi-step error ({split})", "", "Against the recorded states:", ""]
     lines += [multistep_table(multistep, "test"), ""]
     if truth:
         lines += ["Against the truth:", "", multistep_table(multistep, "test", "truth"), ""]
@@ -380,7 +420,7 @@ def figure_links(field: bool) -> list[str]:
     return [f"### {title}\n\n![{title}](figures/{name})\n" for name, title in names]
 
 
-def settings(params, baseline: dict, search: dict, hybrid: dict, details: dict) -> str:
+def settings(params, baseline: dict, search: dict, hybrid: dict, details: dict, split: str) -> str:
     train = params.train
     items = [
         f"seed {params.seed}; data: `{params.prepare.source}`, dt {params.prepare.dt} s",
@@ -404,7 +444,7 @@ def settings(params, baseline: dict, search: dict, hybrid: dict, details: dict) 
         f"{details['ridge']['configuration'].split()[-1]}, alpha "
         f"{params.train_baseline.ridge_alpha:g}",
         f"multi-step horizons {params.evaluate.horizons}; figures show "
-        f"{params.report.stretch_s[0]:g}-{params.report.stretch_s[1]:g} s of the test trajectory",
+        f"{params.report.stretch_s[0]:g}-{params.report.stretch_s[1]:g} s of the {split}",
     ]
     if "noise_floor_mse" in baseline:
         items.append(
@@ -496,82 +536,247 @@ def monitor_table(metrics: dict) -> str:
 
 
 HPO_KEYS = ["n_n1", "n_n2", "batch_size", "time_step"]
+HPO_FILES = ("spread.csv", "summary.csv", "repeats.csv")  # what replay.py writes and this reads
+AGENT = "Q-learning, improved (default)"
+RIVALS = {"random search": "random search", "TPE": "TPE (Optuna)"}  # shown name: replay's name
 
 
-def search_worth_section(
-    spread: pd.DataFrame | None,
-    bench: pd.DataFrame | None,
-    winner: dict[str, int],
-    baseline: tuple[tuple[int, ...], float],
-    search_mse: float,
-) -> list[str]:
-    """ "Is the search worth it?": the replay's table and figure, the seed spread beside the
-    search's gain, and the ranks of the search's winner and of the baseline in the exhaustive
-    table (benchmarks/hpo/spread.csv, summary.csv). Without them, how to build them."""
+@dataclass(frozen=True)
+class SearchRun:
+    """This run's side of "Is the search worth it?"."""
+
+    winner: tuple[int, ...]
+    baseline: tuple[int, ...]
+    baseline_mse: float
+    search_mse: float
+    field: bool  # its data is not the simulated AUV's, on which the table was built
+
+    @property
+    def gain(self) -> float:
+        return 1 - self.search_mse / self.baseline_mse
+
+
+def load_hpo(folder: str | Path) -> dict[str, pd.DataFrame] | None:
+    """The replay's spread, summary and repeats (benchmarks/hpo/), or None without one of them."""
+    paths = {name.removesuffix(".csv"): Path(folder) / name for name in HPO_FILES}
+    if not all(path.exists() for path in paths.values()):
+        return None
+    return {name: pd.read_csv(path) for name, path in paths.items()}
+
+
+def label(config: tuple[int, ...]) -> str:
+    return "(" + ", ".join(str(v) for v in config) + ")"
+
+
+def change(gain: float) -> str:
+    """A relative change of an MSE as words: `gain` 0.11 is "11.0 % lower"."""
+    return f"{gain:.1%} lower" if gain > 0 else f"{-gain:.1%} higher" if gain < 0 else "unchanged"
+
+
+def search_worth_section(hpo: dict[str, pd.DataFrame] | None, run: SearchRun) -> list[str]:
+    """ "Is the search worth it?": this run's gain over the baseline, then the replay of the
+    optimizers on the exhaustive table (benchmarks/hpo/), its seed spread, the ranks of this
+    run's winner and baseline there (only where the run's data is the table's) and the
+    bootstrapped differences. Without the replay's files, how to make them."""
+    data = "the field log" if run.field else "the simulated AUV"
     lines = ["## Is the search worth it?", ""]
-    if spread is None or bench is None:
+    lines += [
+        f"In this run ({data}) the search's winner {label(run.winner)} has "
+        f"{f'a val MSE {change(run.gain)} than' if run.gain else 'the same val MSE as'} the "
+        f"unoptimised baseline {label(run.baseline)}'s "
+        f"({fmt(run.baseline_mse)} to {fmt(run.search_mse)}).",
+        "",
+    ]
+    if hpo is None:
         return lines + [
-            "The exhaustive table is not built: `dvc repro benchmarks/hpo/dvc.yaml`, then "
-            '`python benchmarks/hpo/replay.py` (README, "Is the search worth it?").',
+            f"The exhaustive table's replay is not there ({', '.join(HPO_FILES)} in "
+            "benchmarks/hpo/): `dvc repro benchmarks/hpo/dvc.yaml`, then `python "
+            'benchmarks/hpo/replay.py` (README, "Is the search worth it?").',
             "",
         ]
-    spread = spread.set_index(HPO_KEYS)
-    relative = float((spread["std"] / spread["mean"]).median())
-    (base_config, base_mse), gain = baseline, 1 - search_mse / baseline[1]
+    spread = hpo["spread"].set_index(HPO_KEYS)
+    where = "the simulated AUV's exhaustive table" if run.field else "the exhaustive table"
+    lines += [f"### Optimizers replayed on {where}", ""]
+    if run.field:
+        lines += [
+            "This part rests on other data than this run's: the table was built on the "
+            "simulated AUV (`prepare.source: simulated`), so it compares the optimizers on that "
+            "landscape, and this run's winner and baseline are not looked up in it.",
+            "",
+        ]
     lines += [
-        f"From the exhaustive table `benchmarks/hpo/table.csv`: {len(spread)} configurations x "
+        f"The exhaustive table `benchmarks/hpo/table.csv`: {len(spread)} configurations x "
         f"{int(spread['count'].max())} seeds at the `train` settings "
         "(`dvc repro benchmarks/hpo/dvc.yaml`), and its replay (`python "
         "benchmarks/hpo/replay.py`): each optimizer sees one seed's val MSE per configuration, "
         "regret is on the seed mean, 0 for the best configuration and 1 for the grid's median.",
         "",
-        markdown(bench.round(3)),
+        markdown(hpo["summary"].round(3)),
         "",
         "![regret curves](../benchmarks/hpo/regret.png)",
         "",
         f"- Seed-to-seed spread of the val MSE (std / mean), median over configurations: "
-        f"{relative:.1%}; this run's search lowered the val MSE by {gain:.1%} "
-        f"({fmt(base_mse)} to {fmt(search_mse)}) from the baseline.",
+        f"{(spread['std'] / spread['mean']).median():.1%}.",
     ]
-    winner_config = tuple(winner[k] for k in HPO_KEYS)
-    for name, config in [("search's winner", winner_config), ("baseline", base_config)]:
+    if not run.field:
+        lines += rank_lines(spread, run)
+    differences = hpo_differences(hpo["repeats"], spread, run)
+    lines += ["", differences_note(hpo["repeats"]), "", differences_table(differences), ""]
+    return lines + [search_reading(spread, differences, run), ""]
+
+
+def rank_lines(spread: pd.DataFrame, run: SearchRun) -> list[str]:
+    """Where this run's winner and baseline stand in the table (spread.csv, indexed by config)."""
+    regret = pd.Series(regrets(spread["mean"].to_numpy()), index=spread.index)
+    lines = []
+    for name, config in [("search's winner", run.winner), ("baseline", run.baseline)]:
         if config in spread.index:
             row = spread.loc[config]
             lines.append(
-                f"- The {name} {config}: rank {int(row['rank'])} of {len(spread)} by seed "
-                f"mean, val MSE {fmt(row['mean'])} +- {fmt(row['std'])} (seeds: "
-                f"{fmt(row['min'])} to {fmt(row['max'])})."
+                f"- The {name} {label(config)}: rank {int(row['rank'])} of {len(spread)} by "
+                f"seed mean, regret {regret[config]:.3f}, val MSE {fmt(row['mean'])} +- "
+                f"{fmt(row['std'])} (seeds: {fmt(row['min'])} to {fmt(row['max'])})."
             )
         else:
-            lines.append(f"- The {name} {config} is not in the table's grid.")
-    return lines + ["", search_reading(spread, bench, relative), ""]
+            lines.append(f"- The {name} {label(config)} is not in the table's grid.")
+    return lines
 
 
-def search_reading(spread: pd.DataFrame, bench: pd.DataFrame, relative: float) -> str:
-    """The plain sentence on what the replay says about the paper's claim, from the numbers."""
-    rows = bench.set_index("optimizer")
-    agent, random, tpe = (
-        rows.loc[name]
-        for name in ("Q-learning, improved (default)", "random search", "TPE (Optuna)")
-    )
-    top = 1 - spread["mean"].min() / spread["mean"].median()
-    at = "median regret @25"
+def hpo_differences(repeats: pd.DataFrame, spread: pd.DataFrame, run: SearchRun) -> pd.DataFrame:
+    """The improved agent's median regret minus random search's, TPE's and (where the run's
+    data is the table's) the baseline configuration's regret, with bootstrap intervals."""
+    missing = sorted({AGENT, *RIVALS.values()} - set(repeats["optimizer"]))
+    if missing:
+        raise AuvidError(
+            f"benchmarks/hpo/repeats.csv: no rows of the optimizer {', '.join(missing)}; "
+            "rerun `python benchmarks/hpo/replay.py`"
+        )
+    others: dict[str, str | float] = dict(RIVALS)
+    if not run.field and run.baseline in spread.index:
+        regret = regrets(spread["mean"].to_numpy())[spread.index.get_loc(run.baseline)]
+        others[f"the baseline {label(run.baseline)}"] = float(regret)
+    return median_differences(repeats, AGENT, others)
 
-    others = {"random search": random, "TPE": tpe}
-    beaten = [name for name, other in others.items() if agent[at] < other[at] - 0.02]
-    claim = {
-        0: "holds against the unoptimised baseline, not against random search or TPE",
-        1: f"holds against the unoptimised baseline and {''.join(beaten)}, not the other",
-        2: "holds: it beats random search and TPE as well as the unoptimised baseline",
-    }[len(beaten)]
+
+def differences_note(repeats: pd.DataFrame) -> str:
     return (
-        f"Reading: the seed-to-seed spread ({relative:.1%} of the MSE) is of the size of the "
-        f"whole top of the grid (the best configuration is {top:.1%} below the median), so an "
-        "optimizer that ranks configurations by one seed's MSE cannot tell the best ones apart. "
-        f"At 25 trainings the improved Q-learning's median regret is {agent[at]:.3f}, random "
-        f"search's {random[at]:.3f} and TPE's {tpe[at]:.3f} (a difference under 0.02 is "
-        "within the noise of 200 repeats); it trained a top-1 % configuration in "
-        f"{agent['top-1% trained @25']:.0%} of the repeats (random search "
-        f"{random['top-1% trained @25']:.0%}, TPE {tpe['top-1% trained @25']:.0%}). The "
-        f"paper's claim that its Q-learning finds better hyperparameters {claim}."
+        "The improved Q-learning agent's median regret minus the other's, at the budgets of the "
+        "table above, with 95 % bootstrap intervals over the "
+        f"{repeats['repeat'].nunique()} repeats, resampled in pairs (in a repeat every optimizer "
+        'sees the same seed draws); "within the noise" where the interval covers zero. The '
+        "baseline's regret is that of its configuration, which needs no search."
+    )
+
+
+def sides(rows: pd.DataFrame) -> np.ndarray:
+    """Per row of differences: -1 where the agent's median regret is lower (the interval below
+    zero), 1 where higher, 0 where the interval covers zero."""
+    return np.where(rows["high"] < 0, -1, np.where(rows["low"] > 0, 1, 0))
+
+
+def differences_table(differences: pd.DataFrame) -> str:
+    reading = {0: "within the noise", -1: "Q-learning lower"}
+    rows = [
+        [row.versus, row.trainings, f"{row.difference:+.3f}", f"[{row.low:+.3f}, {row.high:+.3f}]"]
+        + [reading.get(side, f"{row.versus} lower")]
+        for row, side in zip(differences.itertuples(), sides(differences), strict=True)
+    ]
+    columns = ["Q-learning minus", "trainings", "median regret", "95 % interval", "reading"]
+    return markdown(pd.DataFrame(rows, columns=columns))
+
+
+def join(words: list[str]) -> str:
+    return " and ".join([", ".join(words[:-1]), words[-1]] if len(words) > 2 else words)
+
+
+def at_budgets(budgets: list[str], every: int) -> str:
+    return "at every budget shown" if len(budgets) == every else f"at {join(budgets)} trainings"
+
+
+def against(rows: pd.DataFrame) -> str:
+    """The agent's median regret against one other's over the budgets, as words: where it is
+    within the noise, lower or higher, and by how much (the intervals are in the table)."""
+    side, budgets = sides(rows), rows["trainings"].astype(str).to_numpy()
+    parts = []
+    for s, word in [(0, "within the noise"), (-1, "lower"), (1, "higher")]:
+        if (side == s).any():
+            parts.append(f"{word} {at_budgets(list(budgets[side == s]), len(rows))}")
+            size = rows["difference"].abs()[side == s]
+            if s and len(size) > 1:
+                parts[-1] += f", by {size.min():.3f} to {size.max():.3f}"
+            elif s:
+                parts[-1] += f", by {size.max():.3f}"
+    return "; ".join(parts)
+
+
+def baseline_claim(spread: pd.DataFrame, run: SearchRun) -> str:
+    """Whether the search beat the unoptimised baseline: in this run and, where the run's data
+    is the table's, on the seed means of the two configurations."""
+    holds, words = run.gain > 0, f"val MSE {change(run.gain)} in this run"
+    both = not run.field and run.winner in spread.index and run.baseline in spread.index
+    if not both:
+        return f"{'holds' if holds else 'does not hold'} against the unoptimised baseline ({words})"
+    seed_gain = 1 - spread.loc[run.winner, "mean"] / spread.loc[run.baseline, "mean"]
+    words += f", {change(seed_gain)} on the table's seed means"
+    verdict = {
+        (True, True): "holds",
+        (False, False): "does not hold",
+        (True, False): "holds in this run but not on the table's seed means",
+        (False, True): "does not hold in this run, though it does on the table's seed means",
+    }[holds, bool(seed_gain > 0)]
+    return f"{verdict} against the unoptimised baseline ({words})"
+
+
+def rivals_claim(differences: pd.DataFrame) -> str:
+    """Whether the agent beat random search and TPE on the table: lower median regret at some
+    budget shown and higher at none."""
+    held, failed = [], {}  # failed: the reason -> the rivals it is the reason for
+    for versus in RIVALS:
+        rows = differences[differences["versus"] == versus]
+        side, budgets = sides(rows), rows["trainings"].astype(str).to_numpy()
+        if (side < 0).any() and not (side > 0).any():
+            held.append(versus)
+            continue
+        reason = "within the noise at every budget shown"
+        if (side > 0).any():
+            reason = f"lower median regret {at_budgets(list(budgets[side > 0]), len(rows))}"
+        if (side < 0).any():
+            reason += f", Q-learning's lower {at_budgets(list(budgets[side < 0]), len(rows))}"
+        failed.setdefault(reason, []).append(versus)
+    lost = join([f"{' or '.join(names)} ({reason})" for reason, names in failed.items()])
+    if held and failed:
+        return f"holds against {join(held)} but not against {lost}"
+    return f"holds against {join(held)}" if held else f"does not hold against {lost}"
+
+
+def search_reading(spread: pd.DataFrame, differences: pd.DataFrame, run: SearchRun) -> str:
+    """The plain sentences on what the replay says about the paper's claim, every comparison
+    computed from the numbers it quotes."""
+    means = spread["mean"]
+    relative = float((spread["std"] / means).median())
+    close = int((means <= means.min() * (1 + relative)).sum()) - 1  # the best itself is not
+    top = 1 - means.min() / means.median()
+    noise = (
+        f"one seed-to-seed std ({relative:.1%} of the MSE, the median over configurations) of "
+        f"the best's, which is {top:.1%} below the grid's median"
+    )
+    if close:
+        first = (
+            f"{close} other configurations of the {len(spread)} have a seed mean within {noise}: "
+            "one seed's MSE cannot tell them from the best."
+        )
+    else:
+        first = f"No other configuration has a seed mean within {noise}."
+    phrases: dict[str, list[str]] = {}  # the same words for several others: one sentence
+    for versus, rows in differences.groupby("versus", sort=False):
+        phrases.setdefault(against(rows), []).append(versus)
+    compared = [
+        f"Against {join(names)}, the improved Q-learning agent's median regret is {phrase}."
+        for phrase, names in phrases.items()
+    ]
+    table = "the simulated AUV's table" if run.field else "the table"
+    return (
+        f"Reading: {first} {' '.join(compared)} So the paper's claim that its Q-learning finds "
+        f"better hyperparameters {baseline_claim(spread, run)}; on {table} it "
+        f"{rivals_claim(differences)}."
     )

@@ -11,7 +11,7 @@ record across machines, and it never loses a row: every row carries its key (the
 and its provenance (torch, device, threads, code, data: `TrialCache.provenance`), a build trains
 only the keys it lacks, and a build under another provenance (other code, another torch, a GPU)
 adds its rows beside the rows it cannot reproduce. Readers take the rows of one provenance
-(`one_provenance`), never a mix.
+(`hpobench.one_provenance`), never a mix.
 """
 
 import os
@@ -73,38 +73,6 @@ def read_table(path: Path) -> pd.DataFrame:
             "extended safely: rebuild it elsewhere or restore it from git"
         )
     return table
-
-
-def one_provenance(table: pd.DataFrame, provenance: str | None = None) -> tuple[pd.DataFrame, str]:
-    """The rows of one provenance and a line that says which: the one whose digest starts with
-    `provenance`, or by default the one with the most rows (a tie is refused: name one)."""
-    counts = table["provenance"].value_counts()
-    listing = "; ".join(f"{name} ({n} rows)" for name, n in counts.items())
-    if provenance is not None:
-        names = [name for name in counts.index if str(name).startswith(provenance)]
-        if len(names) != 1:
-            raise AuvidError(
-                f"provenance {provenance!r} matches {len(names)} of the table's provenances "
-                f"({listing}): give a longer prefix of one"
-            )
-        name = names[0]
-    elif len(counts) == 0:
-        raise AuvidError("the table has no rows: build it (dvc repro benchmarks/hpo/dvc.yaml)")
-    elif len(counts) > 1 and counts.iloc[0] == counts.iloc[1]:
-        raise AuvidError(f"the table holds provenances of equal size ({listing}): name one")
-    else:
-        name = counts.index[0]
-    rows = table[table["provenance"] == name]
-    first = rows.iloc[0]
-    line = (
-        f"provenance {name}: {len(rows)} rows, torch {first['torch']} on {first['device']} "
-        f"(threads {first['threads']}), "
-        f"code {first['code']}, data {first['data']}"
-    )
-    others = len(table) - len(rows)
-    return rows, line + (
-        f" (the table's other {others} rows left out: {listing})" if others else ""
-    )
 
 
 def build_table(

@@ -1,16 +1,21 @@
 """MLflow tracking (docs/definitions.md, "Tracking"): one SQLite store in the project, one
 experiment.
 
-The store is `<project>/.mlflow/mlflow.db` with artifacts in `<project>/.mlflow/artifacts`, as
-absolute URIs, so that `dvc exp run --temp/--queue` (which runs in `<project>/.dvc/tmp/exps/...`)
-logs to it too; `MLFLOW_TRACKING_URI` overrides it. MLflow is imported only here, and only when a
-run starts, because it takes seconds to import.
+The store is `<project>/.mlflow/mlflow.db` with artifacts in `<project>/.mlflow/artifacts`, so
+that `dvc exp run --temp/--queue` (which runs in `<project>/.dvc/tmp/exps/...`) logs to it too;
+`MLFLOW_TRACKING_URI` overrides it. MLflow records artifact locations as absolute URIs and has no
+relative form, so a project folder that was moved or copied would log into the old folder:
+opening a SQLite store repoints its experiment and runs at the `artifacts` beside the database
+(`relocate`). MLflow is imported only here, and only when a run starts, because it takes seconds
+to import. `python -m auvid.tracking` relocates the project's store (`make ui` runs it first).
 """
 
 import os
+import sqlite3
+import sys
 import time
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import closing, contextmanager
 from pathlib import Path
 
 from auvid.errors import AuvidError
@@ -43,23 +48,97 @@ def store_errors() -> Iterator[None]:
         ) from None
 
 
+def store_artifacts(uri: str) -> str | None:
+    """Where a SQLite store's artifacts belong: `artifacts` beside its database (None for any
+    other store, whose artifact root its server decides)."""
+    if not uri.startswith("sqlite:///"):
+        return None
+    return (Path(uri.removeprefix("sqlite:///")).resolve().parent / "artifacts").as_uri()
+
+
+def moved(location: str, root: str) -> bool:
+    """A location of this module's layout (a local `.../artifacts`) elsewhere than `root`: the
+    store was moved or copied. Any other location (s3://, a folder of another name) was chosen
+    on purpose and is kept."""
+    return location != root and location.startswith("file:") and location.endswith("/artifacts")
+
+
+def relocate(uri: str | None = None) -> bool:
+    """Repoint the experiment of the SQLite store at `uri` (the project's by default), its runs
+    and its logged models from a moved or copied folder's artifacts to the artifacts beside the
+    database, where the copied files are. Returns whether anything changed."""
+    uri = uri or tracking_uri()
+    root = store_artifacts(uri)
+    db = Path(uri.removeprefix("sqlite:///"))
+    if root is None or not db.is_file():
+        return False
+    with closing(sqlite3.connect(db, timeout=60)) as connection, connection:
+        tables = {row[0] for row in connection.execute("SELECT name FROM sqlite_master")}
+        if "experiments" not in tables:  # not yet initialised by MLflow
+            return False
+        row = connection.execute(
+            "SELECT experiment_id, artifact_location FROM experiments WHERE name = ?",
+            (EXPERIMENT,),
+        ).fetchone()
+        if row is None or not moved(row[1], root):
+            return False
+        experiment, old = row
+        repointed: list[str] = []
+        for table, key, column in [
+            ("runs", "run_uuid", "artifact_uri"),
+            ("logged_models", "model_id", "artifact_location"),
+        ]:
+            if table not in tables:  # a store of an MLflow before logged models
+                continue
+            rows = connection.execute(
+                f"SELECT {key}, {column} FROM {table} WHERE experiment_id = ?", (experiment,)
+            ).fetchall()
+            updates = [
+                (root + value.removeprefix(old), ident)
+                for ident, value in rows
+                if value and (value == old or value.startswith(old + "/"))
+            ]
+            connection.executemany(f"UPDATE {table} SET {column} = ? WHERE {key} = ?", updates)
+            repointed += [ident for _, ident in updates]
+        connection.execute(
+            "UPDATE experiments SET artifact_location = ? WHERE experiment_id = ?",
+            (root, experiment),
+        )
+    forget_artifact_repos(repointed)
+    print(f"MLflow store {db}: artifacts moved from {old} to {root}", file=sys.stderr)
+    return True
+
+
+def forget_artifact_repos(ids: list[str]) -> None:
+    """MLflow caches each run's artifact repository, at its old URI, for the process's life."""
+    if "mlflow" not in sys.modules:
+        return
+    from mlflow.tracking._tracking_service import utils
+
+    cache = getattr(utils, "_artifact_repos_cache", {})
+    for ident in ids:
+        cache.pop(ident, None)
+
+
 def experiment_id() -> str:
     """The project's experiment, created on first use with its artifacts beside the database
-    (unless MLFLOW_TRACKING_URI points elsewhere)."""
-    import mlflow
+    (unless MLFLOW_TRACKING_URI points elsewhere), and relocated there if the store moved."""
+    from mlflow import MlflowClient
 
+    # A client, not mlflow.set_tracking_uri: that also sets MLFLOW_TRACKING_URI in os.environ,
+    # which would then pin tracking_uri() to this store for the rest of the process.
     uri = tracking_uri()
-    mlflow.set_tracking_uri(uri)
-    experiment = mlflow.get_experiment_by_name(EXPERIMENT)
+    client = MlflowClient(uri)
+    experiment = client.get_experiment_by_name(EXPERIMENT)  # creates or migrates the schema
     if experiment is not None:
+        relocate(uri)
         if experiment.tags.get("mlflow.experimentKind") is None:  # a store from before the tag
             for key, value in EXPERIMENT_KIND.items():
-                mlflow.MlflowClient(uri).set_experiment_tag(experiment.experiment_id, key, value)
+                client.set_experiment_tag(experiment.experiment_id, key, value)
         return experiment.experiment_id
-    artifacts = None
-    if uri.startswith("sqlite:///"):
-        artifacts = (Path(uri.removeprefix("sqlite:///")).parent / "artifacts").as_uri()
-    return mlflow.create_experiment(EXPERIMENT, artifact_location=artifacts, tags=EXPERIMENT_KIND)
+    return client.create_experiment(
+        EXPERIMENT, artifact_location=store_artifacts(uri), tags=EXPERIMENT_KIND
+    )
 
 
 def log_epochs(run_id: str, series: dict[str, list[float]]) -> None:
@@ -152,3 +231,11 @@ def close_parent(run_id: str, artifacts: list[Path], status: str = "FINISHED") -
         from mlflow import MlflowClient
 
         MlflowClient(tracking_uri()).set_terminated(run_id, status=status)
+
+
+if __name__ == "__main__":
+    try:
+        with store_errors():
+            relocate()
+    except AuvidError as exc:
+        raise SystemExit(f"error: {exc}") from None

@@ -1,10 +1,16 @@
 """dvc.yaml lists, for every stage, each src/auvid module its script imports (directly or not),
 and exactly the params it reads, so that editing a module or a param re-runs exactly the stages
-that use it."""
+that use it; and declares each DVC plot once, titled, on columns the stages write."""
 
+import csv
+import shutil
+from collections import Counter
+from pathlib import Path
+
+import pytest
 import stage_scripts
 import yaml
-from helpers import REPO
+from helpers import REPO, write_params
 from pydantic import BaseModel
 from stage_scripts import STAGE_ARGS
 
@@ -52,18 +58,31 @@ def covers(listed: str, key: str) -> bool:
     return key == listed or key.startswith(listed + ".")
 
 
-def test_every_stage_lists_exactly_the_params_it_reads(
-    tmp_path, tiny_params, mlflow_store, monkeypatch
-):
-    monkeypatch.chdir(tmp_path)
+@pytest.fixture(scope="module")
+def pipeline(tmp_path_factory, mlflow_template: Path) -> tuple[Path, dict[str, set[str]]]:
+    """Every stage run once on the tiny params in a fresh folder, recording the params keys each
+    reads; returns the folder (with every output) and those keys by stage."""
+    folder = tmp_path_factory.mktemp("pipeline")
+    write_params(folder / "params.yaml")
+    shutil.copy(mlflow_template, folder / "mlflow-test.db")
+    seen_by: dict[str, set[str]] = {}
+    with pytest.MonkeyPatch.context() as patch:
+        patch.chdir(folder)
+        patch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{folder}/mlflow-test.db")
+        for name, args in STAGE_ARGS.items():
+            module, seen = getattr(stage_scripts, name), set()
+            patch.setattr(
+                module, "load_params", lambda path, s=seen: Recorder(load_params(path), "", s)
+            )
+            assert run_stage(module.main, *args) == 0, name
+            seen_by[name] = seen
+    return folder, seen_by
+
+
+def test_every_stage_lists_exactly_the_params_it_reads(pipeline):
     stages = yaml.safe_load((REPO / "dvc.yaml").read_text())["stages"]
     assert list(stages) == list(STAGE_ARGS)
-    for name, args in STAGE_ARGS.items():
-        module, seen = getattr(stage_scripts, name), set()
-        monkeypatch.setattr(
-            module, "load_params", lambda path, s=seen: Recorder(load_params(path), "", s)
-        )
-        assert run_stage(module.main, *args) == 0, name
+    for name, seen in pipeline[1].items():
         listed = set(stages[name]["params"])
         unlisted = {key for key in seen if not any(covers(p, key) for p in listed)}
         assert not unlisted, f"{name} reads {sorted(unlisted)}: add them to its params"
@@ -73,3 +92,68 @@ def test_every_stage_lists_exactly_the_params_it_reads(
             if not any(covers(p, k) or covers(k, p) for k in seen)
         }
         assert not unread, f"{name} lists {sorted(unread)} but never reads them"
+
+
+def plot_series(plot_id: str, spec: dict) -> list[tuple[str, str]]:
+    """(file, column) of every curve of a top-level plot: `y` names columns of the file that is
+    the plot's id, or maps files to columns."""
+    y = spec["y"]
+    by_file = y if isinstance(y, dict) else {plot_id: y}
+    return [
+        (file, column)
+        for file, columns in by_file.items()
+        for column in ([columns] if isinstance(columns, str) else columns)
+    ]
+
+
+def top_level_plots() -> list[tuple[str, dict]]:
+    plots = yaml.safe_load((REPO / "dvc.yaml").read_text())["plots"]
+    return [next(iter(entry.items())) for entry in plots]
+
+
+def test_no_plot_is_declared_twice():
+    dvc = yaml.safe_load((REPO / "dvc.yaml").read_text())
+    ids = Counter(plot_id for plot_id, _ in top_level_plots())
+    assert not [i for i, n in ids.items() if n > 1], f"dvc.yaml plots: {ids} declares one twice"
+    curves = Counter(curve for i, spec in top_level_plots() for curve in plot_series(i, spec))
+    twice = sorted(c for c, n in curves.items() if n > 1)
+    assert not twice, f"dvc.yaml plots: {twice} are drawn twice; keep one definition"
+    drawn = {file for file, _ in curves}
+    for name, stage in dvc["stages"].items():
+        for entry in stage.get("plots", []):
+            file = entry if isinstance(entry, str) else next(iter(entry))
+            assert file not in drawn, (
+                f"dvc.yaml, stage {name}: {file} is also a top-level plot, so DVC draws it twice; "
+                "move it from the stage's plots: to its outs: (cache: false, persist: true)"
+            )
+
+
+def test_every_plot_is_titled_on_a_persisted_output():
+    outputs = {}
+    for stage in yaml.safe_load((REPO / "dvc.yaml").read_text())["stages"].values():
+        for kind in ("outs", "metrics", "plots"):
+            for entry in stage.get(kind, []):
+                file, options = (entry, {}) if isinstance(entry, str) else next(iter(entry.items()))
+                outputs[file] = options
+    for plot_id, spec in top_level_plots():
+        missing = [key for key in ("title", "x", "y", "x_label", "y_label") if key not in spec]
+        assert not missing, f"dvc.yaml plots, {plot_id}: add {missing}"
+        for file, _ in plot_series(plot_id, spec):
+            assert file in outputs, f"dvc.yaml plots, {plot_id}: {file} is no stage's output"
+            assert outputs[file] == {"cache": False, "persist": True}, (
+                f"dvc.yaml, output {file}: give it cache: false, persist: true (a plot git holds, "
+                "kept when its stage fails)"
+            )
+
+
+def test_every_plot_reads_columns_its_stage_writes(pipeline):
+    folder = pipeline[0]
+    for plot_id, spec in top_level_plots():
+        for file, column in plot_series(plot_id, spec):
+            with (folder / file).open() as table:
+                header = next(csv.reader(table))
+            for field in (spec["x"], column):
+                assert field in header, (
+                    f"dvc.yaml plots, {plot_id}: {file} has no column {field} (it has {header}); "
+                    "name one it has"
+                )

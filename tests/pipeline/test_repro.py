@@ -39,7 +39,11 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
         shutil.copytree(REPO / name, project / name, ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copy(REPO / "dvc.yaml", project)
     (project / "benchmarks/hpo").mkdir(parents=True)
-    for name in ["spread.csv", "summary.csv"]:  # the exhaustive table's replay, for the report
+    for name in [
+        "spread.csv",
+        "summary.csv",
+        "repeats.csv",
+    ]:  # the exhaustive table's replay, for the report
         shutil.copy(REPO / "benchmarks/hpo" / name, project / "benchmarks/hpo")
     write_params(project / "params.yaml")
     sh("git", "init", "-q", cwd=project)

@@ -1,16 +1,21 @@
 """evaluate, compare and report on tiny inputs: every output, the tables in the paper's format
 with percentages that follow from the table, every figure, and Table 6 for a field log."""
 
+import itertools
 import json
 import re
 
+import numpy as np
 import pandas as pd
 import pytest
 import stage_scripts
 from helpers import snapshot, write_params
 from stage_scripts import STAGE_ARGS, compare, monitor, prepare, report, window
 
-from auvid.errors import run_stage
+from auvid import reporting as rp
+from auvid.errors import AuvidError, run_stage
+from auvid.hpobench import median_differences
+from auvid.params import load_params
 from auvid.reporting import STATE_FIGURES, reduction
 
 FIGURES = {
@@ -119,6 +124,7 @@ def test_report_renders_the_paper_tables_and_every_figure(reported):
             expected = reduction(values.loc["Optimized method", metric], values.loc[other, metric])
             assert float(found.group(2 * k + j + 1)) == pytest.approx(expected, abs=0.01)
     assert "## Table 6" not in text and "independent test trajectory" in text
+    assert "## Multi-step error (test trajectory)" in text and "held-out" not in text
     assert "seed 2022" in text
 
 
@@ -126,12 +132,27 @@ def test_a_field_log_gets_table_6_labelled_synthetic(built, mlflow_store):
     write_params(built / "params.yaml", **{"prepare.source": "data/raw/ident_faulty.csv"})
     assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 0
     assert run_stage(window.main, "data/prepared", "data/windows") == 0
+    hpo = built / "benchmarks/hpo"  # a replay of the simulated AUV's table, beside the field log
+    hpo.mkdir(parents=True)
+    for name, frame in hpo_outputs(0.0).items():
+        frame.reset_index().to_csv(hpo / f"{name}.csv", index=False)
     run_after_window(built)
     text = (built / "reports/REPORT.md").read_text()
     t6 = table_after(text, "## Table 6.")
     assert list(t6["Method"]) == ["Proposed method", "DR", "Hybrid (physics-structured)"]
     assert "Paper: MSE" in t6.columns and "synthetic, not a sea trial" in text
     assert "Against the truth:" not in text  # a field log has none
+
+    # the test split is the log's tail, not an independent trajectory
+    assert "independent" not in text and "(test trajectory)" not in text
+    assert "## Table 5. Error comparison of different methods: last 20% of the " in text
+    assert "## Multi-step error (held-out tail of the log)" in text
+    # the table is another vehicle's data: headed so, and this run's configurations not looked up
+    worth = text.split("## Is the search worth it?", 1)[1].split("\n## ", 1)[0]
+    mine, table = worth.split("### Optimizers replayed on the simulated AUV's exhaustive table")
+    assert "In this run (the field log)" in mine and "rests on other data" in table
+    assert "rank" not in worth and "the baseline (16, 16" not in table
+    assert "on the simulated AUV's table it does not hold against random search" in worth
 
 
 def test_a_horizon_longer_than_the_test_log_is_a_clear_error(reported, capsys):
@@ -197,3 +218,122 @@ def test_a_monitor_window_longer_than_the_log_is_a_clear_error(reported, capsys)
     write_params(reported / "params.yaml", **{"monitor.window_s": 500.0})
     assert run_stage(monitor.main, *STAGE_ARGS["monitor"]) == 1
     assert "monitor.window_s = 500.0 s" in capsys.readouterr().err
+
+
+# -- "Is the search worth it?" on synthetic replays, and the names of the test split ---------
+SPACE = {"n_n1": [8, 16], "n_n2": [8, 16], "batch_size": [32, 64], "time_step": [5, 10]}
+WINNER, BASELINE = (8, 8, 32, 5), (16, 16, 32, 10)  # the tiny params' baseline
+
+
+def hpo_outputs(agent_shift: float, baseline_best: bool = False) -> dict[str, pd.DataFrame]:
+    """What replay.py writes, made up: random search and TPE of 100 repeats whose regrets share
+    each repeat's luck, the improved agent's shifted by `agent_shift`; the winner is the best
+    configuration (or, `baseline_best`, the baseline)."""
+    configs = list(itertools.product(*SPACE.values()))
+    mean = 1e-5 * (1 + np.arange(len(configs)) / len(configs))
+    if baseline_best:  # swap the best and the baseline, whose regret becomes 0
+        at = configs.index(BASELINE)
+        mean[[0, at]] = mean[[at, 0]]
+    spread = pd.DataFrame(configs, columns=list(SPACE)).assign(mean=mean, std=0.05 * mean)
+    spread = spread.assign(min=0.9 * mean, max=1.1 * mean, count=3, rank=0)
+    spread["rank"] = spread["mean"].rank(method="min").astype(int)
+    rng = np.random.default_rng(0)
+    luck, rows = rng.random(100) * 0.5, []
+    for name, shift in [(rp.AGENT, agent_shift), ("random search", 0), ("TPE (Optuna)", 0)]:
+        for t in (10, 25):
+            regret = np.clip(luck + rng.normal(0, 0.02, 100) + shift, 0, None)
+            rows += [(name, r, t, v) for r, v in enumerate(regret)]
+    repeats = pd.DataFrame(rows, columns=["optimizer", "repeat", "trainings", "regret"])
+    summary = repeats.pivot_table(index="optimizer", columns="trainings", values="regret")
+    summary.columns = [f"median regret @{t}" for t in summary.columns]
+    return {"spread": spread, "summary": summary, "repeats": repeats}
+
+
+def worth(hpo: dict, search_mse: float, field: bool = False) -> str:
+    hpo = {name: frame.reset_index() for name, frame in hpo.items()}
+    run = rp.SearchRun(WINNER, BASELINE, 1e-5, search_mse, field)
+    return "\n".join(rp.search_worth_section(hpo, run))
+
+
+def test_the_reading_says_when_the_search_loses_to_the_baseline():
+    text = worth(hpo_outputs(0.0, baseline_best=True), search_mse=1.2e-5)
+    assert "has a val MSE 20.0% higher than the unoptimised baseline (16, 16, 32, 10)'s" in text
+    assert (
+        "claim that its Q-learning finds better hyperparameters does not hold against the "
+        "unoptimised baseline (val MSE 20.0% higher in this run, " in text
+    )
+    assert "higher on the table's seed means)" in text
+    assert (
+        "Against the baseline (16, 16, 32, 10), the improved Q-learning agent's median "
+        "regret is higher at every budget shown" in text
+    )  # the baseline is the grid's best
+    assert "- The baseline (16, 16, 32, 10): rank 1 of 16" in text
+    assert "holds against" not in text
+
+
+def test_the_reading_says_within_the_noise_where_the_agent_ties_random_search():
+    text = worth(hpo_outputs(0.0), search_mse=0.9e-5)
+    table = table_after(text, '"within the noise" where the interval covers zero.')
+    rivals = table[table["Q-learning minus"].isin(["random search", "TPE"])]
+    assert len(rivals) == 4 and set(rivals["reading"]) == {"within the noise"}
+    for interval in rivals["95 % interval"]:
+        low, high = (float(v) for v in interval.strip("[]").split(","))
+        assert low <= 0 <= high
+    assert "holds against the unoptimised baseline (val MSE 10.0% lower in this run" in text
+    assert (
+        "on the table it does not hold against random search or TPE (within the noise at "
+        "every budget shown)" in text
+    )
+    assert (
+        "Against random search and TPE, the improved Q-learning agent's median regret is "
+        "within the noise at every budget shown." in text
+    )
+
+
+def test_the_reading_says_by_how_much_the_agent_wins():
+    hpo = hpo_outputs(-0.2)
+    text = worth(hpo, search_mse=0.9e-5)
+    assert "on the table it holds against random search and TPE." in text
+    others = {"random search": "random search", "TPE": "TPE (Optuna)"}
+    differences = median_differences(hpo["repeats"], rp.AGENT, others)
+    for versus, rows in differences.groupby("versus"):
+        assert (rows["high"] < 0).all()
+        size = rows["difference"].abs()
+        assert (
+            f"Against {versus}, the improved Q-learning agent's median regret is lower at every "
+            f"budget shown, by {size.min():.3f} to {size.max():.3f}." in text
+        )
+    assert "within the noise" not in text.split("Reading:")[1]
+
+
+def test_without_the_replay_the_section_says_how_to_make_it():
+    run = rp.SearchRun(WINNER, BASELINE, 1e-5, 0.9e-5, False)
+    text = "\n".join(rp.search_worth_section(None, run))
+    assert "python benchmarks/hpo/replay.py" in text and "10.0% lower" in text
+
+
+@pytest.mark.parametrize(
+    ("changes", "metrics", "kind", "words"),
+    [
+        ({}, {}, "independent", "independent test trajectory"),
+        ({}, {"test_split": "independent"}, "independent", "independent test trajectory"),
+        (
+            {"prepare.source": "data/external/a.csv", "prepare.test_source": "data/external/b.csv"},
+            {},
+            "second_log",
+            "second log `data/external/b.csv`",
+        ),
+        ({"prepare.source": "data/external/a.csv"}, {}, "tail", "last 20% of the identification"),
+        ({}, {"test_split": "tail"}, "tail", "last 20% of the identification"),  # the key wins
+    ],
+)
+def test_the_test_split_is_named_as_prepare_made_it(tmp_path, changes, metrics, kind, words):
+    params = load_params(write_params(tmp_path / "params.yaml", **changes))
+    name = rp.split_name(params, metrics, "reports/prepare/metrics.json")
+    assert name.kind == kind and words in name.title
+
+
+def test_an_unknown_test_split_is_a_clear_error(tmp_path):
+    params = load_params(write_params(tmp_path / "params.yaml"))
+    with pytest.raises(AuvidError, match=r"reports/prepare/metrics.json: test_split 'future'"):
+        rp.split_name(params, {"test_split": "future"}, "reports/prepare/metrics.json")

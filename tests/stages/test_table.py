@@ -11,6 +11,7 @@ from helpers import REPO, write_params
 from mlflow import MlflowClient
 from stage_scripts import search
 
+import auvid.hpobench
 import auvid.table
 import auvid.trialcache
 from auvid.errors import AuvidError, run_stage
@@ -58,10 +59,10 @@ def test_a_build_under_another_key_keeps_every_row(built, mlflow_store, tmp_path
     kept = both[both["key"].isin(under_a["key"])].reset_index(drop=True)
     assert kept.equals(under_a)  # every row of key A as it was, B's beside them
     assert set(both["code"]) == {under_a["code"][0], "edited model.py"}
-    rows, line = auvid.table.one_provenance(both, both["provenance"].iloc[-1][:6])
+    rows, line = auvid.hpobench.one_provenance(both, both["provenance"].iloc[-1][:6])
     assert len(rows) == 2 and (rows["code"] == "edited model.py").all() and "2 rows" in line
     with pytest.raises(AuvidError, match="equal size"):
-        auvid.table.one_provenance(both)  # two complete provenances: no silent choice
+        auvid.hpobench.one_provenance(both)  # two complete provenances: no silent choice
 
 
 def test_a_kill_during_a_write_leaves_the_previous_table(tmp_path, monkeypatch):
