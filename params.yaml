@@ -97,7 +97,8 @@ hybrid:                    # the physics-structured family (README "Model famili
   config: search           # search: the configuration the search found | [N_n1, N_n2, N_b, N_ts]
   epochs: 20               # its own (learning rate and device from `train`)
   patience: 5              # stop after this many epochs without a better val loss, keep the best
-  rollout_steps: 5         # K of the multi-step training loss (1: the one-step loss)
+  rollout_steps: 10        # K of the multi-step training loss (1: the one-step loss); 10 of
+                           # {1, 5, 10} on the val split: benchmarks/hybrid_rollout_steps.json
   residual: true           # the network corrects the structured ridge (train_baseline.ridge_alpha)
 
 evaluate:
@@ -109,11 +110,13 @@ monitor:                   # online check and re-identification (README "Monitor
   check_every_s: 5.0       # s of log time between checks (a multiple of prepare.dt)
   window_s: 20.0           # each check scores the last this many seconds
   drift_s: 5.0             # length of the open-loop rollouts of the drift score
-  sigma: 3.0               # alarm above this multiple of the model's own validation error
+  sigma: 4.0               # alarm above this multiple of the model's own validation error; picked
+                           # on changed logs of seeds 1-3, not 2022: benchmarks/monitor_tuning.json
   min_data_s: 40.0         # a re-identification trains on at least this many seconds
   holdout_s: 10.0          # the newest seconds, held back: the new model is kept if better there
-  ridge_alpha: 0.01        # hybrid: penalty of the ridge refit of its linear part (null: none)
+  ridge_alpha: 0.1         # hybrid: penalty of the ridge refit of its linear part (null: none)
   epochs: 0                # then this many epochs of the network, from its current weights
+                           # (ridge_alpha and epochs: seeds 1-3 too, monitor_tuning.json)
   learning_rate: 0.001
   original_share: 1.0      # original training windows mixed in, per new window
 

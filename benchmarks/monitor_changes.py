@@ -1,68 +1,122 @@
 """The monitor over change kinds and simulation seeds, with the models the pipeline built.
 
-    python benchmarks/monitor_changes.py [--seeds 2022 1 2] [--change thrust=0.7 mass=1.5]
+    python benchmarks/monitor_changes.py [--seeds 2022 1 2 3] [--change thrust=0.7 mass=1.5]
+        [--set ridge_alpha=0.1 epochs=5] [--out benchmarks/monitor_changes.csv]
 
 For each change and seed it simulates a changed-vehicle log as the simulate stage does (params.yaml
-`simulate`, the change at `simulate.change.at_s`) and replays it with `monitor` params and the
-model of `monitor.model` (models/*.pt, data/windows, data/prepared: run `dvc repro` first). Prints
-per run the false alarms before the change, the detection delay, the mean score after the first
-swap with and without re-identification, and the worst re-identification time per second of data;
-writes nothing.
+`simulate`, the change at `simulate.change.at_s`; seed 2022 is the pipeline's own log) and replays
+it with `monitor` params (`--set` overrides some) and the model of `monitor.model` (models/*.pt,
+data/windows, data/prepared: run `dvc repro train_hybrid` first). Writes OUT, one row per change
+and seed: false alarms before the change and the highest score there, the detection delay, the
+re-identifications and swaps, the mean score over the windows wholly after the change and after
+the first swap, with and without re-identification, and the worst re-identification time per
+second of data. benchmarks/monitor_tuning.py picks the monitor's defaults with the same replays.
 """
 
 import argparse
+import tempfile
+import time
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import yaml
 
-from auvid.monitor import load_model, replay, summary
-from auvid.params import load_params
+from auvid.cleaning import read_source
+from auvid.logformat import write_log
+from auvid.monitor import Model, load_model, replay, summary
+from auvid.params import Monitor, Params, load_params
 from auvid.simulation import add_sensor_noise, changed_vehicle, simulate_trial
 from auvid.training import pick_device
 from auvid.vehicle import VehicleModel
 
 CHANGED_STREAM = 3  # the simulate stage's random stream of the changed log
+UNCHANGED = {"thrust": 1.0, "rudder": 1.0, "mass": 1.0}
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--seeds", type=int, nargs="+", default=[2022, 1, 2])
-    parser.add_argument("--change", nargs="+", default=["thrust=0.7", "rudder=0.3", "mass=1.5"])
-    args = parser.parse_args()
-    params = load_params()
-    sim, cfg = params.simulate, params.monitor
+def changed_log(params: Params, change: str, seed: int) -> pd.DataFrame:
+    """The recorded changed-vehicle log of `change` ("thrust=0.7": one multiplier, the others 1)
+    and `seed`, as the simulate stage writes data/raw/changed_recorded.csv for its own seed."""
+    sim = params.simulate
+    name, factor = change.split("=")
+    factors = sim.change.model_copy(update=UNCHANGED | {name: float(factor)})
+    rng = np.random.default_rng([seed, CHANGED_STREAM])
+    changed = (round(sim.change.at_s / sim.dt), changed_vehicle(factors))
+    truth = simulate_trial(VehicleModel(), sim, factors.samples, rng, "changed", changed)
+    with tempfile.TemporaryDirectory() as tmp:  # through the CSV, as the stage reads its log
+        path = Path(tmp) / "changed_recorded.csv"
+        write_log(add_sensor_noise(truth, sim.noise, rng), path)
+        return read_source(path, params.prepare, field=False)
+
+
+def pipeline_model(params: Params, cfg: Monitor) -> tuple[Model, tuple[np.ndarray, np.ndarray]]:
+    """The model of `monitor.model`, calibrated on its validation split as the stage does."""
     pick_device("cpu")
     path, kind = (
         ("models/hybrid.pt", "hybrid") if cfg.model == "hybrid" else ("models/best.pt", "lstm")
     )
-    model, original = load_model(path, kind, "data/windows", "data/prepared/ident.csv", cfg.drift_s)
-    at, rows = sim.change.at_s, []
+    return load_model(path, kind, "data/windows", "data/prepared/ident.csv", cfg.drift_s)
+
+
+def replay_row(
+    log: pd.DataFrame,
+    model: Model,
+    original: tuple[np.ndarray, np.ndarray],
+    cfg: Monitor,
+    params: Params,
+) -> tuple[dict, pd.DataFrame]:
+    """One replay's figures (`monitor.summary`, plus the highest score before the change and
+    the replay's seconds) and its checks."""
+    at, start = params.simulate.change.at_s, time.perf_counter()
+    checks, events, _ = replay(log, model, original, cfg, params.prepare, params.seed)
+    m = summary(checks, events, at, cfg)
+    row = {
+        "false_alarms": m["false_alarms"],
+        "max_score_before_change": float(checks.loc[checks["t"] <= at, "score"].max()),
+        "delay_s": m["detection_delay_s"],
+        "reidentifications": m["reidentifications"],
+        "swaps": m["swaps"],
+        "first_swap_s": m.get("first_swap_s"),
+        "after_change_score": m["after_change_score"],
+        "after_change_never_retrained": m["after_change_score_never_retrained"],
+        "after_swap_score": m.get("after_first_swap_score"),
+        "after_swap_never_retrained": m.get("after_first_swap_score_never_retrained"),
+        "after_swap_reduction": m.get("after_first_swap_score_reduction"),
+        "worst_s_per_data_s": m.get("reidentify_seconds_per_data_second_max"),
+        "replay_s": round(time.perf_counter() - start, 1),
+    }
+    return row, checks
+
+
+def with_overrides(cfg: Monitor, overrides: list[str]) -> Monitor:
+    """`monitor` params with KEY=VALUE overrides (values read as YAML: 0.1, 5, null), checked."""
+    update = {k: yaml.safe_load(v) for k, v in (o.split("=", 1) for o in overrides)}
+    return Monitor.model_validate(cfg.model_dump() | update)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[2022, 1, 2, 3])
+    parser.add_argument("--change", nargs="+", default=["thrust=0.7", "rudder=0.3", "mass=1.5"])
+    parser.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE")
+    parser.add_argument("--out", default="benchmarks/monitor_changes.csv")
+    args = parser.parse_args()
+    params = load_params()
+    cfg = with_overrides(params.monitor, args.set)
+    model, original = pipeline_model(params, cfg)
+    rows = []
     for change in args.change:
-        name, factor = change.split("=")
-        unchanged = {"thrust": 1.0, "rudder": 1.0, "mass": 1.0}
-        factors = sim.change.model_copy(update=unchanged | {name: float(factor)})
         for seed in args.seeds:
-            rng = np.random.default_rng([seed, CHANGED_STREAM])
-            changed = (round(at / sim.dt), changed_vehicle(factors))
-            truth = simulate_trial(VehicleModel(), sim, factors.samples, rng, "changed", changed)
-            log = add_sensor_noise(truth, sim.noise, rng)
-            checks, events, _ = replay(log, model, original, cfg, params.prepare, params.seed)
-            m = summary(checks, events, at, cfg)
-            rows.append(
-                {
-                    "change": change,
-                    "seed": seed,
-                    "false_alarms": m["false_alarms"],
-                    "delay_s": m["detection_delay_s"],
-                    "swaps": m["swaps"],
-                    "score_after_swap": m.get("after_first_swap_score"),
-                    "never_retrained": m.get("after_first_swap_score_never_retrained"),
-                    "reduction": m.get("after_first_swap_score_reduction"),
-                    "worst_s_per_data_s": m.get("reidentify_seconds_per_data_second_max"),
-                }
-            )
-    print(f"{cfg.model} model, change at {at:g} s, sigma {cfg.sigma:g}; after the first swap:")
-    print(pd.DataFrame(rows).round(3).to_string(index=False))
+            row, _ = replay_row(changed_log(params, change, seed), model, original, cfg, params)
+            rows.append({"change": change, "seed": seed} | row)
+            print(f"{change} seed {seed}: {row}", flush=True)
+    table = pd.DataFrame(rows)
+    for key in ("model", "sigma", "ridge_alpha", "epochs", "min_data_s", "original_share"):
+        table[key] = getattr(cfg, key)
+    table.to_csv(args.out, index=False)
+    print(f"{cfg.model} model, change at {params.simulate.change.at_s:g} s, sigma {cfg.sigma:g}:")
+    print(table.drop(columns=["model"]).round(3).to_string(index=False))
+    print(f"-> {args.out}")
 
 
 if __name__ == "__main__":

@@ -35,11 +35,12 @@ def summarize(split: str, pred: np.ndarray, target: np.ndarray, span: np.ndarray
 def headline(details: dict[str, float], keys: list[str]) -> dict[str, float]:
     """A stage's DVC metrics: a handful of its `details`, each MSE in units of 1e-6 (key suffix
     `_x1e6`) so that `dvc metrics show` and `dvc exp show` print it readably (2.1649e-05 would
-    show as 2e-05 at DVC's default precision)."""
+    show as 2e-05 at DVC's default precision). A figure that is None (a change never detected)
+    is left out."""
     return {
         f"{key}_x1e6" if "mse" in key else key: details[key] * (1e6 if "mse" in key else 1)
         for key in keys
-        if key in details
+        if details.get(key) is not None
     }
 
 

@@ -79,7 +79,8 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     assert (project / "models/hybrid.pt").is_file()
     text = (project / "reports/REPORT.md").read_text()
     assert "## Table 5." in text and "## Monitoring" in text
-    assert "## Is the search worth it?" in text and "Reading: the seed-to-seed spread" in text
+    assert "## Is the search worth it?" in text
+    assert "Reading: " in text and "seed-to-seed std" in text
     shown = sh("dvc", "metrics", "show", cwd=project)
     stages = ["prepare", "train_baseline", "search", "train_hybrid", "evaluate", "compare"]
     for name in [*stages, "monitor"]:
