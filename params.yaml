@@ -45,7 +45,8 @@ prepare:
   source: simulated        # `simulated`, or a field log under data/external/, e.g. data/external/trial.csv
   dt: 0.1                  # s, every log is resampled to this fixed interval
   time_unit: s             # s | ms: unit of a numeric `t` (ISO timestamps are read as such)
-  test_source: null        # field logs: a second log for the test split; null holds out the tail
+  test_source: null        # field logs: a second log for the test split; null: the tail is
+                           # the test split, cut off before cleaning
   test_fraction: 0.2       # share of a field log held out as test when test_source is null
   columns: {}              # field-log column -> log-format column, e.g. {roll: phi, rpm: n}
   angle_unit: rad          # rad | deg: unit of phi theta psi p q r delta_r delta_s in the log
@@ -60,7 +61,8 @@ prepare:
     linear_velocity: 0.001
     angular_velocity: 0.0004
   frozen_samples: 4        # this many identical readings in a row is a frozen sensor (0: off),
-                           # in a channel that otherwise varies (not a constant or quantised one)
+                           # where the channel should have moved: it is noisy, or the velocities
+                           # or rates that move it say so (README "Cleaning")
 
 window:
   n_train: paper           # training windows, the first of the identification log (the rest
