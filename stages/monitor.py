@@ -9,7 +9,7 @@ the model (monitor.model: HYBRID or BEST). Writes OUT_DIR (reports/monitor/): ch
 per check), events.csv (alarms, re-identifications: swap or keep), details.json (every figure
 of the replay) and metrics.json (a few of them); MODEL
 (models/reidentified.pt: the model in use at the end of the log); MLflow: a run `monitor` with a
-nested run per re-identification.
+nested run per re-identification. A field log without `monitor.source`: nothing to check.
 """
 
 import json
@@ -21,7 +21,7 @@ import pandas as pd
 from auvid.cleaning import read_source
 from auvid.errors import AuvidError, stage_cli
 from auvid.metrics import headline
-from auvid.monitor import load_model, replay, summary
+from auvid.monitor import EVENTS, load_model, replay, summary, write_nothing_checked
 from auvid.outputs import staged_files
 from auvid.params import load_params
 from auvid.tracking import close_parent, log_training, open_parent
@@ -50,6 +50,11 @@ def main(
     params = load_params(params_path)
     cfg, prep = params.monitor, params.prepare
     field, change_at = cfg.source != "simulated", None
+    kind, path = ("hybrid", hybrid_path) if cfg.model == "hybrid" else ("lstm", best_path)
+    if not field and prep.source != "simulated":  # the simulated log is another vehicle's
+        reason = write_nothing_checked(prep.source, path, model_path, out_dir)
+        print(f"monitor: nothing to check: {reason}")
+        return
     if field:
         source = Path(cfg.source)
     else:
@@ -63,7 +68,6 @@ def main(
             f"{source} ({duration:.1f} s); shorten monitor.window_s or use a longer log"
         )
     pick_device("cpu")  # what a vehicle's computer would run it on
-    kind, path = ("hybrid", hybrid_path) if cfg.model == "hybrid" else ("lstm", best_path)
     ident = Path(prepared_dir) / "ident.csv"
     model, original = load_model(path, kind, windows_dir, ident, cfg.drift_s)
 
@@ -93,9 +97,7 @@ def main(
     with staged_files(model_path, *(Path(out_dir) / n for n in names)) as files:
         save_checkpoint(files[0], final.network, final.family)
         checks.to_csv(files[1], index=False)
-        pd.DataFrame(
-            events, columns=["t", "event", "score", "score_before", "since", "seconds"]
-        ).to_csv(files[2], index=False)
+        pd.DataFrame(events, columns=EVENTS).to_csv(files[2], index=False)
         files[3].write_text(json.dumps(metrics, indent=2) + "\n")
         files[4].write_text(json.dumps(headline(metrics, HEADLINE), indent=2) + "\n")
         close_parent(parent, files[1:])

@@ -92,9 +92,7 @@ def main(
     lines += rp.accuracy_sections(details, multistep, split.short)
     monitor = read("monitor/details.json")
     checks, events = (pd.read_csv(r / f"monitor/{n}.csv") for n in ("checks", "events"))
-    lines += ["## Monitoring: online accuracy check and re-identification", ""]
-    lines += [rp.monitor_intro(params.monitor), "", rp.monitor_table(monitor), ""]
-    lines += ["![monitor](figures/monitor.png)", ""]
+    lines += rp.monitor_section(params.monitor, monitor)
     label = details["unoptimized"]["configuration"]  # "(50, 50, 8, 10)"
     base = tuple(int(v) for v in label.strip("()").split(","))
     winner = tuple(read("search/best.json")["configuration"][k] for k in rp.HPO_KEYS)

@@ -20,6 +20,8 @@ far, as `prepare` would, and every window, rollout and training set ends at or b
 """
 
 import copy
+import json
+import shutil
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -33,6 +35,7 @@ from auvid.cleaning import clean_log
 from auvid.families import Family
 from auvid.hybrid import HybridFamily
 from auvid.model import IdentificationLSTM
+from auvid.outputs import staged_files
 from auvid.params import Monitor, Prepare
 from auvid.reference import RidgeOneStep
 from auvid.rollout import Predictor, multistep_errors, rollout, start_rows
@@ -45,6 +48,7 @@ from auvid.training import (
 )
 from auvid.windowing import TARGET_NAMES, load_windows, make_windows
 
+EVENTS = ["t", "event", "score", "score_before", "since", "seconds"]  # events.csv
 DRIFT_START_EVERY = 5  # rows between rollout starts: neighbouring rollouts are nearly the same
 
 
@@ -306,3 +310,22 @@ def _compare(name: str, checks: pd.DataFrame) -> dict:
         out[f"{name}_{key}_never_retrained"] = float(checks[f"{key}_never_retrained"].mean())
     out[f"{name}_score_reduction"] = out[f"{name}_score_never_retrained"] / out[f"{name}_score"]
     return out
+
+
+def write_nothing_checked(source: str, model: str, model_path: str, out_dir: str) -> str:
+    """The outputs of a monitor of a vehicle (`prepare.source`) that has no log of its own to
+    check: the simulated changed log is another vehicle's. No checks, no events, the model
+    unchanged, and the reason, returned and in details.json (the report prints it)."""
+    reason = (
+        f"the model is of {source}, and the simulated changed log is another vehicle's; "
+        "set monitor.source to a log of this vehicle"
+    )
+    names = ["checks.csv", "events.csv", "details.json", "metrics.json"]
+    with staged_files(model_path, *(Path(out_dir) / n for n in names)) as files:
+        shutil.copyfile(model, files[0])
+        pd.DataFrame(columns=["t", "score", "score_never_retrained"]).to_csv(files[1], index=False)
+        pd.DataFrame(columns=EVENTS).to_csv(files[2], index=False)
+        details = {"checks": 0, "alarms": 0, "reidentifications": 0, "swaps": 0}
+        files[3].write_text(json.dumps(details | {"nothing_checked": reason}, indent=2) + "\n")
+        files[4].write_text("{}\n")
+    return reason

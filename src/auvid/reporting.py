@@ -495,6 +495,15 @@ def monitor_intro(cfg) -> str:
     )
 
 
+def monitor_section(cfg, metrics: dict) -> list[str]:
+    """The report's Monitoring section: what was checked and its figures, or why nothing was."""
+    lines = ["## Monitoring: online accuracy check and re-identification", ""]
+    if "nothing_checked" in metrics:
+        return [*lines, f"The monitor checked nothing: {metrics['nothing_checked']}.", ""]
+    lines += [monitor_intro(cfg), "", monitor_table(metrics), ""]
+    return [*lines, "![monitor](figures/monitor.png)", ""]
+
+
 def monitor_table(metrics: dict) -> str:
     """The monitor's figures as a two-column table (what is not applicable is left out)."""
     rows = [

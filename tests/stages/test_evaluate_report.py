@@ -153,6 +153,11 @@ def test_a_field_log_gets_table_6_labelled_synthetic(built, mlflow_store):
     assert "In this run (the field log)" in mine and "rests on other data" in table
     assert "rank" not in worth and "the baseline (16, 16" not in table
     assert "on the simulated AUV's table it does not hold against random search" in worth
+    # the simulated changed log is another vehicle's: the monitor says so and checks nothing
+    details = json.loads((built / "reports/monitor/details.json").read_text())
+    assert details["checks"] == 0 and "another vehicle's" in details["nothing_checked"]
+    assert pd.read_csv(built / "reports/monitor/checks.csv").empty
+    assert "The monitor checked nothing: the model is of data/raw/ident_faulty.csv" in text
 
 
 def test_a_horizon_longer_than_the_test_log_is_a_clear_error(reported, capsys):
