@@ -26,11 +26,9 @@ from auvid.cleaning import read_source
 from auvid.logformat import write_log
 from auvid.monitor import Model, load_model, replay, summary
 from auvid.params import Monitor, Params, load_params
-from auvid.simulation import add_sensor_noise, changed_vehicle, simulate_trial
+from auvid.simulation import changed_trial
 from auvid.training import pick_device
-from auvid.vehicle import VehicleModel
 
-CHANGED_STREAM = 3  # the simulate stage's random stream of the changed log
 UNCHANGED = {"thrust": 1.0, "rudder": 1.0, "mass": 1.0}
 
 
@@ -40,12 +38,10 @@ def changed_log(params: Params, change: str, seed: int) -> pd.DataFrame:
     sim = params.simulate
     name, factor = change.split("=")
     factors = sim.change.model_copy(update=UNCHANGED | {name: float(factor)})
-    rng = np.random.default_rng([seed, CHANGED_STREAM])
-    changed = (round(sim.change.at_s / sim.dt), changed_vehicle(factors))
-    truth = simulate_trial(VehicleModel(), sim, factors.samples, rng, "changed", changed)
+    _, recorded, _ = changed_trial(sim, factors, seed)
     with tempfile.TemporaryDirectory() as tmp:  # through the CSV, as the stage reads its log
         path = Path(tmp) / "changed_recorded.csv"
-        write_log(add_sensor_noise(truth, sim.noise, rng), path)
+        write_log(recorded, path)
         return read_source(path, params.prepare, field=False)
 
 

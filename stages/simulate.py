@@ -16,15 +16,11 @@ from auvid.faults import inject_faults
 from auvid.logformat import write_log
 from auvid.outputs import staged_dir, write_json
 from auvid.params import load_params
-from auvid.simulation import add_sensor_noise, changed_vehicle, simulate_trial
+from auvid.simulation import add_sensor_noise, changed_trial, simulate_trial
 from auvid.vehicle import VehicleModel
 
-STREAMS = {
-    "ident": 0,
-    "test": 1,
-    "faults": 2,
-    "changed": 3,
-}  # one random stream per product, from one seed
+STREAMS = {"ident": 0, "test": 1, "faults": 2}  # one random stream per product, from one seed;
+# the changed log's is simulation.CHANGED_STREAM
 
 
 def main(out_dir: str, params_path: str = "params.yaml") -> None:
@@ -38,10 +34,7 @@ def main(out_dir: str, params_path: str = "params.yaml") -> None:
         logs[f"{name}_truth"] = truth
         logs[f"{name}_recorded"] = add_sensor_noise(truth, cfg.noise, rng)
     change = cfg.change
-    changed = (round(change.at_s / cfg.dt), changed_vehicle(change))
-    rng = np.random.default_rng([params.seed, STREAMS["changed"]])
-    logs["changed_truth"] = simulate_trial(model, cfg, change.samples, rng, "changed", changed)
-    logs["changed_recorded"] = add_sensor_noise(logs["changed_truth"], cfg.noise, rng)
+    logs["changed_truth"], logs["changed_recorded"], at = changed_trial(cfg, change, params.seed)
     rng = np.random.default_rng([params.seed, STREAMS["faults"]])
     logs["ident_faulty"], injected = inject_faults(logs["ident_recorded"], cfg.faults, rng)
 
@@ -49,7 +42,7 @@ def main(out_dir: str, params_path: str = "params.yaml") -> None:
         for name, table in logs.items():
             write_log(table, tmp / f"{name}.csv")
         write_json(tmp / "ident_faulty.json", injected)
-        write_json(tmp / "changed.json", change.model_dump() | {"at_sample": changed[0]})
+        write_json(tmp / "changed.json", change.model_dump() | {"at_sample": at})
     ident = logs["ident_truth"]
     print(
         f"simulate: {len(ident)} + {len(logs['test_truth'])} samples at {cfg.dt} s; "

@@ -110,8 +110,7 @@ def versus(params, grid: Grid, by_seed: np.ndarray) -> dict[str, str | float]:
     config = params.train_baseline.config
     if isinstance(config, list) and all(v in grid.values[i] for i, v in enumerate(config)):
         state = grid.state(dict(zip(grid.names, config, strict=True)))
-        label = "(" + ", ".join(str(v) for v in config) + ")"
-        others[f"the baseline {label}"] = float(regrets(by_seed.mean(axis=1))[state])
+        others[f"the baseline {tuple(config)}"] = float(regrets(by_seed.mean(axis=1))[state])
     return others
 
 

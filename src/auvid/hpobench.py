@@ -185,7 +185,7 @@ def summary(
 
 # -- the table -------------------------------------------------------------------------------
 def _examples(configs: Sequence[tuple], limit: int = 3) -> str:
-    shown = ", ".join("(" + ", ".join(str(v) for v in c) + ")" for c in sorted(configs)[:limit])
+    shown = ", ".join(str(tuple(c)) for c in sorted(configs)[:limit])
     return shown + (f" and {len(configs) - limit} more" if len(configs) > limit else "")
 
 

@@ -573,10 +573,6 @@ def load_hpo(folder: str | Path) -> dict[str, pd.DataFrame] | None:
     return {name: pd.read_csv(path) for name, path in paths.items()}
 
 
-def label(config: tuple[int, ...]) -> str:
-    return "(" + ", ".join(str(v) for v in config) + ")"
-
-
 def change(gain: float) -> str:
     """A relative change of an MSE as words: `gain` 0.11 is "11.0 % lower"."""
     return f"{gain:.1%} lower" if gain > 0 else f"{-gain:.1%} higher" if gain < 0 else "unchanged"
@@ -590,9 +586,9 @@ def search_worth_section(hpo: dict[str, pd.DataFrame] | None, run: SearchRun) ->
     data = "the field log" if run.field else "the simulated AUV"
     lines = ["## Is the search worth it?", ""]
     lines += [
-        f"In this run ({data}) the search's winner {label(run.winner)} has "
+        f"In this run ({data}) the search's winner {run.winner} has "
         f"{f'a val MSE {change(run.gain)} than' if run.gain else 'the same val MSE as'} the "
-        f"unoptimised baseline {label(run.baseline)}'s "
+        f"unoptimised baseline {run.baseline}'s "
         f"({fmt(run.baseline_mse)} to {fmt(run.search_mse)}).",
         "",
     ]
@@ -642,12 +638,12 @@ def rank_lines(spread: pd.DataFrame, run: SearchRun) -> list[str]:
         if config in spread.index:
             row = spread.loc[config]
             lines.append(
-                f"- The {name} {label(config)}: rank {int(row['rank'])} of {len(spread)} by "
+                f"- The {name} {config}: rank {int(row['rank'])} of {len(spread)} by "
                 f"seed mean, regret {regret[config]:.3f}, val MSE {fmt(row['mean'])} +- "
                 f"{fmt(row['std'])} (seeds: {fmt(row['min'])} to {fmt(row['max'])})."
             )
         else:
-            lines.append(f"- The {name} {label(config)} is not in the table's grid.")
+            lines.append(f"- The {name} {config} is not in the table's grid.")
     return lines
 
 
@@ -663,7 +659,7 @@ def hpo_differences(repeats: pd.DataFrame, spread: pd.DataFrame, run: SearchRun)
     others: dict[str, str | float] = dict(RIVALS)
     if not run.field and run.baseline in spread.index:
         regret = regrets(spread["mean"].to_numpy())[spread.index.get_loc(run.baseline)]
-        others[f"the baseline {label(run.baseline)}"] = float(regret)
+        others[f"the baseline {run.baseline}"] = float(regret)
     return median_differences(repeats, AGENT, others)
 
 

@@ -18,6 +18,10 @@ from auvid.params import Noise as NoiseParams
 from auvid.params import Simulate as SimulateParams
 from auvid.vehicle import CONTROL_NAMES, STATE_GROUPS, STATE_NAMES, Sailfish, VehicleModel
 
+CHANGED_STREAM = (
+    3  # a seed's random stream of its changed-vehicle trial (after ident, test, faults)
+)
+
 
 class EnvelopeError(AuvidError):
     """The simulated vehicle left its operating envelope (steep pitch, surfacing, or blow-up)."""
@@ -173,6 +177,18 @@ def simulate_trial(
     except EnvelopeError as exc:
         raise EnvelopeError(f"{name} trajectory: {exc}") from None
     return to_log(states, applied, cfg.dt)
+
+
+def changed_trial(
+    cfg: SimulateParams, change: ChangeParams, seed: int
+) -> tuple[pd.DataFrame, pd.DataFrame, int]:
+    """The changed-vehicle trial of `seed` (its own random stream, CHANGED_STREAM): the truth,
+    the recorded log and the sample at which the vehicle becomes `changed_vehicle(change)`."""
+    rng = np.random.default_rng([seed, CHANGED_STREAM])
+    at = round(change.at_s / cfg.dt)
+    changed = (at, changed_vehicle(change))
+    truth = simulate_trial(VehicleModel(), cfg, change.samples, rng, "changed", changed)
+    return truth, add_sensor_noise(truth, cfg.noise, rng), at
 
 
 def add_sensor_noise(truth: pd.DataFrame, noise: NoiseParams, rng: np.random.Generator):

@@ -91,10 +91,11 @@ def build_table(
         cache = trial_cache(params.train, seed, family, splits, threads=THREADS)
         for state in range(grid.size):
             config = LSTMConfig(**grid.config(state))
-            if cache.entry(config).name in rows:
+            key = cache.entry(config).name
+            if key in rows:
                 continue
             if (trial := cache.get(config)) is not None and trial.scores:  # the search's
-                rows[cache.entry(config).name] = table_row(config, seed, cache, trial)
+                rows[key] = table_row(config, seed, cache, trial)
             else:
                 todo.append((config, seed, cache))
     write_table(out, rows)
