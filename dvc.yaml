@@ -5,14 +5,14 @@ stages:
     cmd: python stages/simulate.py data/raw
     deps:
       - stages/simulate.py
+      - src/auvid/data/logformat.py
       - src/auvid/errors.py
-      - src/auvid/faults.py
-      - src/auvid/kinematics.py
-      - src/auvid/logformat.py
       - src/auvid/outputs.py
       - src/auvid/params.py
-      - src/auvid/simulation.py
-      - src/auvid/vehicle.py
+      - src/auvid/physics/faults.py
+      - src/auvid/physics/kinematics.py
+      - src/auvid/physics/simulation.py
+      - src/auvid/physics/vehicle.py
     params:
       - seed
       - simulate
@@ -26,13 +26,13 @@ stages:
       - stages/prepare.py
       - data/raw
       - data/external
-      - src/auvid/cleaning.py
+      - src/auvid/data/cleaning.py
+      - src/auvid/data/logformat.py
       - src/auvid/errors.py
-      - src/auvid/kinematics.py
-      - src/auvid/logformat.py
       - src/auvid/outputs.py
       - src/auvid/params.py
-      - src/auvid/vehicle.py
+      - src/auvid/physics/kinematics.py
+      - src/auvid/physics/vehicle.py
     params:
       - prepare
     outs:
@@ -51,16 +51,15 @@ stages:
     deps:
       - stages/window.py
       - data/prepared
+      - src/auvid/data/scaling.py
+      - src/auvid/data/windowing.py
       - src/auvid/errors.py
-      - src/auvid/kinematics.py
       - src/auvid/outputs.py
       - src/auvid/params.py
-      - src/auvid/scaling.py
-      - src/auvid/vehicle.py
-      - src/auvid/windowing.py
+      - src/auvid/physics/kinematics.py
+      - src/auvid/physics/vehicle.py
     params:
       - window
-      - search.space.time_step
     outs:
       - data/windows:
           persist: true
@@ -72,26 +71,31 @@ stages:
     deps:
       - stages/train_baseline.py
       - data/windows
+      - src/auvid/data/scaling.py
+      - src/auvid/data/windowing.py
       - src/auvid/errors.py
-      - src/auvid/families.py
-      - src/auvid/hybrid.py
-      - src/auvid/kinematics.py
-      - src/auvid/metrics.py
-      - src/auvid/model.py
+      - src/auvid/evaluation/metrics.py
+      - src/auvid/evaluation/onestep.py
+      - src/auvid/models/base.py
+      - src/auvid/models/checkpoint.py
+      - src/auvid/models/device.py
+      - src/auvid/models/families.py
+      - src/auvid/models/hybrid.py
+      - src/auvid/models/lstm.py
+      - src/auvid/models/network.py
+      - src/auvid/models/ridge.py
+      - src/auvid/models/rollout.py
+      - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
-      - src/auvid/reference.py
-      - src/auvid/rollout.py
-      - src/auvid/scaling.py
+      - src/auvid/physics/kinematics.py
+      - src/auvid/physics/vehicle.py
       - src/auvid/tracking.py
-      - src/auvid/training.py
-      - src/auvid/vehicle.py
-      - src/auvid/windowing.py
     params:
       - seed
       - train
       - train_baseline
-      - search.space
+      - common.ridge_alpha
       - simulate.noise
       - prepare.source
       - prepare.dt
@@ -116,25 +120,30 @@ stages:
     deps:
       - stages/search.py
       - data/windows
+      - src/auvid/data/scaling.py
+      - src/auvid/data/windowing.py
       - src/auvid/errors.py
-      - src/auvid/families.py
-      - src/auvid/hybrid.py
-      - src/auvid/kinematics.py
-      - src/auvid/metrics.py
-      - src/auvid/model.py
+      - src/auvid/evaluation/metrics.py
+      - src/auvid/evaluation/onestep.py
+      - src/auvid/hpo/qlearning.py
+      - src/auvid/hpo/search.py
+      - src/auvid/hpo/trialcache.py
+      - src/auvid/models/base.py
+      - src/auvid/models/checkpoint.py
+      - src/auvid/models/device.py
+      - src/auvid/models/families.py
+      - src/auvid/models/hybrid.py
+      - src/auvid/models/lstm.py
+      - src/auvid/models/network.py
+      - src/auvid/models/ridge.py
+      - src/auvid/models/rollout.py
+      - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
-      - src/auvid/qlearning.py
-      - src/auvid/reference.py
-      - src/auvid/rollout.py
-      - src/auvid/scaling.py
-      - src/auvid/search.py
+      - src/auvid/physics/kinematics.py
+      - src/auvid/physics/vehicle.py
       - src/auvid/sources.py
       - src/auvid/tracking.py
-      - src/auvid/training.py
-      - src/auvid/trialcache.py
-      - src/auvid/vehicle.py
-      - src/auvid/windowing.py
     params:
       - seed
       - train
@@ -174,26 +183,31 @@ stages:
       - stages/train_hybrid.py
       - data/windows
       - reports/search/best.json
+      - src/auvid/data/scaling.py
+      - src/auvid/data/windowing.py
       - src/auvid/errors.py
-      - src/auvid/families.py
-      - src/auvid/hybrid.py
-      - src/auvid/kinematics.py
-      - src/auvid/metrics.py
-      - src/auvid/model.py
+      - src/auvid/evaluation/metrics.py
+      - src/auvid/evaluation/onestep.py
+      - src/auvid/models/base.py
+      - src/auvid/models/checkpoint.py
+      - src/auvid/models/device.py
+      - src/auvid/models/families.py
+      - src/auvid/models/hybrid.py
+      - src/auvid/models/lstm.py
+      - src/auvid/models/network.py
+      - src/auvid/models/ridge.py
+      - src/auvid/models/rollout.py
+      - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
-      - src/auvid/reference.py
-      - src/auvid/rollout.py
-      - src/auvid/scaling.py
+      - src/auvid/physics/kinematics.py
+      - src/auvid/physics/vehicle.py
       - src/auvid/tracking.py
-      - src/auvid/training.py
-      - src/auvid/vehicle.py
-      - src/auvid/windowing.py
     params:
       - seed
       - train
       - hybrid
-      - train_baseline.ridge_alpha
+      - common.ridge_alpha
       - prepare.dt
     outs:
       - models/hybrid.pt:
@@ -220,24 +234,27 @@ stages:
       - models/baseline.pt
       - models/best.pt
       - models/hybrid.pt
+      - src/auvid/data/scaling.py
+      - src/auvid/data/windowing.py
       - src/auvid/errors.py
-      - src/auvid/evaluation.py
-      - src/auvid/families.py
-      - src/auvid/hybrid.py
-      - src/auvid/kinematics.py
-      - src/auvid/metrics.py
-      - src/auvid/model.py
+      - src/auvid/evaluation/metrics.py
+      - src/auvid/evaluation/score.py
+      - src/auvid/models/base.py
+      - src/auvid/models/checkpoint.py
+      - src/auvid/models/device.py
+      - src/auvid/models/families.py
+      - src/auvid/models/hybrid.py
+      - src/auvid/models/lstm.py
+      - src/auvid/models/network.py
+      - src/auvid/models/ridge.py
+      - src/auvid/models/rollout.py
+      - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
-      - src/auvid/reference.py
-      - src/auvid/rollout.py
-      - src/auvid/scaling.py
-      - src/auvid/training.py
-      - src/auvid/vehicle.py
-      - src/auvid/windowing.py
+      - src/auvid/physics/kinematics.py
+      - src/auvid/physics/vehicle.py
     params:
-      - evaluate
-      - train_baseline.ridge_alpha
+      - common
     outs:
       - reports/evaluate/details.json:
           cache: false
@@ -265,24 +282,22 @@ stages:
       - stages/compare.py
       - data/windows
       - data/prepared
-      - src/auvid/deadreckoning.py
+      - src/auvid/data/scaling.py
+      - src/auvid/data/windowing.py
       - src/auvid/errors.py
-      - src/auvid/evaluation.py
-      - src/auvid/families.py
-      - src/auvid/hybrid.py
-      - src/auvid/kinematics.py
-      - src/auvid/metrics.py
-      - src/auvid/model.py
+      - src/auvid/evaluation/metrics.py
+      - src/auvid/evaluation/score.py
+      - src/auvid/models/base.py
+      - src/auvid/models/deadreckoning.py
+      - src/auvid/models/network.py
+      - src/auvid/models/rollout.py
       - src/auvid/outputs.py
       - src/auvid/params.py
-      - src/auvid/reference.py
-      - src/auvid/rollout.py
-      - src/auvid/scaling.py
-      - src/auvid/vehicle.py
-      - src/auvid/windowing.py
+      - src/auvid/physics/kinematics.py
+      - src/auvid/physics/vehicle.py
     params:
       - prepare.dt
-      - evaluate
+      - common.horizons
     outs:
       - reports/compare/details.json:
           cache: false
@@ -316,24 +331,28 @@ stages:
       - data/prepared
       - models/hybrid.pt
       - models/best.pt
-      - src/auvid/cleaning.py
+      - src/auvid/data/cleaning.py
+      - src/auvid/data/logformat.py
+      - src/auvid/data/scaling.py
+      - src/auvid/data/windowing.py
       - src/auvid/errors.py
-      - src/auvid/families.py
-      - src/auvid/hybrid.py
-      - src/auvid/kinematics.py
-      - src/auvid/logformat.py
-      - src/auvid/metrics.py
-      - src/auvid/model.py
-      - src/auvid/monitor.py
+      - src/auvid/evaluation/metrics.py
+      - src/auvid/models/base.py
+      - src/auvid/models/checkpoint.py
+      - src/auvid/models/device.py
+      - src/auvid/models/families.py
+      - src/auvid/models/hybrid.py
+      - src/auvid/models/lstm.py
+      - src/auvid/models/network.py
+      - src/auvid/models/ridge.py
+      - src/auvid/models/rollout.py
+      - src/auvid/models/training.py
+      - src/auvid/monitor/online.py
       - src/auvid/outputs.py
       - src/auvid/params.py
-      - src/auvid/reference.py
-      - src/auvid/rollout.py
-      - src/auvid/scaling.py
+      - src/auvid/physics/kinematics.py
+      - src/auvid/physics/vehicle.py
       - src/auvid/tracking.py
-      - src/auvid/training.py
-      - src/auvid/vehicle.py
-      - src/auvid/windowing.py
     params:
       - seed
       - prepare
@@ -382,13 +401,14 @@ stages:
       - reports/monitor/events.csv
       - reports/monitor/details.json
       - src/auvid/errors.py
-      - src/auvid/hpobench.py
+      - src/auvid/hpo/hpobench.py
+      - src/auvid/hpo/qlearning.py
       - src/auvid/outputs.py
       - src/auvid/params.py
-      - src/auvid/qlearning.py
-      - src/auvid/reporting.py
+      - src/auvid/report/document.py
     params:
       - seed
+      - common
       - simulate
       - prepare
       - window
@@ -396,7 +416,6 @@ stages:
       - train_baseline
       - search
       - hybrid
-      - evaluate
       - monitor
       - report
       - table

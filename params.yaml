@@ -1,6 +1,13 @@
-# auvid pipeline parameters: `seed`, then one section per stage in pipeline order.
+# auvid pipeline parameters: `seed` and `common` (what several stages share), then one section
+# per stage in pipeline order. A stage reads its own section and those of the stages upstream of it.
 # Every value is validated when a stage reads it (src/auvid/params.py); all keys are required.
 seed: 2022
+
+common:
+  ridge_alpha: 1.0e-6      # ridge penalty (per window) of every linear model: the references of
+                           # train_baseline and evaluate, the base of the hybrid
+  horizons: [1, 5, 10, 20, 50, 100]  # multi-step rollout lengths (steps of prepare.dt), Eq. 25,
+                           # of evaluate and compare
 
 simulate:
   dt: 0.1                  # s, data rate of every log
@@ -65,6 +72,8 @@ prepare:
                            # or rates that move it say so (README "Cleaning")
 
 window:
+  length: 20               # steps a window holds: the longest time step any model reads (every
+                           # search.space.time_step and configuration must fit)
   n_train: paper           # training windows, the first of the identification log (the rest
                            # validate): a count, a share (e.g. 0.8) or `paper`, the paper's
                            # share 4000/4990 (4000 windows on the simulated log)
@@ -76,8 +85,7 @@ train:                     # settings shared by every LSTM training
   device: auto             # auto (CUDA when present) | cpu | cuda
 
 train_baseline:            # the "unoptimised" LSTM of Table 5
-  config: [50, 50, 8, 10]  # (N_n1, N_n2, N_b, N_ts): the paper's episode 0; or `random` (grid)
-  ridge_alpha: 1.0e-6      # ridge penalty (per window) of the linear reference predictor
+  config: [50, 50, 8, 10]  # (N_n1, N_n2, N_b, N_ts): the paper's episode 0
 
 search:
   space:                   # the paper's grid (Table 2)
@@ -101,10 +109,7 @@ hybrid:                    # the physics-structured family (README "Model famili
   patience: 5              # stop after this many epochs without a better val loss, keep the best
   rollout_steps: 10        # K of the multi-step training loss (1: the one-step loss); 10 of
                            # {1, 5, 10} on the val split: benchmarks/hybrid_rollout_steps.json
-  residual: true           # the network corrects the structured ridge (train_baseline.ridge_alpha)
-
-evaluate:
-  horizons: [1, 5, 10, 20, 50, 100]  # multi-step rollout lengths (steps of prepare.dt), Eq. 25
+  residual: true           # the network corrects the structured ridge (common.ridge_alpha)
 
 monitor:                   # online check and re-identification (README "Monitoring")
   source: simulated        # simulated: data/raw/changed_recorded.csv | a log under data/external/

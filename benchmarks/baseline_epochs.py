@@ -14,16 +14,16 @@ import argparse
 import os
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 import torch
 
-from auvid.families import Family
-from auvid.model import LSTMConfig, random_config
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import load_windows
+from auvid.evaluation.onestep import split_scores
+from auvid.models.lstm import LSTMFamily
+from auvid.models.network import LSTMConfig
+from auvid.models.training import train_settings, train_with_bar
 from auvid.params import load_params
-from auvid.scaling import MinMaxScaler
-from auvid.training import split_scores, train_settings, train_with_bar
-from auvid.windowing import load_windows
 
 
 def main() -> None:
@@ -33,13 +33,10 @@ def main() -> None:
     args = parser.parse_args()
     params = load_params()
     cfg = params.train_baseline
-    if cfg.config == "random":
-        config = random_config(params.search.space.model_dump(), np.random.default_rng(params.seed))
-    else:
-        config = LSTMConfig(*cfg.config)
+    config = LSTMConfig(*cfg.config)
     splits = {s: load_windows(Path("data/windows") / f"{s}.npz") for s in ("train", "val", "test")}
     scaler = MinMaxScaler.load("data/windows/scaler.json")
-    family = Family.fit(splits["train"], scaler, params.prepare.dt)
+    family = LSTMFamily.fit(splits["train"], scaler, params.prepare.dt, config.time_step)
     rows = []
     for epochs in args.epochs:
         settings = train_settings(params, epochs=epochs)

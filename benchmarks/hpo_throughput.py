@@ -15,10 +15,10 @@ import tempfile
 import time
 from pathlib import Path
 
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import load_windows
+from auvid.hpo.table import build_table
 from auvid.params import Params, load_params
-from auvid.scaling import MinMaxScaler
-from auvid.table import build_table
-from auvid.windowing import load_windows
 
 SPACE = {"n_n1": [50, 100], "n_n2": [50], "batch_size": [32], "time_step": [5, 10]}
 

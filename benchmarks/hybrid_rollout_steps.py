@@ -6,7 +6,7 @@
 For each K it trains the hybrid as `train_hybrid` does (params.yaml `hybrid`, `train`, `seed`;
 the configuration of reports/search/best.json when `hybrid.config: search`; run
 `dvc repro train_hybrid` first) with `hybrid.rollout_steps` = K, and scores it as `evaluate`
-does (`evaluation.score`: one-step MSE, and open-loop rollouts of `evaluate.horizons` steps from
+does (`evaluation.score`: one-step MSE, and open-loop rollouts of `common.horizons` steps from
 every window end that leaves room for the longest) on the validation split, the windows of the
 identification log after the first `window.n_train`, and on the test trajectory.
 
@@ -26,13 +26,13 @@ from pathlib import Path
 import pandas as pd
 import torch
 
-from auvid.evaluation import load_inputs, score
-from auvid.hybrid import HybridFamily
-from auvid.model import LSTMConfig
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import load_windows
+from auvid.evaluation.score import load_inputs, score
+from auvid.models.hybrid import HybridFamily
+from auvid.models.network import LSTMConfig
+from auvid.models.training import predictor, train_settings, train_with_bar
 from auvid.params import load_params
-from auvid.scaling import MinMaxScaler
-from auvid.training import predictor, train_settings, train_with_bar
-from auvid.windowing import load_windows
 
 
 def main() -> None:
@@ -51,12 +51,13 @@ def main() -> None:
     splits = {s: load_windows(f"data/windows/{s}.npz") for s in ("train", "val", "test")}
     windows, tables, truths = load_inputs("data/windows", "data/prepared")
     scaler = MinMaxScaler.load("data/windows/scaler.json")
-    base_alpha = params.train_baseline.ridge_alpha if cfg.residual else None
+    options = HybridFamily.options(params)
     settings = train_settings(params, epochs=cfg.epochs, patience=cfg.patience)
-    horizons, rows = params.evaluate.horizons, []
+    horizons, rows = params.common.horizons, []
     for steps in args.steps:
+        options["rollout_steps"] = steps
         family = HybridFamily.fit(
-            splits["train"], scaler, params.prepare.dt, steps, base_alpha, config.time_step
+            splits["train"], scaler, params.prepare.dt, config.time_step, **options
         )
         result = train_with_bar(family, config, splits, settings, f"hybrid K={steps}")
         predict = predictor(result.model, family)

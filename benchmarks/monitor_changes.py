@@ -22,12 +22,12 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from auvid.cleaning import read_source
-from auvid.logformat import write_log
-from auvid.monitor import Model, load_model, replay, summary
+from auvid.data.cleaning import read_source
+from auvid.data.logformat import write_log
+from auvid.models.device import pick_device
+from auvid.monitor.online import Model, load_model, replay, summary
 from auvid.params import Monitor, Params, load_params
-from auvid.simulation import changed_trial
-from auvid.training import pick_device
+from auvid.physics.simulation import changed_trial
 
 UNCHANGED = {"thrust": 1.0, "rudder": 1.0, "mass": 1.0}
 

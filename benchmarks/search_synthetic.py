@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvid.qlearning import AgentSettings, Grid, QSearch, run
+from auvid.hpo.qlearning import AgentSettings, Grid, QSearch, run
 
 GRID = Grid(
     {

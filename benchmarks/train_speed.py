@@ -2,7 +2,7 @@
 
 For each configuration it prints seconds per epoch and windows per second of both loops and
 their ratio. The textbook loop is a DataLoader over a TensorDataset, nn.LSTM, per-batch
-`.to(device)` and `loss.item()`; auvid's is `auvid.training.train_epoch` (device-resident
+`.to(device)` and `loss.item()`; auvid's is `auvid.models.training.train_epoch` (device-resident
 windows, index batches, fused Adam, one read of the loss per epoch). Both train the same model
 class from the same initial weights on the same windows. The two loops alternate, and each figure
 is the best of --repeats epochs, so that a busy machine penalises neither.
@@ -20,10 +20,11 @@ import torch
 from torch import nn
 from torch.utils.data import DataLoader, TensorDataset
 
-from auvid.families import Family
-from auvid.model import IdentificationLSTM, LSTMConfig
-from auvid.training import as_tensors, make_optimiser, pick_device, train_epoch
-from auvid.windowing import load_windows
+from auvid.data.windowing import load_windows
+from auvid.models.device import pick_device
+from auvid.models.lstm import LSTMFamily
+from auvid.models.network import IdentificationLSTM, LSTMConfig
+from auvid.models.training import as_tensors, make_optimiser, train_epoch
 
 CONFIGS = [
     LSTMConfig(50, 50, 64, 5),  # the cheapest corner
@@ -47,7 +48,7 @@ def textbook_epoch(model, optimiser, loader, device) -> float:
     return running / len(loader)
 
 
-PAPER_FAMILY = Family(scaler=None, dt=0.1)  # the paper's family uses neither
+PAPER_FAMILY = LSTMFamily(scaler=None, dt=0.1)  # the paper's family uses neither
 
 
 def timed(fn) -> float:

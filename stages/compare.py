@@ -1,6 +1,6 @@
 """Score dead reckoning on exactly the targets of the networks (paper Tables 5-6).
 
-Reads params.yaml (prepare.dt, evaluate.horizons), WINDOWS_DIR ({val,test}.npz, scaler.json)
+Reads params.yaml (prepare.dt, common.horizons), WINDOWS_DIR ({val,test}.npz, scaler.json)
 and PREPARED_DIR (ident.csv, test.csv, their *_truth.csv for simulated logs). Writes OUT_DIR
 (reports/compare/): metrics.json (method_headline), details.json, multistep.csv,
 position_error_test.csv, series.csv and trajectories.csv, in the formats of the evaluate stage
@@ -9,11 +9,11 @@ position_error_test.csv, series.csv and trajectories.csv, in the formats of the 
 
 from pathlib import Path
 
-from auvid.deadreckoning import dr_predictor
+from auvid.data.scaling import MinMaxScaler
 from auvid.errors import stage_cli
-from auvid.evaluation import load_inputs, method_headline, score, write_scores
+from auvid.evaluation.score import load_inputs, method_headline, score, write_scores
+from auvid.models.deadreckoning import dr_predictor
 from auvid.params import load_params
-from auvid.scaling import MinMaxScaler
 
 
 def main(windows_dir: str, prepared_dir: str, out_dir: str, params_path="params.yaml") -> None:
@@ -22,7 +22,7 @@ def main(windows_dir: str, prepared_dir: str, out_dir: str, params_path="params.
     scaler = MinMaxScaler.load(Path(windows_dir) / "scaler.json")
     predict = dr_predictor(scaler, params.prepare.dt)
     details, rows, series, paths = score(
-        "dr", predict, 1, windows, tables, scaler, params.evaluate.horizons, truths
+        "dr", predict, 1, windows, tables, scaler, params.common.horizons, truths
     )
     metrics = {"dr": method_headline(details, rows)}
     write_scores(out_dir, metrics, {"dr": details}, rows, series, paths)

@@ -1,6 +1,6 @@
 """Score every identified model one step and many steps ahead (paper Eq. 24-25).
 
-Reads params.yaml (evaluate.horizons, train_baseline.ridge_alpha), WINDOWS_DIR
+Reads params.yaml (common.horizons and common.ridge_alpha), WINDOWS_DIR
 ({train,val,test}.npz, scaler.json), PREPARED_DIR ({ident,test}.csv and, for simulated logs,
 their *_truth.csv), BASELINE, BEST and HYBRID (models/baseline.pt, best.pt, hybrid.pt).
 Methods: the unoptimised and the optimised paper LSTM, the hybrid, and two ridge references
@@ -17,8 +17,10 @@ points, and the truth's).
 
 import pandas as pd
 
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import load_windows
 from auvid.errors import stage_cli
-from auvid.evaluation import (
+from auvid.evaluation.score import (
     load_inputs,
     method_headline,
     reference_paths,
@@ -26,13 +28,12 @@ from auvid.evaluation import (
     true_series,
     write_scores,
 )
-from auvid.families import Family
-from auvid.hybrid import HybridFamily
+from auvid.models.checkpoint import load_checkpoint
+from auvid.models.hybrid import HybridFamily
+from auvid.models.lstm import LSTMFamily
+from auvid.models.ridge import ridge_predictor
+from auvid.models.training import predictor
 from auvid.params import load_params
-from auvid.reference import ridge_predictor
-from auvid.scaling import MinMaxScaler
-from auvid.training import load_checkpoint, predictor
-from auvid.windowing import load_windows
 
 
 def main(
@@ -60,10 +61,10 @@ def main(
         for name, (model, family) in models.items()
     }
     scaler, dt = MinMaxScaler.load(f"{windows_dir}/scaler.json"), models["hybrid"][1].dt
-    time_step, alpha = methods["hybrid"][1], params.train_baseline.ridge_alpha
+    time_step, alpha = methods["hybrid"][1], params.common.ridge_alpha
     for name, family in [
-        ("ridge", Family(scaler, dt)),
-        ("ridge_structured", HybridFamily.fit(train, scaler, dt)),
+        ("ridge", LSTMFamily(scaler, dt)),
+        ("ridge_structured", HybridFamily.fit(train, scaler, dt, time_step)),
     ]:
         label = f"ridge, time step {time_step}"
         methods[name] = (ridge_predictor(family, train, time_step, alpha), time_step, label)
@@ -71,7 +72,7 @@ def main(
     metrics, details, rows, series, paths = {}, {}, [], [], []
     for name, (predict, steps, label) in methods.items():
         one_step, multi, predicted, path = score(
-            name, predict, steps, windows, tables, scaler, params.evaluate.horizons, truths
+            name, predict, steps, windows, tables, scaler, params.common.horizons, truths
         )
         paths.append(path)
         details[name] = one_step | {"configuration": label}

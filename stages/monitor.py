@@ -18,14 +18,15 @@ from pathlib import Path
 
 import pandas as pd
 
-from auvid.cleaning import read_source
+from auvid.data.cleaning import read_source
 from auvid.errors import AuvidError, stage_cli
-from auvid.metrics import headline
-from auvid.monitor import EVENTS, load_model, replay, summary, write_nothing_checked
+from auvid.evaluation.metrics import headline
+from auvid.models.checkpoint import save_checkpoint
+from auvid.models.device import pick_device
+from auvid.monitor.online import EVENTS, load_model, replay, summary, write_nothing_checked
 from auvid.outputs import staged_files
 from auvid.params import load_params
 from auvid.tracking import close_parent, log_training, open_parent
-from auvid.training import pick_device, save_checkpoint
 
 HEADLINE = [  # metrics.json; details.json has every figure of `monitor.summary`
     "false_alarms",

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from auvid.cleaning import clean_log, read_source, split_tail, truth_at
+from auvid.data.cleaning import clean_log, read_source, split_tail, truth_at
+from auvid.data.logformat import read_log, write_log
 from auvid.errors import stage_cli
-from auvid.logformat import read_log, write_log
 from auvid.outputs import staged_dir, write_json
 from auvid.params import Prepare, load_params
 

@@ -20,10 +20,10 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from auvid import reporting as rp
 from auvid.errors import AuvidError, stage_cli
 from auvid.outputs import staged_dir, staged_file
 from auvid.params import load_params
+from auvid.report import document as rp
 
 
 def main(

@@ -18,14 +18,14 @@ from pathlib import Path
 
 import pandas as pd
 
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import load_windows
 from auvid.errors import stage_cli
-from auvid.metrics import headline
-from auvid.model import LSTMConfig
+from auvid.evaluation.metrics import headline
+from auvid.hpo.search import episodes_table, finish, loss_table, q_table, run_search
+from auvid.models.network import LSTMConfig
 from auvid.outputs import staged_files
 from auvid.params import load_params
-from auvid.scaling import MinMaxScaler
-from auvid.search import episodes_table, finish, loss_table, q_table, run_search
-from auvid.windowing import load_windows
 
 TABLES = ["trials.csv", "episodes.csv", "losses.csv", "q_table.csv", "best.json", "summary.json"]
 HEADLINE = ["best_val_mse", "configurations", "trained", "cached", "search_seconds"]

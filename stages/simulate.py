@@ -11,13 +11,13 @@ Reads params.yaml (seed, simulate). Writes to OUT_DIR (data/raw/):
 
 import numpy as np
 
+from auvid.data.logformat import write_log
 from auvid.errors import stage_cli
-from auvid.faults import inject_faults
-from auvid.logformat import write_log
 from auvid.outputs import staged_dir, write_json
 from auvid.params import load_params
-from auvid.simulation import add_sensor_noise, changed_trial, simulate_trial
-from auvid.vehicle import VehicleModel
+from auvid.physics.faults import inject_faults
+from auvid.physics.simulation import add_sensor_noise, changed_trial, simulate_trial
+from auvid.physics.vehicle import VehicleModel
 
 STREAMS = {"ident": 0, "test": 1, "faults": 2}  # one random stream per product, from one seed;
 # the changed log's is simulation.CHANGED_STREAM

@@ -1,6 +1,6 @@
 """Train the "unoptimised" LSTM of Table 5 and score it beside the reference predictors.
 
-Reads params.yaml (seed, train, train_baseline, search.space for a `random` configuration;
+Reads params.yaml (seed, train, train_baseline, common.ridge_alpha for the linear reference;
 simulate.noise and prepare.source for the noise floor), WINDOWS_DIR/{train,val,test}.npz and
 SCALER. Writes MODEL (models/baseline.pt: state dict, configuration, scaler), OUT_DIR
 (reports/train_baseline/): details.json (every score), metrics.json (a few headline numbers,
@@ -11,20 +11,20 @@ MLflow run in the project store.
 import json
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import TARGET_NAMES, load_windows
 from auvid.errors import stage_cli
-from auvid.families import Family
-from auvid.metrics import headline, noise_floor_mse
-from auvid.model import LSTMConfig, random_config
+from auvid.evaluation.metrics import headline, noise_floor_mse
+from auvid.evaluation.onestep import reference_metrics, split_scores
+from auvid.models.checkpoint import save_checkpoint
+from auvid.models.lstm import LSTMFamily
+from auvid.models.network import LSTMConfig
+from auvid.models.training import train_settings, train_with_bar
 from auvid.outputs import staged_files
 from auvid.params import load_params
-from auvid.reference import reference_metrics
-from auvid.scaling import MinMaxScaler
 from auvid.tracking import log_training
-from auvid.training import save_checkpoint, split_scores, train_settings, train_with_bar
-from auvid.windowing import TARGET_NAMES, load_windows
 
 
 def main(
@@ -32,22 +32,19 @@ def main(
 ) -> None:
     params = load_params(params_path)
     cfg, train = params.train_baseline, params.train
-    if cfg.config == "random":
-        config = random_config(params.search.space.model_dump(), np.random.default_rng(params.seed))
-    else:
-        config = LSTMConfig(*cfg.config)
+    config = LSTMConfig(*cfg.config)
     splits = {
         name: load_windows(Path(windows_dir) / f"{name}.npz") for name in ("train", "val", "test")
     }
     scaler = MinMaxScaler.load(scaler_path)
     span = scaler.select(TARGET_NAMES).span
     settings = train_settings(params)
-    family = Family.fit(splits["train"], scaler, params.prepare.dt)
+    family = LSTMFamily.fit(splits["train"], scaler, params.prepare.dt, config.time_step)
 
     result = train_with_bar(family, config, splits, settings, f"train_baseline {config.label}")
 
     metrics = split_scores(result.model, family, splits)
-    metrics |= reference_metrics(splits, config.time_step, cfg.ridge_alpha, span)
+    metrics |= reference_metrics(splits, config.time_step, params.common.ridge_alpha, span)
     if params.prepare.source == "simulated":
         metrics["noise_floor_mse"] = noise_floor_mse(params.simulate.noise.model_dump(), span)
         metrics["val_mse_over_noise_floor"] = metrics["val_mse"] / metrics["noise_floor_mse"]

@@ -1,6 +1,6 @@
 """Train the physics-structured `hybrid` model (README "Model families").
 
-Reads params.yaml (seed, train, hybrid, train_baseline.ridge_alpha for its base, prepare.dt),
+Reads params.yaml (seed, train, hybrid, common.ridge_alpha for its base, prepare.dt),
 WINDOWS_DIR/{train,val,test}.npz, SCALER and SEARCH_BEST (reports/search/best.json: the
 configuration when `hybrid.config: search`). Writes MODEL (models/hybrid.pt: weights,
 configuration, the fitted family, scaler), OUT_DIR (reports/train_hybrid/): details.json
@@ -15,16 +15,18 @@ from pathlib import Path
 
 import pandas as pd
 
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import load_windows
 from auvid.errors import stage_cli
-from auvid.hybrid import HybridFamily
-from auvid.metrics import headline
-from auvid.model import LSTMConfig
+from auvid.evaluation.metrics import headline
+from auvid.evaluation.onestep import split_scores
+from auvid.models.checkpoint import save_checkpoint
+from auvid.models.hybrid import HybridFamily
+from auvid.models.network import LSTMConfig
+from auvid.models.training import train_settings, train_with_bar
 from auvid.outputs import staged_files
 from auvid.params import load_params
-from auvid.scaling import MinMaxScaler
 from auvid.tracking import log_training
-from auvid.training import save_checkpoint, split_scores, train_settings, train_with_bar
-from auvid.windowing import load_windows
 
 
 def main(
@@ -43,9 +45,8 @@ def main(
         config = LSTMConfig(*cfg.config)
     splits = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in ("train", "val", "test")}
     scaler = MinMaxScaler.load(scaler_path)
-    base_alpha = params.train_baseline.ridge_alpha if cfg.residual else None
     family = HybridFamily.fit(
-        splits["train"], scaler, params.prepare.dt, cfg.rollout_steps, base_alpha, config.time_step
+        splits["train"], scaler, params.prepare.dt, config.time_step, **HybridFamily.options(params)
     )
     settings = train_settings(params, epochs=cfg.epochs, patience=cfg.patience)
 

@@ -1,6 +1,6 @@
 """Fit the scaler on the training part and cut the prepared logs into windows.
 
-Reads params.yaml (window; search.space.time_step for the longest time step) and PREPARED_DIR
+Reads params.yaml (window: its length and the training share) and PREPARED_DIR
 (ident.csv, test.csv). Writes OUT_DIR (data/windows/): scaler.json (min-max, Eq. 23, fitted on
 the rows the training windows touch, so nothing of validation or test leaks into it), train.npz
 and val.npz (the chronological window.n_train / rest split of the identification log) and
@@ -13,12 +13,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvid.errors import AuvidError, stage_cli
-from auvid.outputs import staged_dir
-from auvid.params import load_params
-from auvid.scaling import MinMaxScaler
-from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
-from auvid.windowing import (
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import (
     FEATURE_NAMES,
     TARGET_NAMES,
     make_windows,
@@ -27,12 +23,16 @@ from auvid.windowing import (
     training_rows,
     window_ends,
 )
+from auvid.errors import AuvidError, stage_cli
+from auvid.outputs import staged_dir
+from auvid.params import load_params
+from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
 
 
 def main(prepared_dir: str, out_dir: str, params_path: str = "params.yaml") -> None:
     params = load_params(params_path)
     prepared = Path(prepared_dir)
-    longest = max(params.search.space.time_step)
+    longest = params.window.length
     ident, test_log = (pd.read_csv(prepared / f"{name}.csv") for name in ("ident", "test"))
     if len(window_ends(test_log["segment"].to_numpy(), longest)) == 0:
         raise AuvidError(

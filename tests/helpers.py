@@ -7,9 +7,9 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from auvid.scaling import MinMaxScaler
-from auvid.simulation import simulate, to_log
-from auvid.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
+from auvid.data.scaling import MinMaxScaler
+from auvid.physics.simulation import simulate, to_log
+from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -30,6 +30,7 @@ def params_dict(**changes) -> dict:
 TINY = {
     "simulate.ident_samples": 400,
     "simulate.test_samples": 120,
+    "window.length": 10,
     "window.n_train": 250,
     "search.space.n_n1": [8, 16],
     "search.space.n_n2": [8, 16],
@@ -38,7 +39,7 @@ TINY = {
     "search.max_trainings": 5,
     "search.max_episodes": 4,
     "search.steps_per_episode": 2,
-    "evaluate.horizons": [1, 5, 20],
+    "common.horizons": [1, 5, 20],
     "prepare.min_rows": 50,
     "train.epochs": 2,
     "train_baseline.config": [16, 16, 32, 10],

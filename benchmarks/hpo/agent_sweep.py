@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 from auvid.errors import run_stage
-from auvid.hpobench import (
+from auvid.hpo.hpobench import (
     TPE,
     RandomSearch,
     load_table,
@@ -31,9 +31,9 @@ from auvid.hpobench import (
     replay,
     seed_matrix,
 )
+from auvid.hpo.qlearning import AgentSettings, Grid, QSearch
+from auvid.hpo.search import agent_settings
 from auvid.params import load_params
-from auvid.qlearning import AgentSettings, Grid, QSearch
-from auvid.search import agent_settings
 
 HERE = Path(__file__).parent
 DEFAULT = "params.yaml's agent"

@@ -9,26 +9,30 @@ stages:
     deps:
       - benchmarks/hpo/table.py
       - data/windows
+      - src/auvid/data/scaling.py
+      - src/auvid/data/windowing.py
       - src/auvid/errors.py
-      - src/auvid/families.py
-      - src/auvid/hybrid.py
-      - src/auvid/kinematics.py
-      - src/auvid/metrics.py
-      - src/auvid/model.py
+      - src/auvid/evaluation/metrics.py
+      - src/auvid/evaluation/onestep.py
+      - src/auvid/hpo/qlearning.py
+      - src/auvid/hpo/table.py
+      - src/auvid/hpo/trialcache.py
+      - src/auvid/models/base.py
+      - src/auvid/models/checkpoint.py
+      - src/auvid/models/device.py
+      - src/auvid/models/families.py
+      - src/auvid/models/hybrid.py
+      - src/auvid/models/lstm.py
+      - src/auvid/models/network.py
+      - src/auvid/models/ridge.py
+      - src/auvid/models/rollout.py
+      - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
-      - src/auvid/qlearning.py
-      - src/auvid/reference.py
-      - src/auvid/rollout.py
-      - src/auvid/scaling.py
-      - src/auvid/search.py
+      - src/auvid/physics/kinematics.py
+      - src/auvid/physics/vehicle.py
       - src/auvid/sources.py
-      - src/auvid/table.py
       - src/auvid/tracking.py
-      - src/auvid/training.py
-      - src/auvid/trialcache.py
-      - src/auvid/vehicle.py
-      - src/auvid/windowing.py
     params:
       - prepare.dt
       - train

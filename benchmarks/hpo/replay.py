@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 
 from auvid.errors import run_stage
-from auvid.hpobench import (
+from auvid.hpo.hpobench import (
     load_table,
     median_differences,
     optimizers,
@@ -35,10 +35,10 @@ from auvid.hpobench import (
     seed_matrix,
     summary,
 )
+from auvid.hpo.qlearning import Grid
+from auvid.hpo.search import agent_settings
+from auvid.hpo.table import COLUMNS, seed_spread
 from auvid.params import load_params
-from auvid.qlearning import Grid
-from auvid.search import agent_settings
-from auvid.table import COLUMNS, seed_spread
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402

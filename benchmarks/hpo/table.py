@@ -10,11 +10,11 @@ it trains only what is missing.
 import signal
 from pathlib import Path
 
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import load_windows
 from auvid.errors import stage_cli
+from auvid.hpo.table import build_table, seed_spread
 from auvid.params import load_params
-from auvid.scaling import MinMaxScaler
-from auvid.table import build_table, seed_spread
-from auvid.windowing import load_windows
 
 
 def interrupt(signum: int, frame: object) -> None:

@@ -143,7 +143,20 @@ class Prepare(Section):
     _check = field_validator("source", "test_source")(_tracked)
 
 
+class Common(Section):
+    ridge_alpha: NonNegative  # every ridge model: the linear references, the hybrid's base
+    horizons: Annotated[list[Annotated[int, Field(ge=1)]], Field(min_length=1)]
+
+    @field_validator("horizons")
+    @classmethod
+    def _increasing(cls, value: list[int]) -> list[int]:
+        if any(a >= b for a, b in zip(value, value[1:], strict=False)):
+            raise ValueError(f"must be distinct and increasing, e.g. {sorted(set(value))}")
+        return value
+
+
 class Window(Section):
+    length: Annotated[int, Field(ge=1)]  # steps a window holds: the longest time step a model reads
     n_train: int | float | str  # a count, a share, or `paper` (windowing.train_count)
 
     @field_validator("n_train")
@@ -166,8 +179,7 @@ class Train(Section):
 
 
 class TrainBaseline(Section):
-    config: Literal["random"] | Hyperparameters
-    ridge_alpha: NonNegative
+    config: Hyperparameters
 
 
 class Hybrid(Section):
@@ -219,17 +231,6 @@ class Table(Section):
     address: str | None  # an existing Ray cluster; RAY_ADDRESS overrides
 
 
-class Evaluate(Section):
-    horizons: Annotated[list[Annotated[int, Field(ge=1)]], Field(min_length=1)]
-
-    @field_validator("horizons")
-    @classmethod
-    def _increasing(cls, value: list[int]) -> list[int]:
-        if any(a >= b for a, b in zip(value, value[1:], strict=False)):
-            raise ValueError(f"must be distinct and increasing, e.g. {sorted(set(value))}")
-        return value
-
-
 class Monitor(Section):
     source: str
     model: Literal["hybrid", "optimized"]
@@ -275,6 +276,7 @@ class Report(Section):
 
 class Params(Section):
     seed: Annotated[int, Field(ge=0)]
+    common: Common
     simulate: Simulate
     prepare: Prepare
     window: Window
@@ -282,14 +284,18 @@ class Params(Section):
     train_baseline: TrainBaseline
     search: Search
     hybrid: Hybrid
-    evaluate: Evaluate
     monitor: Monitor
     report: Report
     table: Table
 
     @model_validator(mode="after")
     def _windows_fit(self) -> "Params":
-        longest = max(self.search.space.time_step)
+        longest = self.window.length
+        if max(self.search.space.time_step) > longest:
+            raise ValueError(
+                f"search.space.time_step reaches {max(self.search.space.time_step)}, longer than "
+                f"the windows (window.length = {longest}); raise window.length or drop the value"
+            )
         if self.prepare.source == "simulated" and self.simulate.test_samples < longest + 1:
             raise ValueError(
                 f"simulate.test_samples = {self.simulate.test_samples} leaves no test window at "
@@ -309,7 +315,7 @@ class Params(Section):
             if isinstance(config, list) and config[3] > longest:
                 raise ValueError(
                     f"{key}.config has time step {config[3]}, longer than the windows "
-                    f"(the largest search.space.time_step, {longest}); shorten it"
+                    f"(window.length = {longest}); shorten it or raise window.length"
                 )
         return self
 

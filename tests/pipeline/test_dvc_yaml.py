@@ -50,10 +50,6 @@ class Recorder:
         return value
 
 
-# Read only under other settings than the tiny params': the grid for a `random` baseline.
-CONDITIONAL = {"train_baseline": {"search.space"}}
-
-
 def covers(listed: str, key: str) -> bool:
     return key == listed or key.startswith(listed + ".")
 
@@ -86,11 +82,7 @@ def test_every_stage_lists_exactly_the_params_it_reads(pipeline):
         listed = set(stages[name]["params"])
         unlisted = {key for key in seen if not any(covers(p, key) for p in listed)}
         assert not unlisted, f"{name} reads {sorted(unlisted)}: add them to its params"
-        unread = {
-            p
-            for p in listed - CONDITIONAL.get(name, set())
-            if not any(covers(p, k) or covers(k, p) for k in seen)
-        }
+        unread = {p for p in listed if not any(covers(p, k) or covers(k, p) for k in seen)}
         assert not unread, f"{name} lists {sorted(unread)} but never reads them"
 
 

@@ -248,9 +248,9 @@ def test_the_check_reads_a_committed_input_folder_as_a_clean_clone_has_it(projec
 
 
 def test_the_check_catches_a_changed_param_and_a_new_dependency(project):
-    key = "train_baseline.ridge_alpha"
+    key = "common.ridge_alpha"
     params = load_yaml(project / "params.yaml")
-    params["train_baseline"]["ridge_alpha"] *= 10
+    params["common"]["ridge_alpha"] *= 10
     dump_yaml(project / "params.yaml", params)
     dvc = load_yaml(project / "dvc.yaml")
     dvc["stages"]["window"]["deps"].append("src/auvid/__init__.py")

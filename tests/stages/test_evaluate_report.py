@@ -12,11 +12,11 @@ import stage_scripts
 from helpers import snapshot, write_params
 from stage_scripts import STAGE_ARGS, compare, monitor, prepare, report, window
 
-from auvid import reporting as rp
 from auvid.errors import AuvidError, run_stage
-from auvid.hpobench import median_differences
+from auvid.hpo.hpobench import median_differences
 from auvid.params import load_params
-from auvid.reporting import STATE_FIGURES, reduction
+from auvid.report import document as rp
+from auvid.report.document import STATE_FIGURES, reduction
 
 FIGURES = {
     "fig07_baseline_loss.png",
@@ -161,16 +161,16 @@ def test_a_field_log_gets_table_6_labelled_synthetic(built, mlflow_store):
 
 
 def test_a_horizon_longer_than_the_test_log_is_a_clear_error(reported, capsys):
-    write_params(reported / "params.yaml", **{"evaluate.horizons": [1, 500]})
+    write_params(reported / "params.yaml", **{"common.horizons": [1, 500]})
     args = ("data/windows", "data/prepared", "reports/compare")
     assert run_stage(compare.main, *args) == 1
-    assert "evaluate.horizons" in capsys.readouterr().err
+    assert "common.horizons" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(
     ("stage", "change", "key"),
     [
-        ("compare", {"evaluate.horizons": [10, 10]}, "evaluate.horizons"),
+        ("compare", {"common.horizons": [10, 10]}, "common.horizons"),
         ("report", {"report.stretch_s": [500.0, 600.0]}, "report.stretch_s"),
     ],
 )

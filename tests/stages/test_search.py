@@ -5,16 +5,17 @@ import shutil
 
 import pandas as pd
 import pytest
+import torch
 from helpers import snapshot, write_params
 from mlflow import MlflowClient
 from stage_scripts import search
 
-import auvid.search
-import auvid.training
-import auvid.trialcache
+import auvid.hpo.search
+import auvid.hpo.trialcache
+import auvid.models.training
 from auvid.errors import run_stage
+from auvid.models.checkpoint import load_checkpoint
 from auvid.tracking import EXPERIMENT
-from auvid.training import load_checkpoint
 
 ARGS = ("data/windows", "data/windows/scaler.json", "models/best.pt", "reports/search")
 
@@ -111,7 +112,7 @@ def test_an_interrupted_search_resumes_to_the_uninterrupted_result(
 
     monkeypatch.setenv("MLFLOW_TRACKING_URI", mlflow_store)
     monkeypatch.setenv("AUVID_STATE", str(tmp_path / "state"))
-    train_model, calls = auvid.search.train_model, []
+    train_model, calls = auvid.hpo.search.train_model, []
 
     def interrupted_on_the_third(*args, **kwargs):
         calls.append(1)
@@ -119,7 +120,7 @@ def test_an_interrupted_search_resumes_to_the_uninterrupted_result(
             raise KeyboardInterrupt  # as Ctrl-C in the middle of a training
         return train_model(*args, **kwargs)
 
-    monkeypatch.setattr(auvid.search, "train_model", interrupted_on_the_third)
+    monkeypatch.setattr(auvid.hpo.search, "train_model", interrupted_on_the_third)
     assert run_stage(search.main, *ARGS) == 130
     assert not (built / "reports/search").exists()
     assert len(list((tmp_path / "state/searches").glob("*.json"))) == 1
@@ -165,7 +166,7 @@ def test_bad_search_params_name_the_key(built, bad, capsys):
 
 def test_changed_network_code_makes_the_cache_stale(built, mlflow_store, monkeypatch):
     assert run_stage(search.main, *ARGS) == 0
-    monkeypatch.setattr(auvid.trialcache, "code_fingerprint", lambda: "edited model.py")
+    monkeypatch.setattr(auvid.hpo.trialcache, "code_fingerprint", lambda: "edited model.py")
     assert run_stage(search.main, *ARGS) == 0
     assert set(trials(built)["source"]) == {"trained", "revisit"}
 
@@ -174,7 +175,7 @@ def test_a_failing_training_marks_the_parent_run_failed(built, mlflow_store, mon
     def broken(*args, **kwargs):
         raise RuntimeError("out of memory")
 
-    monkeypatch.setattr(auvid.search, "train_model", broken)
+    monkeypatch.setattr(auvid.hpo.search, "train_model", broken)
     with pytest.raises(RuntimeError):
         run_stage(search.main, *ARGS)
     (parent,) = runs(mlflow_store)
@@ -182,29 +183,28 @@ def test_a_failing_training_marks_the_parent_run_failed(built, mlflow_store, mon
 
 
 def test_the_trial_key_covers_test_split_threads_and_family(built, monkeypatch):
-    from auvid.families import Family
-    from auvid.hybrid import HybridFamily
-    from auvid.model import LSTMConfig
+    from auvid.data.scaling import MinMaxScaler
+    from auvid.data.windowing import load_windows
+    from auvid.models.hybrid import HybridFamily
+    from auvid.models.lstm import LSTMFamily
+    from auvid.models.network import LSTMConfig
     from auvid.params import load_params
-    from auvid.scaling import MinMaxScaler
-    from auvid.windowing import load_windows
 
     params = load_params("params.yaml")
     splits = {s: load_windows(built / f"data/windows/{s}.npz") for s in ("train", "val", "test")}
     scaler = MinMaxScaler.load(built / "data/windows/scaler.json")
-    config, family = LSTMConfig(8, 8, 64, 5), Family.fit(splits["train"], scaler, 0.1)
+    config, family = LSTMConfig(8, 8, 64, 5), LSTMFamily.fit(splits["train"], scaler, 0.1, 5)
 
     def key(family=family, splits=splits, **kwargs) -> str:
-        cache = auvid.trialcache.trial_cache(params.train, 1, family, splits, built, **kwargs)
+        cache = auvid.hpo.trialcache.trial_cache(params.train, 1, family, splits, built, **kwargs)
         return cache.entry(config).name
 
     other_test = splits | {"test": splits["test"] | {"targets": splits["test"]["targets"] + 1}}
     assert key() != key(splits=other_test)  # the cache stores test scores
     assert key(threads=1) != key(threads=2)
-    hybrid = {"rollout_steps": 1, "time_step": 5}
     penalties = [
-        HybridFamily.fit(splits["train"], scaler, 0.1, base_alpha=a, **hybrid) for a in (1e-6, 1.0)
+        HybridFamily.fit(splits["train"], scaler, 0.1, 5, base_alpha=a) for a in (1e-6, 1.0)
     ]
     assert key(family=penalties[0]) != key(family=penalties[1])
     monkeypatch.setenv("OMP_NUM_THREADS", "3")
-    assert key() == key(threads=3) and auvid.training.torch.get_num_threads() != 3  # no side effect
+    assert key() == key(threads=3) and torch.get_num_threads() != 3  # no side effect

@@ -8,13 +8,13 @@ import pytest
 from helpers import REPO, snapshot, write_params
 from stage_scripts import prepare, simulate, window
 
-from auvid.cleaning import clean_log
+from auvid.data.cleaning import clean_log
+from auvid.data.logformat import read_log, write_log
+from auvid.data.scaling import MinMaxScaler
 from auvid.errors import run_stage
-from auvid.logformat import read_log, write_log
 from auvid.params import load_params
-from auvid.scaling import MinMaxScaler
-from auvid.simulation import add_sensor_noise, simulate_trial
-from auvid.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
+from auvid.physics.simulation import add_sensor_noise, simulate_trial
+from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
 
 
 def test_the_three_stages_write_their_outputs(built):
@@ -76,7 +76,7 @@ def test_a_5000_row_field_log_runs_through_with_the_default_split(built):
     write_params(  # the default split and windows; the tiny params elsewhere
         built / "params.yaml",
         **{"prepare.source": "data/external/trial.csv", "window.n_train": "paper"},
-        **{"search.space.time_step": params.search.space.time_step},
+        **{"search.space.time_step": params.search.space.time_step, "window.length": 20},
     )
     assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 0
     assert run_stage(window.main, "data/prepared", "data/windows") == 0

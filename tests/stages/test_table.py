@@ -11,9 +11,9 @@ from helpers import REPO, write_params
 from mlflow import MlflowClient
 from stage_scripts import search
 
-import auvid.hpobench
-import auvid.table
-import auvid.trialcache
+import auvid.hpo.hpobench
+import auvid.hpo.table
+import auvid.hpo.trialcache
 from auvid.errors import AuvidError, run_stage
 from auvid.tracking import EXPERIMENT
 
@@ -52,24 +52,24 @@ def test_a_build_under_another_key_keeps_every_row(built, mlflow_store, tmp_path
     path = built / "benchmarks/hpo/table.csv"
     under_a = pd.read_csv(path)
     monkeypatch.setenv("AUVID_STATE", str(tmp_path / "elsewhere"))  # another machine's cache
-    monkeypatch.setattr(auvid.trialcache, "code_fingerprint", lambda: "edited model.py")
+    monkeypatch.setattr(auvid.hpo.trialcache, "code_fingerprint", lambda: "edited model.py")
     assert run_stage(table.main, *ARGS) == 0
     both = pd.read_csv(path)
     assert len(both) == 4 and set(under_a["key"]) < set(both["key"])
     kept = both[both["key"].isin(under_a["key"])].reset_index(drop=True)
     assert kept.equals(under_a)  # every row of key A as it was, B's beside them
     assert set(both["code"]) == {under_a["code"][0], "edited model.py"}
-    rows, line = auvid.hpobench.one_provenance(both, both["provenance"].iloc[-1][:6])
+    rows, line = auvid.hpo.hpobench.one_provenance(both, both["provenance"].iloc[-1][:6])
     assert len(rows) == 2 and (rows["code"] == "edited model.py").all() and "2 rows" in line
     with pytest.raises(AuvidError, match="equal size"):
-        auvid.hpobench.one_provenance(both)  # two complete provenances: no silent choice
+        auvid.hpo.hpobench.one_provenance(both)  # two complete provenances: no silent choice
 
 
 def test_a_kill_during_a_write_leaves_the_previous_table(tmp_path, monkeypatch):
     path = tmp_path / "table.csv"
     row = {"n_n1": 8, "n_n2": 8, "batch_size": 64, "time_step": 5, "seed": 3, "val_mse": 1.0}
     row |= {"key": "a", "provenance": "p", "code": "c"}
-    auvid.table.write_table(path, {"a": row})
+    auvid.hpo.table.write_table(path, {"a": row})
     before = path.read_bytes()
 
     def killed(self, target, **kwargs):
@@ -78,15 +78,15 @@ def test_a_kill_during_a_write_leaves_the_previous_table(tmp_path, monkeypatch):
 
     monkeypatch.setattr(pd.DataFrame, "to_csv", killed)
     with pytest.raises(KeyboardInterrupt):
-        auvid.table.write_table(path, {"a": row, "b": row | {"key": "b", "seed": 4}})
+        auvid.hpo.table.write_table(path, {"a": row, "b": row | {"key": "b", "seed": 4}})
     assert path.read_bytes() == before and list(tmp_path.iterdir()) == [path]
 
 
 def test_a_table_without_provenance_is_refused(tmp_path):
     path = tmp_path / "table.csv"
-    pd.DataFrame({c: [1] for c in [*auvid.table.COLUMNS, "key"]}).to_csv(path, index=False)
+    pd.DataFrame({c: [1] for c in [*auvid.hpo.table.COLUMNS, "key"]}).to_csv(path, index=False)
     with pytest.raises(AuvidError, match="no column provenance"):
-        auvid.table.read_table(path)
+        auvid.hpo.table.read_table(path)
 
 
 def test_the_search_reuses_the_tables_trainings(built, mlflow_store, monkeypatch):

@@ -9,8 +9,8 @@ from mlflow import MlflowClient
 from stage_scripts import train_baseline
 
 from auvid.errors import run_stage
+from auvid.models.checkpoint import load_checkpoint
 from auvid.tracking import EXPERIMENT
-from auvid.training import load_checkpoint
 
 ARGS = ("data/windows", "data/windows/scaler.json", "models/baseline.pt", "reports/train_baseline")
 REQUIRED = [
@@ -53,13 +53,6 @@ def test_train_baseline_writes_every_output_and_one_mlflow_run(built, mlflow_sto
     assert run.data.params["n_n1"] == "16" and run.data.params["epochs"] == "2"
     assert run.data.metrics["val_mse"] == pytest.approx(metrics["val_mse"])
     assert [m.step for m in client.get_metric_history(run.info.run_id, "val_loss")] == [1, 2]
-
-
-def test_a_random_baseline_is_drawn_from_the_grid(built, mlflow_store):
-    write_params(built / "params.yaml", **{"train_baseline.config": "random", "train.epochs": 1})
-    assert run_stage(train_baseline.main, *ARGS) == 0
-    model, _ = load_checkpoint(built / "models/baseline.pt")
-    assert model.config.time_step in (5, 10) and model.config.n_n1 in (8, 16)
 
 
 def test_a_failing_mlflow_store_keeps_the_earlier_outputs(built, mlflow_store, monkeypatch, capsys):

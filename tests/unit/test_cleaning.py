@@ -5,20 +5,20 @@ import pandas as pd
 import pytest
 from helpers import params_dict
 
-from auvid.cleaning import (
+from auvid.data.cleaning import (
     NATURAL_REPEATS,
     blank_bad_readings,
     clean_log,
     order_rows,
     repeated_runs,
 )
+from auvid.data.logformat import ANGLE_COLUMNS, LOG_COLUMNS, read_log, write_log
 from auvid.errors import AuvidError
-from auvid.faults import inject_faults
-from auvid.kinematics import body_to_ned, euler_rate_matrix
-from auvid.logformat import ANGLE_COLUMNS, LOG_COLUMNS, read_log, write_log
 from auvid.params import Params
-from auvid.simulation import DepthHold, add_sensor_noise, simulate, simulate_trial, to_log
-from auvid.vehicle import STATE_GROUPS, STATE_NAMES, VehicleModel
+from auvid.physics.faults import inject_faults
+from auvid.physics.kinematics import body_to_ned, euler_rate_matrix
+from auvid.physics.simulation import DepthHold, add_sensor_noise, simulate, simulate_trial, to_log
+from auvid.physics.vehicle import STATE_GROUPS, STATE_NAMES, VehicleModel
 
 PARAMS = Params.model_validate(params_dict())
 NOISE = {n: getattr(PARAMS.simulate.noise, g) for g, names in STATE_GROUPS.items() for n in names}

@@ -9,13 +9,13 @@ import pytest
 from helpers import params_dict, write_params
 from stage_scripts import prepare
 
-from auvid.cleaning import blank_bad_readings, clean_log, order_rows, split_tail
+from auvid.data.cleaning import blank_bad_readings, clean_log, order_rows, split_tail
+from auvid.data.logformat import write_log
 from auvid.errors import AuvidError
-from auvid.faults import inject_faults
-from auvid.logformat import write_log
 from auvid.params import Params
-from auvid.simulation import add_sensor_noise, simulate_trial
-from auvid.vehicle import STATE_NAMES, VehicleModel
+from auvid.physics.faults import inject_faults
+from auvid.physics.simulation import add_sensor_noise, simulate_trial
+from auvid.physics.vehicle import STATE_NAMES, VehicleModel
 
 PARAMS = Params.model_validate(params_dict())
 CFG = PARAMS.prepare

@@ -7,13 +7,13 @@ import pandas as pd
 import pytest
 from helpers import params_dict
 
-from auvid.cleaning import clean_log
+from auvid.data.cleaning import clean_log
+from auvid.data.logformat import read_log, write_log
 from auvid.errors import AuvidError
-from auvid.faults import inject_faults
-from auvid.logformat import read_log, write_log
 from auvid.params import Params
-from auvid.simulation import add_sensor_noise, simulate_trial
-from auvid.vehicle import STATE_NAMES, VehicleModel
+from auvid.physics.faults import inject_faults
+from auvid.physics.simulation import add_sensor_noise, simulate_trial
+from auvid.physics.vehicle import STATE_NAMES, VehicleModel
 
 PARAMS = Params.model_validate(params_dict())
 CFG = PARAMS.prepare

@@ -10,7 +10,7 @@ import pytest
 from helpers import REPO, write_params
 
 from auvid.errors import AuvidError, run_stage
-from auvid.hpobench import (
+from auvid.hpo.hpobench import (
     RandomSearch,
     load_table,
     median_differences,
@@ -22,9 +22,9 @@ from auvid.hpobench import (
     summary,
     top_states,
 )
+from auvid.hpo.qlearning import Grid
+from auvid.hpo.search import agent_settings
 from auvid.params import load_params
-from auvid.qlearning import Grid
-from auvid.search import agent_settings
 
 GRID = Grid({"a": [1, 2], "b": [1, 2], "c": [1, 2, 3], "d": [1, 2]})  # 24 configurations
 DEFAULT = agent_settings(load_params(REPO / "params.yaml").search)

@@ -6,13 +6,13 @@ import pytest
 import torch
 from helpers import DT, turning_run
 
-from auvid.families import current_states
-from auvid.hybrid import HybridFamily
-from auvid.kinematics import body_to_ned, pose_step
-from auvid.model import LSTMConfig
-from auvid.rollout import rollout, start_rows
-from auvid.vehicle import STATE_NAMES
-from auvid.windowing import TARGET_NAMES, make_windows, state_changes
+from auvid.data.windowing import TARGET_NAMES, make_windows, state_changes
+from auvid.models.base import current_states
+from auvid.models.hybrid import HybridFamily
+from auvid.models.network import LSTMConfig
+from auvid.models.rollout import rollout, start_rows
+from auvid.physics.kinematics import body_to_ned, pose_step
+from auvid.physics.vehicle import STATE_NAMES
 
 
 def integrate(attitude, velocity, rates, steps: int):
@@ -51,7 +51,7 @@ def run():
 
 def test_standardised_targets_round_trip_to_the_velocity_changes(run):
     table, scaler, windows = run
-    family = HybridFamily.fit(windows, scaler, DT)
+    family = HybridFamily.fit(windows, scaler, DT, 5)
     targets = family.targets(windows)
     np.testing.assert_allclose(targets.mean(axis=0), 0, atol=1e-5)
     np.testing.assert_allclose(targets.std(axis=0), 1, atol=1e-4)
@@ -63,7 +63,7 @@ def test_standardised_targets_round_trip_to_the_velocity_changes(run):
 
 def test_the_inputs_carry_no_heading(run):
     table, scaler, windows = run
-    family = HybridFamily.fit(windows, scaler, DT)
+    family = HybridFamily.fit(windows, scaler, DT, 5)
     turned = windows["inputs"].copy()
     turned[..., 2] += 0.3  # another heading, the same motion
     np.testing.assert_array_equal(family.inputs(turned), family.inputs(windows["inputs"]))
@@ -91,7 +91,7 @@ def test_an_oracle_velocity_predictor_reproduces_the_trajectory(run):
 
 def test_the_multi_step_targets_are_the_later_rows(run):
     table, scaler, windows = run
-    family = HybridFamily.fit(windows, scaler, DT, rollout_steps=3)
+    family = HybridFamily.fit(windows, scaler, DT, 5, rollout_steps=3)
     inputs, targets = family.training_arrays(windows, 5)
     assert inputs.shape == (len(windows["t"]) - 3, 5, 13) and targets.shape == (len(inputs), 3, 9)
     rows = np.searchsorted(table["t"].to_numpy(), windows["t"][:3])

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from auvid.metrics import error_metrics, noise_floor_mse, summarize
-from auvid.scaling import MinMaxScaler
+from auvid.data.scaling import MinMaxScaler
+from auvid.evaluation.metrics import error_metrics, noise_floor_mse, summarize
 
 
 def test_error_metrics_by_hand():

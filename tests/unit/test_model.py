@@ -6,23 +6,18 @@ import numpy as np
 import pytest
 import torch
 
+from auvid.data.scaling import MinMaxScaler
 from auvid.errors import AuvidError
-from auvid.families import Family
-from auvid.hybrid import HybridFamily
-from auvid.model import IdentificationLSTM, LSTMConfig, random_config
-from auvid.reference import RidgeOneStep, zero_change
-from auvid.scaling import MinMaxScaler
-from auvid.training import (
-    TrainSettings,
-    load_checkpoint,
-    predict_windows,
-    save_checkpoint,
-    train_model,
-)
-from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
+from auvid.models.checkpoint import load_checkpoint, save_checkpoint
+from auvid.models.hybrid import HybridFamily
+from auvid.models.lstm import LSTMFamily
+from auvid.models.network import IdentificationLSTM, LSTMConfig
+from auvid.models.ridge import RidgeOneStep, zero_change
+from auvid.models.training import TrainSettings, predict_windows, train_model
+from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
 
 UNIT = MinMaxScaler(STATE_NAMES + CONTROL_NAMES, np.zeros(15), np.ones(15))
-PAPER = Family(UNIT, 0.1)
+PAPER = LSTMFamily(UNIT, 0.1)
 
 
 def windows(n: int, seed: int = 0, length: int = 20) -> dict[str, np.ndarray]:
@@ -80,7 +75,6 @@ def test_early_stopping_keeps_the_best_validation_weights():
     assert result.best_epoch == int(np.argmin(result.val_loss)) + 1
     kept = np.mean((predict_windows(result.model, PAPER, val) - val["targets"]) ** 2)
     assert kept == pytest.approx(min(result.val_loss), rel=1e-5)
-    assert result.metrics["val_mse"] == pytest.approx(min(result.val_loss), rel=1e-5)
 
 
 def test_checkpoint_round_trips_weights_configuration_and_scaler(tmp_path):
@@ -108,7 +102,7 @@ def test_a_checkpoint_from_before_families_loads_as_the_papers_lstm(tmp_path):
 
 def test_a_checkpoint_of_one_kind_loaded_as_another_is_a_clear_error(tmp_path):
     train = windows(32)
-    hybrid = HybridFamily.fit(train, UNIT, 0.1, rollout_steps=3, base_alpha=1e-3, time_step=5)
+    hybrid = HybridFamily.fit(train, UNIT, 0.1, 5, rollout_steps=3, base_alpha=1e-3)
     model = hybrid.build(LSTMConfig(8, 8, 8, 5))
     save_checkpoint(tmp_path / "h.pt", model, hybrid)
     with pytest.raises(AuvidError, match="'hybrid' checkpoint where a 'lstm' one is expected"):
@@ -118,13 +112,6 @@ def test_a_checkpoint_of_one_kind_loaded_as_another_is_a_clear_error(tmp_path):
     np.testing.assert_array_equal(
         predict_windows(loaded, family, train), predict_windows(model, hybrid, train)
     )
-
-
-def test_random_config_draws_from_the_grid():
-    grid = {"n_n1": [50, 100], "n_n2": [150], "batch_size": [8, 16], "time_step": [5, 20]}
-    config = random_config(grid, np.random.default_rng(0))
-    assert config.n_n2 == 150 and config.n_n1 in grid["n_n1"] and config.time_step in (5, 20)
-    assert config == random_config(grid, np.random.default_rng(0))
 
 
 def test_ridge_recovers_a_linear_map_and_zero_change_is_zero():

@@ -7,15 +7,15 @@ import pytest
 import torch
 from helpers import params_dict
 
-from auvid.cleaning import clean_log
-from auvid.hybrid import HybridFamily
-from auvid.model import LSTMConfig
-from auvid.monitor import calibrate, replay, score
+from auvid.data.cleaning import clean_log
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import make_windows, split
+from auvid.models.hybrid import HybridFamily
+from auvid.models.network import LSTMConfig
+from auvid.monitor.online import calibrate, replay, score
 from auvid.params import Params
-from auvid.scaling import MinMaxScaler
-from auvid.simulation import add_sensor_noise, changed_vehicle, simulate_trial
-from auvid.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
-from auvid.windowing import make_windows, split
+from auvid.physics.simulation import add_sensor_noise, changed_vehicle, simulate_trial
+from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
 
 PARAMS = Params.model_validate(params_dict())
 CFG = PARAMS.monitor.model_copy(update={"window_s": 20.0, "min_data_s": 30.0})
@@ -42,7 +42,7 @@ def model():
     scaler = MinMaxScaler.fit(table, STATE_NAMES + CONTROL_NAMES)
     config = LSTMConfig(8, 8, 32, 10)
     train, val = split(make_windows(table, scaler, config.time_step), 2000)
-    family = HybridFamily.fit(train, scaler, 0.1, 1, 1e-6, config.time_step)
+    family = HybridFamily.fit(train, scaler, 0.1, config.time_step, 1, 1e-6)
     network = family.build(config)
     with torch.no_grad():
         network.head.weight.zero_()

@@ -16,8 +16,8 @@ def load_with(tmp_path, **changes):
 
 def test_the_repository_params_are_valid():
     params = load_params(REPO / "params.yaml")
-    assert max(params.search.space.time_step) == 20
-    assert params.simulate.ident_samples - max(params.search.space.time_step) == 4990
+    assert max(params.search.space.time_step) == params.window.length == 20
+    assert params.simulate.ident_samples - params.window.length == 4990
 
 
 @pytest.mark.parametrize(
@@ -32,6 +32,9 @@ def test_the_repository_params_are_valid():
         ({"prepare.angle_unit": "grad"}, "prepare.angle_unit: Input should be 'rad' or 'deg'"),
         ({"simulate.excitation.rpm": [1500, 600]}, "simulate.excitation.rpm: must be [low, high]"),
         ({"search.space.time_step": []}, "search.space.time_step: List should have at least 1"),
+        ({"search.space.time_step": [5, 25]}, "time_step reaches 25, longer than the windows"),
+        ({"train_baseline.config": [8, 8, 8, 30]}, "train_baseline.config has time step 30"),
+        ({"common.horizons": [10, 5]}, "common.horizons: must be distinct and increasing"),
         ({"train.epochs": True}, "train.epochs: Input should be a valid integer"),
         ({"prepare.spike_treshold": 3}, "prepare.spike_treshold: unknown key"),
         ({"monitor.check_every_s": 0.25}, "monitor.check_every_s = 0.25 is not a multiple"),

@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from auvid.qlearning import STAY, AgentSettings, Grid, QSearch, run
+from auvid.hpo.qlearning import STAY, AgentSettings, Grid, QSearch, run
 
 GRID = Grid({"n_n1": [50, 100, 150, 200], "n_n2": [50, 100, 150, 200],
              "batch_size": [8, 16, 32, 64], "time_step": [5, 10, 15, 20]})  # fmt: skip

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 from helpers import DT, prepared, turning_run
 
-from auvid.deadreckoning import dr_predictor
-from auvid.rollout import multistep_errors, rollout, start_rows
-from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
-from auvid.windowing import TARGET_NAMES, state_changes
+from auvid.data.windowing import TARGET_NAMES, state_changes
+from auvid.models.deadreckoning import dr_predictor
+from auvid.models.rollout import multistep_errors, rollout, start_rows
+from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
 
 
 def test_an_oracle_rollout_reproduces_the_trajectory():

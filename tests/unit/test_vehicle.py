@@ -6,9 +6,9 @@ import math
 import numpy as np
 import pytest
 
-from auvid.kinematics import body_to_ned, euler_rate_matrix
-from auvid.simulation import Excitation, random_commands, simulate
-from auvid.vehicle import VehicleModel
+from auvid.physics.kinematics import body_to_ned, euler_rate_matrix
+from auvid.physics.simulation import Excitation, random_commands, simulate
+from auvid.physics.vehicle import VehicleModel
 
 DT, SUBSTEPS = 0.1, 5
 MODEL = VehicleModel()

@@ -4,10 +4,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from auvid.errors import AuvidError
-from auvid.scaling import MinMaxScaler
-from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
-from auvid.windowing import (
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import (
     FEATURE_NAMES,
     make_windows,
     split,
@@ -15,6 +13,8 @@ from auvid.windowing import (
     training_rows,
     window_ends,
 )
+from auvid.errors import AuvidError
+from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
 
 COLUMNS = STATE_NAMES + CONTROL_NAMES
 
@@ -108,7 +108,7 @@ def test_scaler_round_trips(tmp_path):
 
 
 def test_n_train_is_a_count_a_share_or_the_papers_split():
-    from auvid.windowing import train_count
+    from auvid.data.windowing import train_count
 
     assert train_count(4990, "paper", 20) == 4000  # the paper's 4000 of 4990
     assert train_count(3929, "paper", 20) == round(3929 * 4000 / 4990)

@@ -8,24 +8,19 @@ without gradients. Shuffling is seeded, so the same seed gives the same losses a
 """
 
 import math
-import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 import torch
 from torch import nn
 from tqdm import tqdm
 
-from auvid.errors import AuvidError
-from auvid.families import Family, current_states, family_class, one_step_loss
-from auvid.metrics import error_metrics, summarize
-from auvid.model import IdentificationLSTM, LSTMConfig
-from auvid.rollout import Predictor
-from auvid.scaling import MinMaxScaler
-from auvid.windowing import TARGET_NAMES
+from auvid.models.base import Family, current_states, one_step_loss
+from auvid.models.device import pick_device
+from auvid.models.network import IdentificationLSTM, LSTMConfig
+from auvid.models.rollout import Predictor
 
 EVAL_BATCH = 4096
 
@@ -62,36 +57,6 @@ class TrainResult:
     seconds: float = 0.0
     span: tuple[float, float] = (0.0, 0.0)  # wall-clock start and end (time.time())
     val_predictions: np.ndarray | None = None  # of the weights the model holds
-    metrics: dict[str, float] = field(default_factory=dict)  # val_mae, val_mse, val_rmse
-
-
-def device_type(name: str) -> str:
-    """`train.device` resolved without side effects: `auto` is CUDA when present, else the CPU."""
-    if name == "cuda" and not torch.cuda.is_available():
-        raise AuvidError("train.device: cuda, but no CUDA device is available; use auto or cpu")
-    if name == "auto":
-        return "cuda" if torch.cuda.is_available() else "cpu"
-    return name
-
-
-def cpu_threads() -> int:
-    """The torch threads a CPU training here uses: OMP_NUM_THREADS where that is set (Ray sets
-    it to a worker's CPU share), else one per core, at most 8 (the matrices of this model are
-    too small to feed more)."""
-    cores = min(len(os.sched_getaffinity(0)), 8)
-    return max(1, int(os.environ.get("OMP_NUM_THREADS") or cores))
-
-
-def pick_device(name: str) -> torch.device:
-    """The device of `device_type(name)`, set up for training: on the CPU `cpu_threads()`
-    threads; on a GPU the deterministic kernels."""
-    name = device_type(name)
-    if name == "cpu":
-        torch.set_num_threads(cpu_threads())
-    else:  # same seed, same numbers on a GPU too, at some cost in speed
-        torch.backends.cudnn.deterministic = True
-        torch.backends.cudnn.benchmark = False
-    return torch.device(name)
 
 
 def as_tensors(
@@ -139,20 +104,6 @@ def predict_windows(
     """One-step normalised changes (n, 12) for a split of windows, at the model's time step."""
     inputs = windows["inputs"][:, -model.config.time_step :]
     return predictor(model, family)(inputs, current_states(inputs, family.scaler))
-
-
-def split_scores(
-    model: IdentificationLSTM, family: Family, splits: dict[str, dict[str, np.ndarray]]
-) -> dict[str, float]:
-    """Overall, per-group and per-state one-step metrics (`metrics.summarize`) of a model on
-    its val and test splits, where `splits` has them."""
-    span = family.scaler.select(TARGET_NAMES).span
-    out = {}
-    for name in ("val", "test"):
-        if name in splits:
-            predictions = predict_windows(model, family, splits[name])
-            out |= summarize(name, predictions, splits[name]["targets"], span)
-    return out
 
 
 def train_epoch(
@@ -224,8 +175,6 @@ def train_model(
         result.best_epoch = len(result.val_loss)  # fixed epochs: the model holds the last weights
     result.seconds, result.span = time.perf_counter() - start, (started, time.time())
     result.val_predictions = predict_windows(model, family, val)
-    scores = error_metrics(result.val_predictions, val["targets"])
-    result.metrics = {f"val_{name}": value for name, value in scores.items()}
     return result
 
 
@@ -244,33 +193,3 @@ def train_with_bar(
             bar.update()
 
         return train_model(family, config, splits["train"], splits["val"], settings, progress)
-
-
-def save_checkpoint(path: str | Path, model: IdentificationLSTM, family: Family) -> None:
-    """The state dict, the configuration, the family (its kind and what it fitted) and the
-    scaler the model was trained against."""
-    torch.save(
-        {
-            "state_dict": {k: v.cpu() for k, v in model.state_dict().items()},
-            "config": model.config.as_dict(),
-            "scaler": family.scaler.to_dict(),
-            "family": family.to_dict(),
-        },
-        path,
-    )
-
-
-def load_checkpoint(path: str | Path, kind: str | None = None) -> tuple[IdentificationLSTM, Family]:
-    """A checkpoint's model and family; with `kind`, it must be of that family. A checkpoint
-    from before families is the paper's `lstm`."""
-    data = torch.load(path, map_location="cpu", weights_only=True)
-    spec = data.get("family", {"kind": "lstm", "dt": None})
-    if kind is not None and spec["kind"] != kind:
-        raise AuvidError(
-            f"{path}: a {spec['kind']!r} checkpoint where a {kind!r} one is expected; "
-            "point to the right model file or rebuild it (dvc repro)"
-        )
-    family = family_class(spec["kind"]).from_dict(spec, MinMaxScaler.from_dict(data["scaler"]))
-    model = family.build(LSTMConfig(**data["config"]))
-    model.load_state_dict(data["state_dict"])
-    return model, family

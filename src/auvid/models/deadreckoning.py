@@ -8,10 +8,10 @@ re-measured (a `rollout` predictor that reads only the state it is given).
 
 import numpy as np
 
-from auvid.kinematics import body_to_ned, euler_rate_matrix
-from auvid.rollout import Predictor
-from auvid.scaling import MinMaxScaler
-from auvid.windowing import TARGET_NAMES
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import TARGET_NAMES
+from auvid.models.rollout import Predictor
+from auvid.physics.kinematics import body_to_ned, euler_rate_matrix
 
 
 def dr_change(states: np.ndarray, dt: float) -> np.ndarray:

@@ -21,17 +21,17 @@ from pathlib import Path
 import pandas as pd
 from tqdm import tqdm
 
+from auvid.data.scaling import MinMaxScaler
 from auvid.errors import AuvidError
-from auvid.families import Family
-from auvid.model import LSTMConfig
+from auvid.hpo.qlearning import Grid
+from auvid.hpo.trialcache import Trial, TrialCache, store_training, trial_cache
+from auvid.models.base import Family
+from auvid.models.lstm import LSTMFamily
+from auvid.models.network import LSTMConfig
+from auvid.models.training import TrainResult, TrainSettings, train_model, train_settings
 from auvid.params import Params
-from auvid.qlearning import Grid
-from auvid.scaling import MinMaxScaler
-from auvid.search import store_training
+from auvid.physics.vehicle import STATE_GROUPS
 from auvid.tracking import close_parent, open_parent
-from auvid.training import TrainResult, TrainSettings, train_model, train_settings
-from auvid.trialcache import Trial, TrialCache, trial_cache
-from auvid.vehicle import STATE_GROUPS
 
 COLUMNS = ["n_n1", "n_n2", "batch_size", "time_step", "seed"]
 SCORES = [f"{s}_mse{g}" for s in ("val", "test") for g in ["", *(f"_{g}" for g in STATE_GROUPS)]]
@@ -82,7 +82,9 @@ def build_table(
     training (the rows of other provenances kept); returns this provenance's rows."""
     import ray
 
-    family = Family.fit(splits["train"], scaler, params.prepare.dt)
+    family = LSTMFamily.fit(
+        splits["train"], scaler, params.prepare.dt, max(params.search.space.time_step)
+    )
     grid = Grid(params.search.space.model_dump())
     done = read_table(out)
     rows = dict(zip(done["key"], done.to_dict("records"), strict=True))  # every row, kept

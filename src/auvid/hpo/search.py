@@ -19,22 +19,23 @@ import numpy as np
 import pandas as pd
 from tqdm import tqdm
 
+from auvid.data.scaling import MinMaxScaler
 from auvid.errors import AuvidError
-from auvid.families import Family
-from auvid.model import LSTMConfig
+from auvid.hpo.qlearning import AgentSettings, Grid, QSearch, Step, run
+from auvid.hpo.trialcache import (
+    Trial,
+    TrialCache,
+    digest,
+    state_folder,
+    store_training,
+    trial_cache,
+)
+from auvid.models.lstm import LSTMFamily
+from auvid.models.network import LSTMConfig
+from auvid.models.training import train_model, train_settings
 from auvid.outputs import write_json
 from auvid.params import Params, Search
-from auvid.qlearning import AgentSettings, Grid, QSearch, Step, run
-from auvid.scaling import MinMaxScaler
-from auvid.tracking import add_artifacts, close_parent, log_step, log_training, open_parent
-from auvid.training import (
-    TrainResult,
-    save_checkpoint,
-    split_scores,
-    train_model,
-    train_settings,
-)
-from auvid.trialcache import Trial, TrialCache, digest, state_folder, trial_cache
+from auvid.tracking import add_artifacts, close_parent, log_step, open_parent
 
 
 @dataclass
@@ -77,7 +78,9 @@ def run_search(
     MLflow run (never by the search)."""
     train = params.train
     settings = train_settings(params)
-    family = Family.fit(splits["train"], scaler, params.prepare.dt)
+    family = LSTMFamily.fit(
+        splits["train"], scaler, params.prepare.dt, max(params.search.space.time_step)
+    )
     state_dir = Path(state_dir or state_folder())
     cache = trial_cache(train, params.seed, family, splits, state_dir)
     key = digest({"search": params.search.model_dump(), **cache.context})
@@ -138,44 +141,6 @@ def run_search(
     bar.close()
     seconds = earlier + time.perf_counter() - start
     return SearchOutcome(agent, rows, trials, cache, checkpoint, parent, seconds, trained_now)
-
-
-def store_training(
-    cache: TrialCache,
-    family: Family,
-    config: LSTMConfig,
-    result: TrainResult,
-    splits: dict[str, dict[str, np.ndarray]],
-    tags: dict[str, str],
-    parent_run_id: str,
-) -> Trial:
-    """A finished training into the trial cache (checkpoint, then the record) and MLflow (a run
-    nested under the search's or the table's, with the training's own start and end)."""
-    save_checkpoint(cache.model_path(config), result.model, family)
-    scores = split_scores(result.model, family, splits)
-    run_id = log_training(
-        config.label,
-        config.as_dict() | cache.context,
-        {"train_loss": result.train_loss, "val_loss": result.val_loss},
-        scores | {"train_seconds": result.seconds, "best_epoch": result.best_epoch},
-        [],
-        result.span,
-        tags=tags,
-        parent_run_id=parent_run_id,
-    )
-    trial = Trial(
-        config=config.as_dict(),
-        train_loss=result.train_loss,
-        val_loss=result.val_loss,
-        metrics=result.metrics,
-        best_epoch=result.best_epoch,
-        seconds=result.seconds,
-        run_id=run_id,
-        parent_run_id=parent_run_id,
-        scores=scores,
-    )
-    cache.put(config, trial)
-    return trial
 
 
 def finish(outcome: SearchOutcome, artifacts: list[Path], model: Path) -> None:

@@ -6,7 +6,7 @@ import pandas as pd
 
 from auvid.errors import AuvidError
 from auvid.params import Faults
-from auvid.vehicle import STATE_NAMES
+from auvid.physics.vehicle import STATE_NAMES
 
 
 def inject_faults(

@@ -16,7 +16,7 @@ from auvid.errors import AuvidError
 from auvid.params import Change as ChangeParams
 from auvid.params import Noise as NoiseParams
 from auvid.params import Simulate as SimulateParams
-from auvid.vehicle import CONTROL_NAMES, STATE_GROUPS, STATE_NAMES, Sailfish, VehicleModel
+from auvid.physics.vehicle import CONTROL_NAMES, STATE_GROUPS, STATE_NAMES, Sailfish, VehicleModel
 
 CHANGED_STREAM = (
     3  # a seed's random stream of its changed-vehicle trial (after ident, test, faults)

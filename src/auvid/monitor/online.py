@@ -31,22 +31,20 @@ import numpy as np
 import pandas as pd
 import torch
 
-from auvid.cleaning import clean_log
-from auvid.families import Family
-from auvid.hybrid import HybridFamily
-from auvid.model import IdentificationLSTM
-from auvid.outputs import staged_files
-from auvid.params import Monitor, Prepare
-from auvid.reference import RidgeOneStep
-from auvid.rollout import Predictor, multistep_errors, rollout, start_rows
-from auvid.training import (
-    load_checkpoint,
+from auvid.data.cleaning import clean_log
+from auvid.data.windowing import TARGET_NAMES, load_windows, make_windows
+from auvid.models.base import Family
+from auvid.models.checkpoint import load_checkpoint
+from auvid.models.network import IdentificationLSTM
+from auvid.models.rollout import Predictor, multistep_errors, rollout, start_rows
+from auvid.models.training import (
     make_optimiser,
     predict_windows,
     predictor,
     train_epoch,
 )
-from auvid.windowing import TARGET_NAMES, load_windows, make_windows
+from auvid.outputs import staged_files
+from auvid.params import Monitor, Prepare
 
 EVENTS = ["t", "event", "score", "score_before", "since", "seconds"]  # events.csv
 DRIFT_START_EVERY = 5  # rows between rollout starts: neighbouring rollouts are nearly the same
@@ -164,14 +162,15 @@ def fine_tune(
     cfg: Monitor,
     seed: int,
 ) -> tuple[Model, list[float], int]:
-    """A re-identified copy of the model: for a family with a linear part (the hybrid's
-    structured ridge), that part is first corrected by a ridge fit of the model's one-step
-    residual on the new windows; then the network trains on from its weights for `cfg.epochs`
-    on the new windows plus `cfg.original_share` as many of the original training arrays
-    (inputs, targets). Returns it, its epoch losses and the number of original samples mixed in."""
-    family, network = copy.copy(model.family), copy.deepcopy(model.network)
-    if isinstance(family, HybridFamily) and cfg.ridge_alpha is not None:
-        family.base = linear_correction(network, family, windows, model.time_step, cfg.ridge_alpha)
+    """A re-identified copy of the model: the family first re-identified in closed form
+    (`Family.refit`: the hybrid's structured ridge corrected by a ridge fit of the model's
+    one-step residual on the new windows; nothing for the paper's LSTM); then the network
+    trains on from its weights for `cfg.epochs` on the new windows plus `cfg.original_share` as
+    many of the original training arrays (inputs, targets). Returns it, its epoch losses and
+    the number of original samples mixed in."""
+    family, network = model.family, copy.deepcopy(model.network)
+    if cfg.ridge_alpha is not None:
+        family = family.refit(network, windows, model.time_step, cfg.ridge_alpha)
     x_new, y_new = family.training_arrays(windows, model.time_step)
     rng = np.random.default_rng(seed)
     count = min(len(original[0]), round(cfg.original_share * len(x_new)))
@@ -188,25 +187,6 @@ def fine_tune(
     ]
     network.eval()
     return Model(network, family, model.channel_mse, model.drift_m), losses, count
-
-
-@torch.no_grad()
-def linear_correction(
-    network: IdentificationLSTM,
-    family: HybridFamily,
-    windows: dict[str, np.ndarray],
-    time_step: int,
-    alpha: float,
-) -> dict[str, list]:
-    """The hybrid's linear part plus a ridge fit of the model's one-step residual on `windows`:
-    closed form, and with a strong penalty it shifts the dynamics the new data show without
-    following their noise."""
-    inputs = family.inputs(windows["inputs"][:, -time_step:])
-    network.eval()
-    residual = family.targets(windows) - family.forward(network, torch.from_numpy(inputs)).numpy()
-    fit = RidgeOneStep(alpha).fit(inputs, residual).linear()
-    old = family.base or {"weights": np.zeros_like(fit["weights"]), "bias": np.zeros(6)}
-    return {k: (np.asarray(old[k]) + np.asarray(fit[k])).tolist() for k in ("weights", "bias")}
 
 
 def replay(

@@ -1,10 +1,10 @@
-"""Reference predictors that any identification must beat, on the same windows as the LSTM."""
+"""Ridge (linear least squares) and zero-change predictors: the references any identification must
+beat, on the same windows as the networks, and the hybrid's linear base."""
 
 import numpy as np
 
-from auvid.families import Family
-from auvid.metrics import summarize
-from auvid.rollout import Predictor
+from auvid.models.base import Family
+from auvid.models.rollout import Predictor
 
 
 def zero_change(inputs: np.ndarray, n_targets: int = 12) -> np.ndarray:
@@ -35,28 +35,6 @@ class RidgeOneStep:
     def predict(self, inputs: np.ndarray) -> np.ndarray:
         x = inputs.reshape(len(inputs), -1).astype(np.float64)
         return ((x - self.x_mean) @ self.weights + self.y_mean).astype(np.float32)
-
-
-def reference_metrics(
-    splits: dict[str, dict[str, np.ndarray]], time_step: int, alpha: float, span: np.ndarray
-) -> dict[str, float]:
-    """Overall and per-group metrics of the zero-change and the ridge predictor (fitted on
-    `splits["train"]`, windows of `time_step`) on every other split, keys suffixed with
-    `_zero_change` and `_linear` (e.g. `val_mse_linear`, `val_mse_attitude_zero_change`)."""
-    train = splits["train"]
-    ridge = RidgeOneStep(alpha).fit(train["inputs"][:, -time_step:], train["targets"])
-    out = {}
-    for split, windows in splits.items():
-        if split == "train":
-            continue
-        predictions = {
-            "zero_change": zero_change(windows["inputs"]),
-            "linear": ridge.predict(windows["inputs"][:, -time_step:]),
-        }
-        for name, pred in predictions.items():
-            scores = summarize(split, pred, windows["targets"], span)
-            out |= {f"{k}_{name}": v for k, v in scores.items() if "_rmse_" not in k}
-    return out
 
 
 def ridge_predictor(

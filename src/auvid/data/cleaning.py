@@ -21,11 +21,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from auvid.data.logformat import LOG_COLUMNS, read_log
 from auvid.errors import AuvidError
-from auvid.kinematics import body_to_ned, euler_rate_matrix
-from auvid.logformat import LOG_COLUMNS, read_log
 from auvid.params import Prepare
-from auvid.vehicle import CONTROL_NAMES, STATE_GROUPS, STATE_NAMES
+from auvid.physics.kinematics import body_to_ned, euler_rate_matrix
+from auvid.physics.vehicle import CONTROL_NAMES, STATE_GROUPS, STATE_NAMES
 
 ON_GRID = 0.25  # a sample within this fraction of dt of a grid time is a reading of that time
 GROUP_OF = {n: g for g, names in STATE_GROUPS.items() for n in names}  # state -> its group

@@ -13,10 +13,10 @@ import numpy as np
 import pandas as pd
 from numpy.lib.stride_tricks import sliding_window_view
 
+from auvid.data.scaling import MinMaxScaler
 from auvid.errors import AuvidError
-from auvid.kinematics import wrap_angle
-from auvid.scaling import MinMaxScaler
-from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
+from auvid.physics.kinematics import wrap_angle
+from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
 
 FEATURE_NAMES = STATE_NAMES[3:] + CONTROL_NAMES
 TARGET_NAMES = STATE_NAMES

@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 from auvid.errors import AuvidError
-from auvid.qlearning import AgentSettings, Grid, QSearch
+from auvid.hpo.qlearning import AgentSettings, Grid, QSearch
 
 REBUILD = "rebuild it with `dvc repro benchmarks/hpo/dvc.yaml`"
 

@@ -7,7 +7,6 @@ the last hidden state to the 12 state changes. The four hyperparameters travel a
 
 from dataclasses import asdict, dataclass
 
-import numpy as np
 import torch
 from torch import nn
 
@@ -28,11 +27,6 @@ class LSTMConfig:
 
     def as_dict(self) -> dict[str, int]:
         return asdict(self)
-
-
-def random_config(grid: dict[str, list[int]], rng: np.random.Generator) -> LSTMConfig:
-    """A configuration drawn uniformly from a grid such as `search.space`."""
-    return LSTMConfig(**{name: int(rng.choice(values)) for name, values in grid.items()})
 
 
 class IdentificationLSTM(nn.Module):

@@ -16,9 +16,9 @@ from collections.abc import Callable
 import numpy as np
 import pandas as pd
 
-from auvid.scaling import MinMaxScaler
-from auvid.vehicle import STATE_NAMES
-from auvid.windowing import FEATURE_NAMES, TARGET_NAMES, state_changes
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES, state_changes
+from auvid.physics.vehicle import STATE_NAMES
 
 Predictor = Callable[[np.ndarray, np.ndarray], np.ndarray]
 N_INPUT_STATES = 9  # phi..r: the states among the features

@@ -13,6 +13,7 @@ ridge model (`base`: it learns what the linear model misses), and a multi-step t
 of system identification), which sees the slow drift that a one-step loss drowns in noise.
 """
 
+import copy
 import hashlib
 import json
 
@@ -21,11 +22,11 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from auvid.families import Family
-from auvid.kinematics import pose_step
-from auvid.reference import RidgeOneStep
-from auvid.scaling import MinMaxScaler
-from auvid.windowing import FEATURE_NAMES, TARGET_NAMES
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES
+from auvid.models.base import Family
+from auvid.models.ridge import RidgeOneStep
+from auvid.physics.kinematics import pose_step
 
 VELOCITIES = slice(6, 12)  # u v w p q r among the 12 states
 
@@ -62,9 +63,9 @@ class HybridFamily(Family):
         train: dict[str, np.ndarray],
         scaler: MinMaxScaler,
         dt: float,
+        time_step: int,
         rollout_steps: int = 1,
         base_alpha: float | None = None,
-        time_step: int | None = None,
     ) -> "HybridFamily":
         """Targets standardised per channel on the training windows, so each counts alike; with
         `base_alpha`, the structured ridge model (windows of `time_step`) as the base."""
@@ -77,6 +78,12 @@ class HybridFamily(Family):
             ridge = RidgeOneStep(base_alpha).fit(inputs, family.targets(train))
             family.base = ridge.linear()
         return family
+
+    @classmethod
+    def options(cls, params) -> dict:
+        cfg = params.hybrid
+        base_alpha = params.common.ridge_alpha if cfg.residual else None
+        return {"rollout_steps": cfg.rollout_steps, "base_alpha": base_alpha}
 
     def inputs(self, windows: np.ndarray) -> np.ndarray:
         lo, span = self.features.minimum[:2], self.features.span[:2]
@@ -106,6 +113,22 @@ class HybridFamily(Family):
             return self.changes(outputs, states)
 
         return predict
+
+    @torch.no_grad()
+    def refit(
+        self, model: nn.Module, windows: dict[str, np.ndarray], time_step: int, alpha: float
+    ) -> "HybridFamily":
+        """A copy whose linear part is the old one plus a ridge fit of the model's one-step
+        residual on `windows`: closed form, and with a strong penalty it shifts the dynamics the
+        new data show without following their noise."""
+        inputs = self.inputs(windows["inputs"][:, -time_step:])
+        model.eval()
+        residual = self.targets(windows) - self.forward(model, torch.from_numpy(inputs)).numpy()
+        fit = RidgeOneStep(alpha).fit(inputs, residual).linear()
+        old = self.base or {"weights": np.zeros_like(fit["weights"]), "bias": np.zeros(6)}
+        family = copy.copy(self)
+        family.base = {k: (np.asarray(old[k]) + np.asarray(fit[k])).tolist() for k in old}
+        return family
 
     def to_dict(self) -> dict:
         return super().to_dict() | {

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 
 from auvid.errors import AuvidError
-from auvid.hpobench import median_differences, regrets
+from auvid.hpo.hpobench import median_differences, regrets
 
 # The paper's published numbers (Tables 4-6), shown beside the reproduction.
 PAPER_TABLE4 = [
@@ -425,7 +425,7 @@ def settings(params, baseline: dict, search: dict, hybrid: dict, details: dict, 
     items = [
         f"seed {params.seed}; data: `{params.prepare.source}`, dt {params.prepare.dt} s",
         f"windows: {params.window.n_train} train, the rest of the identification log validate; "
-        f"longest time step {max(params.search.space.time_step)}",
+        f"longest time step {params.window.length}",
         f"training: {train.epochs} epochs, Adam lr {train.learning_rate}, "
         f"patience {train.patience}",
         f"unoptimised network {details['unoptimized']['configuration']}: "
@@ -442,8 +442,8 @@ def settings(params, baseline: dict, search: dict, hybrid: dict, details: dict, 
         f"{'residual on the structured ridge' if params.hybrid.residual else 'no base model'}; "
         f"{hybrid['train_seconds']:.0f} s of training; ridge references at time step "
         f"{details['ridge']['configuration'].split()[-1]}, alpha "
-        f"{params.train_baseline.ridge_alpha:g}",
-        f"multi-step horizons {params.evaluate.horizons}; figures show "
+        f"{params.common.ridge_alpha:g}",
+        f"multi-step horizons {params.common.horizons}; figures show "
         f"{params.report.stretch_s[0]:g}-{params.report.stretch_s[1]:g} s of the {split}",
     ]
     if "noise_floor_mse" in baseline:

@@ -16,14 +16,14 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import TARGET_NAMES, load_windows, state_changes
 from auvid.errors import AuvidError
-from auvid.families import current_states
-from auvid.metrics import headline, summarize
+from auvid.evaluation.metrics import headline, summarize
+from auvid.models.base import current_states
+from auvid.models.rollout import Predictor, multistep_errors, rollout, start_rows
 from auvid.outputs import staged_files
-from auvid.rollout import Predictor, multistep_errors, rollout, start_rows
-from auvid.scaling import MinMaxScaler
-from auvid.vehicle import STATE_NAMES
-from auvid.windowing import TARGET_NAMES, load_windows, state_changes
+from auvid.physics.vehicle import STATE_NAMES
 
 FILES = (
     "metrics.json",
@@ -110,7 +110,7 @@ def score(
         starts = start_rows(tables[split], win["t"], longest, window_length)
         if len(starts) == 0:
             raise AuvidError(
-                f"evaluate.horizons: no {split} window leaves room for {longest} steps ahead "
+                f"common.horizons: no {split} window leaves room for {longest} steps ahead "
                 f"({len(tables[split])} rows); shorten the longest horizon"
             )
         path, changes = rollout(predict, tables[split], scaler, starts, longest, time_step)

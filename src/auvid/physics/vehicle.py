@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from auvid.kinematics import body_to_ned, euler_rate_matrix
+from auvid.physics.kinematics import body_to_ned, euler_rate_matrix
 
 STATE_NAMES = ("x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
 CONTROL_NAMES = ("n", "delta_r", "delta_s")

@@ -16,13 +16,17 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from auvid import training
-from auvid.families import Family
-from auvid.model import LSTMConfig
+from auvid.evaluation.metrics import error_metrics
+from auvid.evaluation.onestep import split_scores
+from auvid.models import device
+from auvid.models.base import Family
+from auvid.models.checkpoint import save_checkpoint
+from auvid.models.network import LSTMConfig
+from auvid.models.training import TrainResult
 from auvid.outputs import write_json
 from auvid.params import Train
-from auvid.sources import import_closure
-from auvid.tracking import project_root
+from auvid.sources import PACKAGE, import_closure
+from auvid.tracking import log_training, project_root
 
 
 def state_folder() -> Path:
@@ -45,12 +49,13 @@ def data_fingerprint(*splits: dict[str, np.ndarray]) -> str:
 
 
 def code_fingerprint() -> str:
-    """A hash of the code a cached training and its scores depend on (the trainer and every
-    auvid module it imports: network, families, metrics...) and the torch version: a change to
-    any makes every cached training stale."""
-    trainer = Path(training.__file__)
-    modules = sorted(import_closure(trainer) | {"training"})
-    sources = [(trainer.parent / f"{name}.py").read_bytes() for name in modules]
+    """A hash of the code a cached training and its scores depend on (the trainer, the scoring
+    and every auvid module they import: network, families, metrics...) and the torch version: a
+    change to any makes every cached training stale."""
+    modules = {"models/training", "models/families", "evaluation/onestep"}
+    for name in list(modules):
+        modules |= import_closure(PACKAGE / f"{name}.py")
+    sources = [(PACKAGE / f"{name}.py").read_bytes() for name in sorted(modules)]
     return hashlib.sha256(b"".join(sources) + torch.__version__.encode()).hexdigest()[:20]
 
 
@@ -114,16 +119,55 @@ def trial_cache(
 ) -> TrialCache:
     """The cache of the trainings with these settings and seed on these windows (train and val
     train and select; test is scored and stored). `threads`: the torch threads the trainings
-    run with, by default this process's (`training.cpu_threads`); on a GPU none."""
-    device = training.device_type(train.device)
+    run with, by default this process's (`device.cpu_threads`); on a GPU none."""
+    kind = device.device_type(train.device)
     context = train.model_dump() | {
         "seed": seed,
-        "device": device,
+        "device": kind,
         # 1, 2 threads give bit-identical trainings here, 8 do not (docs/definitions.md)
-        "threads": (threads or training.cpu_threads()) if device == "cpu" else None,
+        "threads": (threads or device.cpu_threads()) if kind == "cpu" else None,
         "family": family.settings(),
         "code": code_fingerprint(),
         "test": data_fingerprint(splits["test"]) if "test" in splits else None,
     }
     fingerprint = data_fingerprint(splits["train"], splits["val"])
     return TrialCache(Path(folder or state_folder()) / "trials", fingerprint, context)
+
+
+def store_training(
+    cache: TrialCache,
+    family: Family,
+    config: LSTMConfig,
+    result: TrainResult,
+    splits: dict[str, dict[str, np.ndarray]],
+    tags: dict[str, str],
+    parent_run_id: str,
+) -> Trial:
+    """A finished training into the trial cache (checkpoint, then the record) and MLflow (a run
+    nested under the search's or the table's, with the training's own start and end)."""
+    save_checkpoint(cache.model_path(config), result.model, family)
+    scores = split_scores(result.model, family, splits)
+    objective = error_metrics(result.val_predictions, splits["val"]["targets"])
+    run_id = log_training(
+        config.label,
+        config.as_dict() | cache.context,
+        {"train_loss": result.train_loss, "val_loss": result.val_loss},
+        scores | {"train_seconds": result.seconds, "best_epoch": result.best_epoch},
+        [],
+        result.span,
+        tags=tags,
+        parent_run_id=parent_run_id,
+    )
+    trial = Trial(
+        config=config.as_dict(),
+        train_loss=result.train_loss,
+        val_loss=result.val_loss,
+        metrics={f"val_{name}": value for name, value in objective.items()},
+        best_epoch=result.best_epoch,
+        seconds=result.seconds,
+        run_id=run_id,
+        parent_run_id=parent_run_id,
+        scores=scores,
+    )
+    cache.put(config, trial)
+    return trial

@@ -8,7 +8,7 @@ Keys: `<split>_<metric>[_<group or state>]`, e.g. `val_mse`, `val_mse_attitude`,
 
 import numpy as np
 
-from auvid.vehicle import STATE_GROUPS, STATE_NAMES
+from auvid.physics.vehicle import STATE_GROUPS, STATE_NAMES
 
 
 def error_metrics(pred: np.ndarray, target: np.ndarray) -> dict[str, float]:

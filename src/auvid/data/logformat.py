@@ -15,7 +15,7 @@ import pandas as pd
 import pandera.pandas as pa
 
 from auvid.errors import AuvidError
-from auvid.vehicle import CONTROL_NAMES, STATE_NAMES
+from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
 
 LOG_COLUMNS = ("t", *STATE_NAMES, *CONTROL_NAMES)
 ANGLE_COLUMNS = ("phi", "theta", "psi", "p", "q", "r", "delta_r", "delta_s")
