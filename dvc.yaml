@@ -405,7 +405,10 @@ stages:
       - src/auvid/hpo/qlearning.py
       - src/auvid/outputs.py
       - src/auvid/params.py
-      - src/auvid/report/document.py
+      - src/auvid/report/figures.py
+      - src/auvid/report/reading.py
+      - src/auvid/report/sections.py
+      - src/auvid/report/tables.py
     params:
       - seed
       - common

@@ -15,8 +15,10 @@ from stage_scripts import STAGE_ARGS, compare, monitor, prepare, report, window
 from auvid.errors import AuvidError, run_stage
 from auvid.hpo.hpobench import median_differences
 from auvid.params import load_params
-from auvid.report import document as rp
-from auvid.report.document import STATE_FIGURES, reduction
+from auvid.report import reading as rp
+from auvid.report import sections
+from auvid.report.figures import STATE_FIGURES
+from auvid.report.reading import reduction
 
 FIGURES = {
     "fig07_baseline_loss.png",
@@ -257,7 +259,7 @@ def hpo_outputs(agent_shift: float, baseline_best: bool = False) -> dict[str, pd
 def worth(hpo: dict, search_mse: float, field: bool = False) -> str:
     hpo = {name: frame.reset_index() for name, frame in hpo.items()}
     run = rp.SearchRun(WINNER, BASELINE, 1e-5, search_mse, field)
-    return "\n".join(rp.search_worth_section(hpo, run))
+    return "\n".join(sections.search_worth_section(hpo, run))
 
 
 def test_the_reading_says_when_the_search_loses_to_the_baseline():
@@ -313,7 +315,7 @@ def test_the_reading_says_by_how_much_the_agent_wins():
 
 def test_without_the_replay_the_section_says_how_to_make_it():
     run = rp.SearchRun(WINNER, BASELINE, 1e-5, 0.9e-5, False)
-    text = "\n".join(rp.search_worth_section(None, run))
+    text = "\n".join(sections.search_worth_section(None, run))
     assert "python benchmarks/hpo/replay.py" in text and "10.0% lower" in text
 
 

@@ -1,0 +1,218 @@
+"""The report's sections in their order (Sec. 4): REPORT.md as Markdown lines, each section
+put together from the tables (tables.py), the computed sentences (reading.py) and the links to
+the figures (figures.py); and the replay of the optimizers (benchmarks/hpo/) that the section
+"Is the search worth it?" reads."""
+
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+from auvid.errors import AuvidError
+from auvid.hpo.hpobench import median_differences, regrets
+from auvid.params import Monitor, Params
+from auvid.report.figures import figure_links
+from auvid.report.reading import (
+    AGENT,
+    GROUPS_NOTE,
+    HPO_KEYS,
+    RIVALS,
+    SearchRun,
+    SplitName,
+    change,
+    differences_note,
+    field_label,
+    improvement_sentence,
+    intro,
+    monitor_intro,
+    rank_lines,
+    search_reading,
+    search_run,
+    settings,
+    table4_note,
+)
+from auvid.report.tables import (
+    METHODS,
+    METRICS,
+    PAPER_TABLE5,
+    PAPER_TABLE6,
+    PAPER_TABLE6_NOTE,
+    differences_table,
+    fmt,
+    group_table,
+    markdown,
+    method_table,
+    monitor_table,
+    multistep_table,
+    table4,
+)
+
+
+def document(
+    params: Params,
+    split: SplitName,
+    *,
+    stages: pd.DataFrame,
+    details: dict,
+    multistep: pd.DataFrame,
+    baseline: dict,
+    search: dict,
+    best: dict,
+    hybrid: dict,
+    monitor: dict,
+    hpo: dict[str, pd.DataFrame] | None,
+) -> list[str]:
+    """REPORT.md's lines, section by section: Tables 4, 5 and (a field log) 6, the per-group and
+    multi-step errors, the monitor, "Is the search worth it?", the figures and the settings."""
+    field = params.prepare.source != "simulated"
+    lines = ["# auvid report", "", intro(params, field), ""]
+    lines += ["## Table 4. Results of LSTM hyperparameter optimization (validation)", ""]
+    lines += [table4(stages), "", table4_note(search), ""]
+    lines += table5_sections(details, split, baseline.get("noise_floor_mse"))
+    if field:
+        lines += table6_section(details, params.prepare.source)
+    lines += accuracy_sections(details, multistep, split.short)
+    lines += monitor_section(params.monitor, monitor)
+    lines += search_worth_section(hpo, search_run(details, best, baseline, search, field))
+    lines += ["## Figures", "", *figure_links(field), ""]
+    lines += ["## Settings of this run", ""]
+    lines += [settings(params, baseline, search, hybrid, details, split.short), ""]
+    dump = yaml.safe_dump(params.model_dump(), sort_keys=False).strip()
+    return lines + ["```yaml", dump, "```", ""]
+
+
+def method_values(details: dict, split: str) -> dict[str, dict[str, float]]:
+    """Table 5's values on `split` (val or test): method -> metric -> value."""
+    return {m: {k: details[key][f"{split}_{k}"] for k in METRICS} for m, key in METHODS.items()}
+
+
+def table5_sections(details: dict, split: SplitName, floor: float | None) -> list[str]:
+    """Table 5 on the validation split (beside the paper's) and on the test split, each with
+    the paper's improvement sentence and the hybrid's."""
+    lines = []
+    for part, title in [("val", "validation split (as the paper)"), ("test", split.title)]:
+        values = method_values(details, part)
+        paper = PAPER_TABLE5 if part == "val" else None
+        lines += [f"## Table 5. Error comparison of different methods: {title}", ""]
+        lines += [method_table(values, paper, floor), ""]
+        lines += [improvement_sentence(values, "Optimized method", ["Unoptimized", "DR"]), ""]
+        hybrid_vs = ["Optimized method", "DR", "Ridge", "Ridge, physics-structured"]
+        lines += [improvement_sentence(values, "Hybrid (physics-structured)", hybrid_vs), ""]
+    return lines
+
+
+def table6_section(details: dict, source: str) -> list[str]:
+    """Table 6, for a field log: the proposed method and DR on validation, beside the paper's."""
+    val = method_values(details, "val")
+    values = {
+        "Proposed method": val["Optimized method"],
+        "DR": val["DR"],
+        "Hybrid (physics-structured)": val["Hybrid (physics-structured)"],
+    }
+    lines = ["## Table 6. Error comparison on the field log (validation)", ""]
+    lines += [field_label(source), ""]
+    lines += [method_table(values, PAPER_TABLE6), "", PAPER_TABLE6_NOTE, ""]
+    return lines + [improvement_sentence(values, "Proposed method", ["DR"]), ""]
+
+
+def accuracy_sections(details: dict, multistep: pd.DataFrame, split: str) -> list[str]:
+    """The per-group and multi-step sections on the test split, named `split`, against the
+    recorded states and, for a simulated log, against the truth."""
+    truth = "test_truth_mse" in details["dr"]
+    lines = [f"## One-step MSE per state group ({split})", "", GROUPS_NOTE, ""]
+    lines += ["Against the recorded states:", "", group_table(details, "test"), ""]
+    if truth:
+        lines += ["Against the truth:", "", group_table(details, "test", "_truth"), ""]
+    lines += [f"## Multi-step error ({split})", "", "Against the recorded states:", ""]
+    lines += [multistep_table(multistep, "test"), ""]
+    if truth:
+        lines += ["Against the truth:", "", multistep_table(multistep, "test", "truth"), ""]
+    return lines
+
+
+def monitor_section(cfg: Monitor, metrics: dict) -> list[str]:
+    """The report's Monitoring section: what was checked and its figures, or why nothing was."""
+    lines = ["## Monitoring: online accuracy check and re-identification", ""]
+    if "nothing_checked" in metrics:
+        return [*lines, f"The monitor checked nothing: {metrics['nothing_checked']}.", ""]
+    lines += [monitor_intro(cfg), "", monitor_table(metrics), ""]
+    return [*lines, "![monitor](figures/monitor.png)", ""]
+
+
+HPO_FILES = ("spread.csv", "summary.csv", "repeats.csv")  # what replay.py writes and this reads
+
+
+def load_hpo(folder: str | Path) -> dict[str, pd.DataFrame] | None:
+    """The replay's spread, summary and repeats (benchmarks/hpo/), or None without one of them."""
+    paths = {name.removesuffix(".csv"): Path(folder) / name for name in HPO_FILES}
+    if not all(path.exists() for path in paths.values()):
+        return None
+    return {name: pd.read_csv(path) for name, path in paths.items()}
+
+
+def search_worth_section(hpo: dict[str, pd.DataFrame] | None, run: SearchRun) -> list[str]:
+    """ "Is the search worth it?": this run's gain over the baseline, then the replay of the
+    optimizers on the exhaustive table (benchmarks/hpo/), its seed spread, the ranks of this
+    run's winner and baseline there (only where the run's data is the table's) and the
+    bootstrapped differences. Without the replay's files, how to make them."""
+    data = "the field log" if run.field else "the simulated AUV"
+    lines = ["## Is the search worth it?", ""]
+    lines += [
+        f"In this run ({data}) the search's winner {run.winner} has "
+        f"{f'a val MSE {change(run.gain)} than' if run.gain else 'the same val MSE as'} the "
+        f"unoptimised baseline {run.baseline}'s "
+        f"({fmt(run.baseline_mse)} to {fmt(run.search_mse)}).",
+        "",
+    ]
+    if hpo is None:
+        return lines + [
+            f"The exhaustive table's replay is not there ({', '.join(HPO_FILES)} in "
+            "benchmarks/hpo/): `dvc repro benchmarks/hpo/dvc.yaml`, then `python "
+            'benchmarks/hpo/replay.py` (README, "Is the search worth it?").',
+            "",
+        ]
+    spread = hpo["spread"].set_index(HPO_KEYS)
+    where = "the simulated AUV's exhaustive table" if run.field else "the exhaustive table"
+    lines += [f"### Optimizers replayed on {where}", ""]
+    if run.field:
+        lines += [
+            "This part rests on other data than this run's: the table was built on the "
+            "simulated AUV (`prepare.source: simulated`), so it compares the optimizers on that "
+            "landscape, and this run's winner and baseline are not looked up in it.",
+            "",
+        ]
+    lines += [
+        f"The exhaustive table `benchmarks/hpo/table.csv`: {len(spread)} configurations x "
+        f"{int(spread['count'].max())} seeds at the `train` settings "
+        "(`dvc repro benchmarks/hpo/dvc.yaml`), and its replay (`python "
+        "benchmarks/hpo/replay.py`): each optimizer sees one seed's val MSE per configuration, "
+        "regret is on the seed mean, 0 for the best configuration and 1 for the grid's median.",
+        "",
+        markdown(hpo["summary"].round(3)),
+        "",
+        "![regret curves](../benchmarks/hpo/regret.png)",
+        "",
+        f"- Seed-to-seed spread of the val MSE (std / mean), median over configurations: "
+        f"{(spread['std'] / spread['mean']).median():.1%}.",
+    ]
+    if not run.field:
+        lines += rank_lines(spread, run)
+    differences = hpo_differences(hpo["repeats"], spread, run)
+    lines += ["", differences_note(hpo["repeats"]), "", differences_table(differences), ""]
+    return lines + [search_reading(spread, differences, run), ""]
+
+
+def hpo_differences(repeats: pd.DataFrame, spread: pd.DataFrame, run: SearchRun) -> pd.DataFrame:
+    """The improved agent's median regret minus random search's, TPE's and (where the run's
+    data is the table's) the baseline configuration's regret, with bootstrap intervals."""
+    missing = sorted({AGENT, *RIVALS.values()} - set(repeats["optimizer"]))
+    if missing:
+        raise AuvidError(
+            f"benchmarks/hpo/repeats.csv: no rows of the optimizer {', '.join(missing)}; "
+            "rerun `python benchmarks/hpo/replay.py`"
+        )
+    others: dict[str, str | float] = dict(RIVALS)
+    if not run.field and run.baseline in spread.index:
+        regret = regrets(spread["mean"].to_numpy())[spread.index.get_loc(run.baseline)]
+        others[f"the baseline {run.baseline}"] = float(regret)
+    return median_differences(repeats, AGENT, others)
