@@ -80,6 +80,7 @@ stages:
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
+      - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
@@ -132,6 +133,7 @@ stages:
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
+      - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
@@ -192,6 +194,7 @@ stages:
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
+      - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
@@ -223,10 +226,61 @@ stages:
           cache: false
           persist: true
 
+  train_graybox:
+    cmd: >-
+      python stages/train_graybox.py data/windows data/prepared models/graybox.pt
+      reports/train_graybox
+    deps:
+      - stages/train_graybox.py
+      - data/windows
+      - data/prepared
+      - src/auvid/data/scaling.py
+      - src/auvid/data/windowing.py
+      - src/auvid/errors.py
+      - src/auvid/evaluation/metrics.py
+      - src/auvid/evaluation/onestep.py
+      - src/auvid/evaluation/score.py
+      - src/auvid/models/base.py
+      - src/auvid/models/checkpoint.py
+      - src/auvid/models/device.py
+      - src/auvid/models/families.py
+      - src/auvid/models/graybox.py
+      - src/auvid/models/hybrid.py
+      - src/auvid/models/lstm.py
+      - src/auvid/models/network.py
+      - src/auvid/models/ridge.py
+      - src/auvid/models/rollout.py
+      - src/auvid/models/training.py
+      - src/auvid/outputs.py
+      - src/auvid/params.py
+      - src/auvid/physics/kinematics.py
+      - src/auvid/physics/vehicle.py
+      - src/auvid/tracking.py
+    params:
+      - graybox
+      - common
+      - prepare.dt
+    outs:
+      - models/graybox.pt:
+          persist: true
+      - reports/train_graybox/coefficients.csv:
+          cache: false
+          persist: true
+      - reports/train_graybox/lags.csv:
+          cache: false
+          persist: true
+      - reports/train_graybox/details.json:
+          cache: false
+          persist: true
+    metrics:
+      - reports/train_graybox/metrics.json:
+          cache: false
+          persist: true
+
   evaluate:
     cmd: >-
       python stages/evaluate.py data/windows data/prepared models/baseline.pt models/best.pt
-      models/hybrid.pt reports/evaluate
+      models/hybrid.pt models/graybox.pt reports/evaluate
     deps:
       - stages/evaluate.py
       - data/windows
@@ -234,6 +288,7 @@ stages:
       - models/baseline.pt
       - models/best.pt
       - models/hybrid.pt
+      - models/graybox.pt
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
@@ -243,6 +298,7 @@ stages:
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
+      - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
@@ -341,6 +397,7 @@ stages:
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
+      - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
@@ -389,6 +446,8 @@ stages:
       - reports/search/losses.csv
       - reports/search/summary.json
       - reports/train_hybrid/details.json
+      - reports/train_graybox/details.json
+      - reports/train_graybox/coefficients.csv
       - reports/evaluate/details.json
       - reports/evaluate/multistep.csv
       - reports/evaluate/series.csv
@@ -412,6 +471,8 @@ stages:
     params:
       - seed
       - common
+      - common
+      - common
       - simulate
       - prepare
       - window
@@ -419,6 +480,7 @@ stages:
       - train_baseline
       - search
       - hybrid
+      - graybox
       - monitor
       - report
       - table

@@ -111,6 +111,11 @@ hybrid:                    # the physics-structured family (README "Model famili
                            # {1, 5, 10} on the val split: benchmarks/hybrid_rollout_steps.json
   residual: true           # the network corrects the structured ridge (common.ridge_alpha)
 
+graybox:                   # the gray-box family from the equations of motion (docs/graybox.md)
+  terms: [linear, coriolis, quadratic, crossflow, restoring, thrust, fins]  # term groups
+  propeller_lag_s: [0.6, 0.8, 1.0, 1.2]  # candidate time constants of the actuator lags: the pair
+  fin_lag_s: [0.1, 0.2, 0.3, 0.4]        # whose val rollouts drift least is kept (train_graybox)
+
 monitor:                   # online check and re-identification (README "Monitoring")
   source: simulated        # simulated: data/raw/changed_recorded.csv | a log under data/external/
   model: hybrid            # hybrid | optimized: the model it checks and re-identifies

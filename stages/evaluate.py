@@ -42,6 +42,7 @@ def main(
     baseline_path: str,
     best_path: str,
     hybrid_path: str,
+    graybox_path: str,
     out_dir: str,
     params_path: str = "params.yaml",
 ) -> None:
@@ -60,6 +61,9 @@ def main(
         name: (predictor(model, family), model.config.time_step, model.config.label)
         for name, (model, family) in models.items()
     }
+    _, graybox = load_checkpoint(graybox_path, "graybox")
+    length = train["inputs"].shape[1]
+    methods["graybox"] = (predictor(None, graybox), length, graybox.label)
     scaler, dt = MinMaxScaler.load(f"{windows_dir}/scaler.json"), models["hybrid"][1].dt
     time_step, alpha = methods["hybrid"][1], params.common.ridge_alpha
     for name, family in [
@@ -94,4 +98,14 @@ def main(
 
 
 if __name__ == "__main__":
-    stage_cli(main, __doc__, "windows_dir", "prepared_dir", "baseline", "best", "hybrid", "out_dir")
+    stage_cli(
+        main,
+        __doc__,
+        "windows_dir",
+        "prepared_dir",
+        "baseline",
+        "best",
+        "hybrid",
+        "graybox",
+        "out_dir",
+    )

@@ -2,7 +2,8 @@
 
 Reads params.yaml and REPORTS_DIR: prepare/metrics.json (`test_split`: how the test split is
 named), train_baseline/ (loss.csv, details.json), search/
-(episodes.csv, losses.csv, summary.json), train_hybrid/details.json, evaluate/ and compare/
+(episodes.csv, losses.csv, summary.json), train_hybrid/details.json, train_graybox/
+(details.json, coefficients.csv), evaluate/ and compare/
 (details.json, multistep.csv, series.csv, trajectories.csv), monitor/ (checks.csv, events.csv,
 details.json). Writes REPORT (Tables 4, 5 and, for
 a field log, 6, each beside the paper's numbers; per-group and multi-step tables, against the
@@ -59,6 +60,8 @@ def main(
         search=read("search/summary.json"),
         best=read("search/best.json"),
         hybrid=read("train_hybrid/details.json"),
+        graybox=read("train_graybox/details.json"),
+        coefficients=pd.read_csv(r / "train_graybox/coefficients.csv"),
         monitor=monitor,
         hpo=sections.load_hpo(hpo_dir),
     )

@@ -45,6 +45,7 @@ TINY = {
     "train_baseline.config": [16, 16, 32, 10],
     "hybrid.epochs": 2,
     "hybrid.rollout_steps": 3,
+    "graybox.terms": ["linear", "restoring", "thrust", "fins"],  # 250 windows: a small library
     "simulate.change.samples": 900,
     "simulate.change.at_s": 45.0,
     "monitor.window_s": 10.0,

@@ -12,6 +12,7 @@ window = importlib.import_module("window")
 train_baseline = importlib.import_module("train_baseline")
 search = importlib.import_module("search")
 train_hybrid = importlib.import_module("train_hybrid")
+train_graybox = importlib.import_module("train_graybox")
 evaluate = importlib.import_module("evaluate")
 compare = importlib.import_module("compare")
 monitor = importlib.import_module("monitor")
@@ -35,12 +36,19 @@ STAGE_ARGS = {  # each stage's paths, in pipeline order, as in dvc.yaml
         "models/hybrid.pt",
         "reports/train_hybrid",
     ],
+    "train_graybox": [
+        "data/windows",
+        "data/prepared",
+        "models/graybox.pt",
+        "reports/train_graybox",
+    ],
     "evaluate": [
         "data/windows",
         "data/prepared",
         "models/baseline.pt",
         "models/best.pt",
         "models/hybrid.pt",
+        "models/graybox.pt",
         "reports/evaluate",
     ],
     "compare": ["data/windows", "data/prepared", "reports/compare"],

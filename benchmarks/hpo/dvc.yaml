@@ -21,6 +21,7 @@ stages:
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
+      - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py

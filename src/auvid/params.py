@@ -15,6 +15,7 @@ NonNegative = Annotated[float, Field(ge=0)]
 Rate = Annotated[float, Field(ge=0, lt=0.2)]
 Range = Annotated[list[float], Field(min_length=2, max_length=2)]
 Grid = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=1)]
+TermGroup = Literal["linear", "coriolis", "quadratic", "crossflow", "restoring", "thrust", "fins"]
 Hyperparameters = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=4, max_length=4)]
 
 
@@ -190,6 +191,13 @@ class Hybrid(Section):
     residual: bool
 
 
+class Graybox(Section):
+    # the term groups of models/graybox.py (GROUPS), docs/graybox.md
+    terms: Annotated[list[TermGroup], Field(min_length=1)]
+    propeller_lag_s: Annotated[list[NonNegative], Field(min_length=1)]
+    fin_lag_s: Annotated[list[NonNegative], Field(min_length=1)]
+
+
 class Space(Section):
     n_n1: Grid
     n_n2: Grid
@@ -284,6 +292,7 @@ class Params(Section):
     train_baseline: TrainBaseline
     search: Search
     hybrid: Hybrid
+    graybox: Graybox
     monitor: Monitor
     report: Report
     table: Table

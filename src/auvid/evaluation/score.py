@@ -135,6 +135,23 @@ def score(
     return Scores(details, rows, series, paths)
 
 
+def position_error(
+    predict: Predictor,
+    time_step: int,
+    windows: dict[str, np.ndarray],
+    table: pd.DataFrame,
+    scaler: MinMaxScaler,
+    horizon: int,
+) -> float:
+    """Mean open-loop position error (m) after `horizon` steps from a split's window ends, against
+    the log it was cut from (recorded states): what a choice among settings is made on."""
+    starts = start_rows(table, windows["t"], horizon, windows["inputs"].shape[1])
+    if len(starts) == 0:
+        raise AuvidError(f"no window leaves room for {horizon} steps ahead; shorten it")
+    path, changes = rollout(predict, table, scaler, starts, horizon, time_step)
+    return multistep_errors(path, changes, table, scaler, starts, [horizon])[0]["position_error_m"]
+
+
 def open_loop_paths(method: str, states: np.ndarray, start_t: np.ndarray) -> pd.DataFrame:
     """Long format (method, start_t, step, x, y, z) of rolled-out states (n, H + 1, 12)."""
     n, steps = states.shape[:2]

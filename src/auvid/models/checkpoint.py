@@ -12,13 +12,16 @@ from auvid.models.families import family_class
 from auvid.models.network import IdentificationLSTM, LSTMConfig
 
 
-def save_checkpoint(path: str | Path, model: IdentificationLSTM, family: Family) -> None:
+def save_checkpoint(path: str | Path, model: IdentificationLSTM | None, family: Family) -> None:
     """The state dict, the configuration, the family (its kind and what it fitted) and the
-    scaler the model was trained against."""
+    scaler the model was trained against; a family identified in closed form has no network
+    (None) and is all the checkpoint holds besides the scaler."""
     torch.save(
         {
-            "state_dict": {k: v.cpu() for k, v in model.state_dict().items()},
-            "config": model.config.as_dict(),
+            "state_dict": {}
+            if model is None
+            else {k: v.cpu() for k, v in model.state_dict().items()},
+            "config": None if model is None else model.config.as_dict(),
             "scaler": family.scaler.to_dict(),
             "family": family.to_dict(),
         },
@@ -26,7 +29,9 @@ def save_checkpoint(path: str | Path, model: IdentificationLSTM, family: Family)
     )
 
 
-def load_checkpoint(path: str | Path, kind: str | None = None) -> tuple[IdentificationLSTM, Family]:
+def load_checkpoint(
+    path: str | Path, kind: str | None = None
+) -> tuple[IdentificationLSTM | None, Family]:
     """A checkpoint's model and family; with `kind`, it must be of that family. A checkpoint
     from before families is the paper's `lstm`."""
     data = torch.load(path, map_location="cpu", weights_only=True)
@@ -37,6 +42,8 @@ def load_checkpoint(path: str | Path, kind: str | None = None) -> tuple[Identifi
             "point to the right model file or rebuild it (dvc repro)"
         )
     family = family_class(spec["kind"]).from_dict(spec, MinMaxScaler.from_dict(data["scaler"]))
+    if data["config"] is None:
+        return None, family
     model = family.build(LSTMConfig(**data["config"]))
     model.load_state_dict(data["state_dict"])
     return model, family

@@ -1,6 +1,6 @@
 """Every model family, by name: importing this module loads (and so registers) each one."""
 
-from auvid.models import hybrid, lstm  # noqa: F401  (each registers its family on import)
+from auvid.models import graybox, hybrid, lstm  # noqa: F401  (each registers its family on import)
 from auvid.models.base import Family, registered
 
 

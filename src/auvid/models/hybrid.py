@@ -31,6 +31,19 @@ from auvid.physics.kinematics import pose_step
 VELOCITIES = slice(6, 12)  # u v w p q r among the 12 states
 
 
+def body_changes(
+    velocity_change: np.ndarray, states: np.ndarray, dt: float, span: np.ndarray
+) -> np.ndarray:
+    """Physical velocity changes (n, 6) over one step and the current states (n, 12) -> the
+    normalised changes of all 12 states: position and attitude by the kinematics with the step's
+    mean velocities (every family that learns only the body-frame dynamics)."""
+    mean_velocities = states[:, VELOCITIES] + 0.5 * velocity_change
+    position, attitude = pose_step(
+        states[:, 3:6], mean_velocities[:, :3], mean_velocities[:, 3:], dt
+    )
+    return np.concatenate([position, attitude, velocity_change], axis=1) / span
+
+
 def base_digest(base: dict) -> str:
     return hashlib.sha256(json.dumps(base, sort_keys=True).encode()).hexdigest()[:20]
 
@@ -97,11 +110,7 @@ class HybridFamily(Family):
 
     def changes(self, outputs: np.ndarray, states: np.ndarray) -> np.ndarray:
         velocity_change = np.asarray(outputs, dtype=np.float64) * self.std + self.mean
-        mean_velocities = states[:, VELOCITIES] + 0.5 * velocity_change
-        position, attitude = pose_step(
-            states[:, 3:6], mean_velocities[:, :3], mean_velocities[:, 3:], self.dt
-        )
-        return np.concatenate([position, attitude, velocity_change], axis=1) / self.span
+        return body_changes(velocity_change, states, self.dt, self.span)
 
     def predictor(self, regress):
         def predict(windows: np.ndarray, states: np.ndarray) -> np.ndarray:

@@ -87,9 +87,12 @@ def predict(model: IdentificationLSTM, inputs: torch.Tensor) -> torch.Tensor:
     return torch.cat([model(inputs[i : i + EVAL_BATCH]) for i in range(0, len(inputs), EVAL_BATCH)])
 
 
-def predictor(model: IdentificationLSTM, family: Family) -> Predictor:
+def predictor(model: IdentificationLSTM | None, family: Family) -> Predictor:
     """The model as a `rollout` predictor: normalised windows (n, T, 12) and states (n, 12) ->
-    normalised changes (n, 12)."""
+    normalised changes (n, 12). No network (None): a family identified in closed form, which
+    regresses by itself."""
+    if model is None:
+        return family.predictor(family.regress)
     device = next(model.parameters()).device
 
     def regress(inputs: np.ndarray) -> np.ndarray:
@@ -99,10 +102,12 @@ def predictor(model: IdentificationLSTM, family: Family) -> Predictor:
 
 
 def predict_windows(
-    model: IdentificationLSTM, family: Family, windows: dict[str, np.ndarray]
+    model: IdentificationLSTM | None, family: Family, windows: dict[str, np.ndarray]
 ) -> np.ndarray:
-    """One-step normalised changes (n, 12) for a split of windows, at the model's time step."""
-    inputs = windows["inputs"][:, -model.config.time_step :]
+    """One-step normalised changes (n, 12) for a split of windows, at the model's time step (no
+    network: the whole window)."""
+    steps = windows["inputs"].shape[1] if model is None else model.config.time_step
+    inputs = windows["inputs"][:, -steps:]
     return predictor(model, family)(inputs, current_states(inputs, family.scaler))
 
 

@@ -24,6 +24,7 @@ METHOD_STYLE = {
     "optimized": ("tab:blue", "-"),
     "dr": ("tab:green", ":"),
     "hybrid": ("tab:red", "-"),
+    "graybox": ("tab:cyan", "-"),
     "ridge": ("tab:purple", "-."),
     "ridge_structured": ("tab:brown", "--"),
 }
@@ -119,7 +120,9 @@ def open_loop_figure(
     """Open-loop trajectories on the test split `split` (north-east plane, depth) from a few
     start points, and the position error against horizon of every method."""
     shown = [
-        m for m in ("truth", "recorded", "dr", "optimized", "hybrid") if m in set(paths.method)
+        m
+        for m in ("truth", "recorded", "dr", "optimized", "hybrid", "graybox")
+        if m in set(paths.method)
     ]
 
     def draw(fig):
@@ -244,7 +247,7 @@ def draw_all(
     stage_loss_figure(folder / "fig08_stage_losses.png", stages, stage_losses)
     stage_error_figure(folder / "fig09_stage_errors.png", stages)
     for number in STATE_FIGURES:
-        methods = ["unoptimized", "optimized", "dr", "hybrid"]
+        methods = ["unoptimized", "optimized", "dr", "hybrid", "graybox"]
         state_figure(folder / state_figure_name(number), number, stretch, methods, split)
     multistep_figure(folder / "multistep.png", multistep, "test")
     open_loop_figure(folder / "open_loop.png", paths, multistep, dt, split)

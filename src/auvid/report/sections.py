@@ -37,6 +37,7 @@ from auvid.report.tables import (
     PAPER_TABLE5,
     PAPER_TABLE6,
     PAPER_TABLE6_NOTE,
+    coefficient_table,
     differences_table,
     fmt,
     group_table,
@@ -59,6 +60,8 @@ def document(
     search: dict,
     best: dict,
     hybrid: dict,
+    graybox: dict,
+    coefficients: pd.DataFrame,
     monitor: dict,
     hpo: dict[str, pd.DataFrame] | None,
 ) -> list[str]:
@@ -72,6 +75,7 @@ def document(
     if field:
         lines += table6_section(details, params.prepare.source)
     lines += accuracy_sections(details, multistep, split.short)
+    lines += graybox_section(graybox, coefficients)
     lines += monitor_section(params.monitor, monitor)
     lines += search_worth_section(hpo, search_run(details, best, baseline, search, field))
     lines += ["## Figures", "", *figure_links(field), ""]
@@ -98,7 +102,23 @@ def table5_sections(details: dict, split: SplitName, floor: float | None) -> lis
         lines += [improvement_sentence(values, "Optimized method", ["Unoptimized", "DR"]), ""]
         hybrid_vs = ["Optimized method", "DR", "Ridge", "Ridge, physics-structured"]
         lines += [improvement_sentence(values, "Hybrid (physics-structured)", hybrid_vs), ""]
+        graybox_vs = ["Hybrid (physics-structured)", "DR", "Ridge, physics-structured"]
+        lines += [improvement_sentence(values, "Gray-box (equations of motion)", graybox_vs), ""]
     return lines
+
+
+def graybox_section(graybox: dict, coefficients: pd.DataFrame) -> list[str]:
+    """The identified gray-box model: its actuator lags and every coefficient."""
+    lines = ["## The gray-box model's coefficients", ""]
+    lines += [
+        f"{graybox['terms']} terms of the equations of motion (docs/graybox.md), fitted by ridge "
+        f"least squares in {graybox['fit_seconds']:.1f} s with every pair of candidate actuator "
+        f"lags; kept on the validation rollouts: propeller {graybox['propeller_lag_s']:g} s, fins "
+        f"{graybox['fin_lag_s']:g} s. Each value is the change of the degree of freedom over one "
+        "step per unit of the term (SI units, n in rev/s), with its standard error in brackets.",
+        "",
+    ]
+    return lines + [coefficient_table(coefficients), ""]
 
 
 def table6_section(details: dict, source: str) -> list[str]:

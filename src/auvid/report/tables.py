@@ -34,12 +34,13 @@ PAPER_TABLE6_NOTE = (
 
 METRICS = ("mae", "mse", "rmse")
 
-# Every method of the tables: the paper's three, then the hybrid and the two ridge references.
+# Every method of the tables: the paper's three, the hybrid, the gray-box and two ridge references.
 METHODS = {
     "Unoptimized": "unoptimized",
     "DR": "dr",
     "Optimized method": "optimized",
     "Hybrid (physics-structured)": "hybrid",
+    "Gray-box (equations of motion)": "graybox",
     "Ridge": "ridge",
     "Ridge, physics-structured": "ridge_structured",
 }
@@ -200,3 +201,18 @@ def differences_table(differences: pd.DataFrame) -> str:
     ]
     columns = ["Q-learning minus", "trainings", "median regret", "95 % interval", "reading"]
     return markdown(pd.DataFrame(rows, columns=columns))
+
+
+def coefficient_table(coefficients: pd.DataFrame) -> str:
+    """The gray-box model's coefficients (coefficients.csv): a row per term, a column per degree
+    of freedom, each value with its standard error."""
+    cells = coefficients.assign(
+        cell=[
+            fmt(v) if pd.isna(e) else f"{fmt(v)} ({fmt(e)})"
+            for v, e in zip(coefficients["value"], coefficients["standard_error"], strict=True)
+        ]
+    )
+    wide = cells.pivot(index="term", columns="dof", values="cell")
+    order = list(dict.fromkeys(coefficients["term"]))
+    wide = wide.loc[order, list(dict.fromkeys(coefficients["dof"]))].reset_index()
+    return markdown(wide)

@@ -1,0 +1,193 @@
+"""The gray-box family `graybox`: the change of the body velocities (u, v, w, p, q, r) over one
+step as a linear combination of the terms of a Fossen-type model of the vehicle (docs/graybox.md),
+identified in closed form by ridge least squares; position and attitude follow from the rigid-body
+kinematics, as in the hybrid. No network: the family is the model.
+
+M nu_dot + C(nu) nu + D(nu) nu + g(eta) = tau(actuators) is linear in its coefficients once its
+terms are known, and M^-1 mixes every term into every degree of freedom, so each of the six
+velocity changes regresses on the whole library. The actuators lag their commands (a spinning-up
+propeller, a fin servo): their positions are estimated by first-order lags of the commands over
+the window, with time constants picked on the validation windows.
+"""
+
+import math
+
+import numpy as np
+
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES
+from auvid.errors import AuvidError
+from auvid.models.base import Family
+from auvid.models.hybrid import VELOCITIES, body_changes
+
+DOFS = ("u", "v", "w", "p", "q", "r")
+PAIRS = [(a, b) for i, a in enumerate(DOFS) for b in DOFS[i:]]
+# term group -> the terms' names; every name is a product of the variables `terms` computes
+GROUPS = {
+    "linear": list(DOFS),  # linear damping, and the linear part of every force
+    "coriolis": [f"{a}*{b}" for a, b in PAIRS],  # rigid-body and added-mass Coriolis products
+    "quadratic": [f"|{a}|{a}" for a in DOFS],  # quadratic damping
+    "crossflow": ["|v|r", "|r|v", "|w|q", "|q|w"],  # cross-flow drag along the hull
+    "restoring": ["sin(theta)", "cos(theta)sin(phi)", "cos(theta)cos(phi)"],  # weight, buoyancy
+    "thrust": ["n|n|", "n*u", "u|u|"],  # K_T(J) rho n^2 D^4 with J = u (1 - w) / (n D)
+    "fins": ["u^2*delta_r", "u^2*delta_s", "u^2*delta_r^2", "u^2*delta_s^2", "v*u*delta_r"],
+}
+
+
+def lagged(commands: np.ndarray, dt: float, tau: np.ndarray) -> np.ndarray:
+    """Actuator positions (n, 3) at the end of command windows (n, T, 3) under first-order lags of
+    time constants `tau` (3,) s, started at the window's first command; tau 0: the command."""
+    keep = np.exp(-dt / np.maximum(tau, 1e-9)) * (tau > 0)
+    position = commands[:, 0].copy()
+    for k in range(1, commands.shape[1]):
+        position = keep * position + (1 - keep) * commands[:, k]
+    return position
+
+
+def terms(states: np.ndarray, actuators: np.ndarray, groups: list[str]) -> np.ndarray:
+    """The library's regressors (n, terms) from physical states phi, theta, u..r (n, 8) and
+    actuator positions n (rev/s), delta_r, delta_s (n, 3), in the order of `term_names`."""
+    phi, theta = states[:, 0], states[:, 1]
+    nu = dict(zip(DOFS, states[:, 2:8].T, strict=True))
+    n, dr, ds = actuators.T
+    u = nu["u"]
+    columns = {
+        "linear": [nu[a] for a in DOFS],
+        "coriolis": [nu[a] * nu[b] for a, b in PAIRS],
+        "quadratic": [np.abs(nu[a]) * nu[a] for a in DOFS],
+        "crossflow": [
+            np.abs(nu["v"]) * nu["r"],
+            np.abs(nu["r"]) * nu["v"],
+            np.abs(nu["w"]) * nu["q"],
+            np.abs(nu["q"]) * nu["w"],
+        ],
+        "restoring": [np.sin(theta), np.cos(theta) * np.sin(phi), np.cos(theta) * np.cos(phi)],
+        "thrust": [n * np.abs(n), n * u, u * np.abs(u)],
+        "fins": [u * u * dr, u * u * ds, u * u * dr * dr, u * u * ds * ds, nu["v"] * u * dr],
+    }
+    return np.stack([c for g in groups for c in columns[g]], axis=1)
+
+
+def term_names(groups: list[str]) -> list[str]:
+    return [name for g in groups for name in GROUPS[g]]
+
+
+class GrayboxFamily(Family):
+    name = "graybox"
+    n_features = 0  # no network
+    n_targets = len(DOFS)
+
+    def __init__(
+        self,
+        scaler: MinMaxScaler,
+        dt: float,
+        groups: list[str],
+        lags_s: list[float],
+        coefficients: np.ndarray | None = None,
+        intercept: np.ndarray | None = None,
+        standard_errors: np.ndarray | None = None,
+    ):
+        """`coefficients` (terms, 6): physical velocity change per step per unit of each term;
+        `lags_s`: the time constants of the propeller and of both fins."""
+        super().__init__(scaler, dt)
+        self.groups, self.lags_s = list(groups), list(lags_s)
+        self.coefficients, self.intercept = coefficients, intercept
+        self.standard_errors = standard_errors
+        self.features = scaler.select(FEATURE_NAMES)
+        self.span = scaler.select(TARGET_NAMES).span
+
+    @classmethod
+    def fit(
+        cls,
+        train: dict[str, np.ndarray],
+        scaler: MinMaxScaler,
+        dt: float,
+        time_step: int,
+        groups: tuple[str, ...] = tuple(GROUPS),
+        lags_s: tuple[float, float] = (1.0, 0.1),
+        alpha: float = 1e-6,
+    ) -> "GrayboxFamily":
+        """Ridge least squares of the velocity changes on the terms (standardised, penalty
+        `alpha` per sample), with the coefficients' standard errors; `lags_s`: (propeller, fins)."""
+        family = cls(scaler, dt, list(groups), [lags_s[0], lags_s[1], lags_s[1]])
+        x = family.inputs(train["inputs"][:, -time_step:])[:, -1].astype(np.float64)
+        y = train["targets"][:, VELOCITIES].astype(np.float64) * family.span[VELOCITIES]
+        mean, scale = x.mean(axis=0), x.std(axis=0)
+        scale = np.where(scale > 0, scale, 1.0)
+        z, yc = (x - mean) / scale, y - y.mean(axis=0)
+        gram = z.T @ z + alpha * len(z) * np.eye(z.shape[1])
+        inverse = np.linalg.pinv(gram)  # a constant or repeated term leaves it singular
+        weights = inverse @ z.T @ yc
+        residual = yc - z @ weights
+        variance = (residual**2).sum(axis=0) / max(len(z) - z.shape[1] - 1, 1)
+        spread = np.sqrt(np.outer(np.diag(inverse @ z.T @ z @ inverse), variance))
+        family.coefficients = weights / scale[:, None]
+        family.standard_errors = spread / scale[:, None]
+        family.intercept = y.mean(axis=0) - mean @ family.coefficients
+        return family
+
+    @classmethod
+    def options(cls, params) -> dict:
+        cfg = params.graybox
+        return {"groups": tuple(cfg.terms), "alpha": params.common.ridge_alpha}
+
+    def build(self, config):
+        raise AuvidError(
+            "the graybox family has no network to train: it is identified in closed form "
+            "(stage train_graybox)"
+        )
+
+    def inputs(self, windows: np.ndarray) -> np.ndarray:
+        """Normalised windows (n, T, 12) -> the terms at their last row (n, 1, terms)."""
+        physical = self.features.inverse(windows.astype(np.float64))
+        commands = physical[..., 9:12] * np.array([1 / 60, 1.0, 1.0])  # n in rev/s
+        actuators = lagged(commands, self.dt, np.asarray(self.lags_s))
+        return terms(physical[:, -1, :9][:, [0, 1, 3, 4, 5, 6, 7, 8]], actuators, self.groups)[
+            :, None
+        ]
+
+    def targets(self, windows: dict[str, np.ndarray]) -> np.ndarray:
+        return windows["targets"][:, VELOCITIES].astype(np.float64) * self.span[VELOCITIES]
+
+    def regress(self, inputs: np.ndarray) -> np.ndarray:
+        """The identified model: physical velocity changes (n, 6) from the terms (n, 1, terms)."""
+        return inputs[:, -1] @ self.coefficients + self.intercept
+
+    def changes(self, outputs: np.ndarray, states: np.ndarray) -> np.ndarray:
+        return body_changes(np.asarray(outputs, dtype=np.float64), states, self.dt, self.span)
+
+    @property
+    def label(self) -> str:
+        lags = f"lags {self.lags_s[0]:g} s (propeller), {self.lags_s[1]:g} s (fins)"
+        return f"{len(self.coefficients)} terms, {lags}"
+
+    def coefficient_table(self) -> list[dict]:
+        """One row per term and degree of freedom: value and standard error (physical units: the
+        velocity change per step per unit of the term)."""
+        return [
+            {"term": term, "dof": dof, "value": value, "standard_error": error}
+            for term, values, errors in zip(
+                term_names(self.groups), self.coefficients, self.standard_errors, strict=True
+            )
+            for dof, value, error in zip(DOFS, values, errors, strict=True)
+        ] + [
+            {"term": "1", "dof": dof, "value": value, "standard_error": math.nan}
+            for dof, value in zip(DOFS, self.intercept, strict=True)
+        ]
+
+    def to_dict(self) -> dict:
+        return super().to_dict() | {
+            "groups": self.groups,
+            "lags_s": self.lags_s,
+            "coefficients": self.coefficients.tolist(),
+            "intercept": self.intercept.tolist(),
+            "standard_errors": self.standard_errors.tolist(),
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict, scaler: MinMaxScaler) -> "GrayboxFamily":
+        arrays = [np.asarray(data[k]) for k in ("coefficients", "intercept", "standard_errors")]
+        return cls(scaler, data["dt"], data["groups"], data["lags_s"], *arrays)
+
+    def settings(self) -> dict:
+        return super().settings() | {"groups": self.groups, "lags_s": self.lags_s}
