@@ -2,8 +2,9 @@
 
 Reads params.yaml (common.horizons and common.ridge_alpha), WINDOWS_DIR
 ({train,val,test}.npz, scaler.json), PREPARED_DIR ({ident,test}.csv and, for simulated logs,
-their *_truth.csv), BASELINE, BEST and HYBRID (models/baseline.pt, best.pt, hybrid.pt).
-Methods: the unoptimised and the optimised paper LSTM, the hybrid, and two ridge references
+their *_truth.csv), BASELINE, BEST, HYBRID and GRAYBOX (models/baseline.pt, best.pt, hybrid.pt,
+graybox.pt). Methods: the unoptimised and the optimised paper LSTM, the hybrid, the gray-box
+(over the whole window, which its actuator lags run over) and two ridge references
 fitted here on the training windows at the hybrid's time step: `ridge` (the paper's
 formulation) and `ridge_structured` (the hybrid's). Writes OUT_DIR (reports/evaluate/):
 metrics.json (per method: one-step val and test MSE x 1e6, the test position error at the

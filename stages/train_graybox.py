@@ -79,7 +79,7 @@ def main(
     }
     names = ["coefficients.csv", "lags.csv", "details.json", "metrics.json"]
     outputs = [model_path, *(Path(out_dir) / name for name in names)]
-    headline_keys = ["val_mse", "test_mse", f"val_position_error_m_at_{horizon}", "fit_seconds"]
+    headline_keys = [f"val_position_error_m_at_{horizon}", "fit_seconds"]
     with staged_files(*outputs) as (
         model_file,
         coefficients_file,

@@ -192,8 +192,7 @@ class Hybrid(Section):
 
 
 class Graybox(Section):
-    # the term groups of models/graybox.py (GROUPS), docs/graybox.md
-    terms: Annotated[list[TermGroup], Field(min_length=1)]
+    terms: Annotated[list[TermGroup], Field(min_length=1)]  # docs/graybox.md
     propeller_lag_s: Annotated[list[NonNegative], Field(min_length=1)]
     fin_lag_s: Annotated[list[NonNegative], Field(min_length=1)]
 

@@ -57,6 +57,7 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
         "train_baseline",
         "search",
         "train_hybrid",
+        "train_graybox",
         "evaluate",
         "compare",
         "monitor",
@@ -76,7 +77,7 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     )
     assert not (project / ".mlflow").exists()  # the test's store, never the project's
     assert (project / "models/best.pt").is_file() and (project / ".auvid/trials").is_dir()
-    assert (project / "models/hybrid.pt").is_file()
+    assert (project / "models/hybrid.pt").is_file() and (project / "models/graybox.pt").is_file()
     text = (project / "reports/REPORT.md").read_text()
     assert "## Table 5." in text and "## Monitoring" in text
     assert "## Is the search worth it?" in text

@@ -61,7 +61,8 @@ def table_after(text: str, heading: str) -> pd.DataFrame:
 
 def test_evaluate_and_compare_score_the_same_targets(reported):
     metrics = json.loads((reported / "reports/evaluate/metrics.json").read_text())
-    assert set(metrics) == {"unoptimized", "optimized", "hybrid", "ridge", "ridge_structured"}
+    methods = {"unoptimized", "optimized", "hybrid", "graybox", "ridge", "ridge_structured"}
+    assert set(metrics) == methods
     assert set(metrics["optimized"]) == {
         "val_mse_x1e6",
         "test_mse_x1e6",
@@ -73,14 +74,7 @@ def test_evaluate_and_compare_score_the_same_targets(reported):
     multi = pd.concat(
         [pd.read_csv(reported / f"reports/{s}/multistep.csv") for s in ("evaluate", "compare")]
     )
-    assert set(multi["method"]) == {
-        "unoptimized",
-        "optimized",
-        "hybrid",
-        "ridge",
-        "ridge_structured",
-        "dr",
-    }
+    assert set(multi["method"]) == methods | {"dr"}
     assert set(multi["target"]) == {"recorded", "truth"}
     assert multi.groupby(["split"])["starts"].nunique().eq(1).all()  # same start points
     details = json.loads((reported / "reports/evaluate/details.json").read_text())
