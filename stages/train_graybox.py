@@ -38,9 +38,9 @@ def main(
 ) -> None:
     params = load_params(params_path)
     cfg, dt = params.graybox, params.prepare.dt
-    splits = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in ("train", "val", "test")}
+    windows, tables, _ = load_inputs(windows_dir, prepared_dir)  # val and test, and their logs
+    splits = {"train": load_windows(Path(windows_dir) / "train.npz"), **windows}
     scaler = MinMaxScaler.load(Path(windows_dir) / "scaler.json")
-    windows, tables, _ = load_inputs(windows_dir, prepared_dir)
     val = windows["val"]
     time_step, horizon = splits["train"]["inputs"].shape[1], max(params.common.horizons)
     options = GrayboxFamily.options(params)
