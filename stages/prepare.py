@@ -2,12 +2,14 @@
 
 Reads params.yaml (prepare) and either RAW_DIR/{ident,test}_recorded.csv (prepare.source:
 simulated) or a field log, with prepare.test_source as its test log or, without one, its last
-prepare.test_fraction held out as test (cut on the raw log, before any cleaning).
+prepare.test_fraction held out as test (cut on the raw log, before any cleaning). A cleaned log
+whose positions and angles do not move as its own velocities and rates say stops the stage, with
+the channel and the likely fix (auvid.data.consistency).
 Writes OUT_DIR (data/prepared/): ident.csv, test.csv (cleaned, resampled, with a `segment`
 column), for simulated logs {ident,test}_truth.csv (the noise-free states at the same rows, for
 the scores against the truth); METRICS (how the test split was made, `test_split`: independent,
 second_log or tail; rows in and out, per split) and beside it details.json (rows and cells per
-cleaning reason, per split).
+cleaning reason and the kinematic misfit per channel, per split).
 """
 
 from pathlib import Path
@@ -15,6 +17,7 @@ from pathlib import Path
 import pandas as pd
 
 from auvid.data.cleaning import clean_log, read_source, split_tail, truth_at
+from auvid.data.consistency import check_kinematics
 from auvid.data.logformat import read_log, write_log
 from auvid.errors import stage_cli
 from auvid.outputs import staged_dir, write_json
@@ -30,6 +33,10 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
     tables, metrics = {}, {"test_split": split}
     for name, log in logs.items():  # each split cleaned on its own rows only
         tables[name], counts = clean_log(log, cfg, sources[name])
+        misfit = check_kinematics(
+            tables[name], sources[name]
+        )  # stops a log that contradicts itself
+        counts |= {f"kinematic_misfit_{channel}": round(e, 4) for channel, e in misfit.items()}
         metrics |= {f"{name}_{reason}": n for reason, n in counts.items()}
     if split == "independent":
         for name in list(tables):

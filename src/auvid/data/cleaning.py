@@ -21,17 +21,16 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from auvid.data.consistency import INTEGRATED, implied_rates
 from auvid.data.logformat import LOG_COLUMNS, read_log
 from auvid.errors import AuvidError
 from auvid.params import Prepare
-from auvid.physics.kinematics import body_to_ned, euler_rate_matrix
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_GROUPS, STATE_NAMES
 
 ON_GRID = 0.25  # a sample within this fraction of dt of a grid time is a reading of that time
 GROUP_OF = {n: g for g, names in STATE_GROUPS.items() for n in names}  # state -> its group
 NATURAL_REPEATS = 0.05  # a channel whose readings repeat this often is constant or quantised
 MAX_BLANKED = 0.05  # more spikes than this in one channel is an error, not a repair
-INTEGRATED = ("x", "y", "z", "phi", "theta", "psi")  # channels whose rate the others give
 
 
 def read_source(path: str | Path, cfg: Prepare, field: bool = True) -> pd.DataFrame:
@@ -179,17 +178,6 @@ def typical_step(readings: np.ndarray) -> float:
     """The median change from one reading to the next, away from repeats (inf if none)."""
     x = distinct(readings)
     return float(np.median(np.abs(np.diff(x)))) if len(x) > 1 else np.inf
-
-
-def implied_rates(sensors: pd.DataFrame) -> pd.DataFrame:
-    """The rates of the positions and angles that the body velocities and rates give (Eq. 2 and
-    4), row by row: what a frozen position or angle contradicts."""
-    phi, theta, psi = (sensors[n].to_numpy() for n in ("phi", "theta", "psi"))
-    velocity = sensors[["u", "v", "w"]].to_numpy()
-    rates = sensors[["p", "q", "r"]].to_numpy()
-    ned = np.einsum("nij,nj->ni", body_to_ned(phi, theta, psi), velocity)
-    euler = np.einsum("nij,nj->ni", euler_rate_matrix(phi, theta), rates)
-    return pd.DataFrame(np.hstack([ned, euler]), index=sensors.index, columns=list(INTEGRATED))
 
 
 def change_over(rate: pd.Series, t: np.ndarray, first: int, last: int) -> float:
