@@ -27,6 +27,7 @@ stages:
       - data/raw
       - data/external
       - src/auvid/data/cleaning.py
+      - src/auvid/data/consistency.py
       - src/auvid/data/logformat.py
       - src/auvid/errors.py
       - src/auvid/outputs.py
@@ -388,6 +389,7 @@ stages:
       - models/hybrid.pt
       - models/best.pt
       - src/auvid/data/cleaning.py
+      - src/auvid/data/consistency.py
       - src/auvid/data/logformat.py
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py

@@ -12,3 +12,20 @@ runs:                      # a trial per line: path (under data/external/), role
   - {path: data/external/kvlcc2_hsva/HSVA_CPMC_KVLCC2_Z_10_05.dat, role: val}
   - {path: data/external/kvlcc2_hsva/HSVA_CPMC_KVLCC2_Z_15_05.dat, role: test}
   - {path: data/external/kvlcc2_hsva/HSVA_CPMC_KVLCC2_Z_20_10_S.dat, role: test}
+read:                      # how every run is read
+  format: hsva             # hsva (the HSVA .dat format) | csv (any logger: the two keys below)
+  columns: {}              # csv: the log's column -> channel: t x y psi u v (or x_dot y_dot,
+                           # earth-fixed) r phi delta_r n
+  units: {}                # csv: a channel's unit where it is not SI, e.g. {psi: deg, u: kn,
+                           # n: rpm}; angles are rad and the propeller rev/s otherwise
+graybox:                   # the manoeuvring model from the equations of motion (docs/vessels.md)
+  terms:                   # candidate term libraries; the val trial picks one with its penalty
+    - [linear]
+    - [linear, second]
+    - [linear, second, cubic]
+    - [linear, second, cubic, rudder]
+  ridge_alpha: [1.0e-6, 1.0e-4]  # ridge penalty per sample, on standardised terms
+lstm:                      # the paper's network on the ship's channels
+  config: [50, 50, 64, 10] # (N_n1, N_n2, N_b, N_ts)
+  epochs: 10
+  learning_rate: 0.001

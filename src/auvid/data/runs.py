@@ -1,0 +1,88 @@
+"""A vessel's trials, each read into the channels of a surface craft in SI units and the body frame
+(t, x, y, psi, u, v, r, phi, delta_r, n: s, m, rad, m/s, rad/s, rev/s), checked against its own
+kinematics, and given its role: `ident` trials identify, the `val` trial chooses every setting,
+`test` trials are reported. A trial is never cut: windows and simulations stay inside one.
+
+Two formats: the HSVA free-running format (auvid.data.hsva), and any CSV whose columns and units
+are named in params (`read.columns`, `read.units`), so that a logger's format is a params block.
+"""
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from auvid.data.consistency import check_kinematics
+from auvid.data.hsva import read_hsva
+from auvid.errors import AuvidError
+from auvid.vesselparams import Read, VesselParams
+
+CHANNELS = ("t", "x", "y", "psi", "u", "v", "r", "phi", "delta_r", "n")
+REQUIRED = ("t", "x", "y", "psi", "r", "delta_r", "n")  # and u, v or x_dot, y_dot
+TO_SI = {"ms": 1e-3, "kn": 0.514444, "deg": np.pi / 180, "deg/s": np.pi / 180, "rpm": 1 / 60}
+
+
+@dataclass(frozen=True)
+class Trial:
+    name: str  # the file's stem
+    role: str
+    table: pd.DataFrame  # CHANNELS (phi 0 where it is not logged)
+
+    @property
+    def dt(self) -> float:
+        return float(np.median(np.diff(self.table["t"])))
+
+
+def read_csv_run(path: Path, read: Read) -> pd.DataFrame:
+    """A CSV trial through the column map and units of `read`."""
+    try:
+        raw = pd.read_csv(path, sep=None, engine="python")
+    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+        raise AuvidError(f"{path}: not a readable CSV ({exc})") from None
+    table = raw.rename(columns=read.columns)
+    missing = [c for c in REQUIRED if c not in table]
+    if not {"u", "v"} <= set(table) and not {"x_dot", "y_dot"} <= set(table):
+        missing.append("u and v (or x_dot and y_dot)")
+    if missing:
+        raise AuvidError(
+            f"{path}: no channel {', '.join(missing)} (columns: {', '.join(map(str, raw))}); "
+            "map the log's columns to them in read.columns, e.g. {heading: psi}"
+        )
+    numbers = table.apply(pd.to_numeric, errors="coerce")
+    for channel, unit in read.units.items():
+        numbers[channel] = numbers[channel] * TO_SI.get(unit, 1.0)
+    if "u" not in numbers:
+        cos, sin = np.cos(numbers["psi"]), np.sin(numbers["psi"])
+        numbers["u"] = cos * numbers["x_dot"] + sin * numbers["y_dot"]
+        numbers["v"] = -sin * numbers["x_dot"] + cos * numbers["y_dot"]
+    return numbers
+
+
+def read_trial(path: str | Path, role: str, read: Read) -> Trial:
+    """One trial, read, checked (no missing value, time increasing, kinematics consistent)."""
+    path = Path(path)
+    table = read_hsva(path) if read.format == "hsva" else read_csv_run(path, read)
+    table = table.assign(phi=table.get("phi", 0.0))[list(CHANNELS)]
+    bad = table.isna().any(axis=1)
+    if bad.any():
+        column = table.columns[table[bad].iloc[0].isna()][0]
+        raise AuvidError(
+            f"{path}: row {int(np.flatnonzero(bad)[0]) + 1} has no number for '{column}'; "
+            "fix or drop the row"
+        )
+    if not (np.diff(table["t"]) > 0).all():
+        raise AuvidError(f"{path}: the time 't' does not increase row by row; sort the log")
+    check_kinematics(table, str(path))
+    return Trial(path.stem, role, table.reset_index(drop=True))
+
+
+def read_trials(params: VesselParams) -> list[Trial]:
+    """Every trial of `params.runs`, in their order; all at one sampling interval."""
+    trials = [read_trial(run.path, run.role, params.read) for run in params.runs]
+    rates = {round(trial.dt, 6) for trial in trials}
+    if len(rates) > 1:
+        raise AuvidError(
+            f"the trials are sampled at {sorted(rates)} s; resample them to one interval"
+        )
+    return trials

@@ -1,0 +1,223 @@
+"""Manoeuvring models of a surface craft in the horizontal plane (docs/vessels.md): the rates of
+surge u, sway v and yaw r from (u, v, r, rudder delta, propeller n), simulated open-loop over a
+whole trial from its first state with the measured rudder and propeller.
+
+`graybox`: an MMG / Abkowitz-type polynomial, each rate a linear combination of a library of
+terms, identified in closed form by ridge least squares on the one-step changes of the `ident`
+trials (M^-1 mixes every force into every rate, so each rate regresses on the whole library).
+`linear` is the same with the linear terms only. `lstm`: the paper's network on the ship's
+channels, reading a window of them. `dead_reckoning`: the first state's body velocities and yaw
+rate, held.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+import torch
+from torch import nn
+
+from auvid.data.runs import Trial
+from auvid.models.network import IdentificationLSTM, LSTMConfig
+
+STATES = ("u", "v", "r")
+INPUTS = ("u", "v", "r", "delta_r", "n")
+GROUPS = {  # term group -> the terms' names (MMG: Yasukawa & Yoshimura 2015; Abkowitz 1964)
+    "linear": ["u", "v", "r", "delta"],  # hull derivatives Y_v, N_r ..., the rudder's lift slope
+    "second": ["u^2", "v^2", "r^2", "v*r", "u*v", "u*r", "delta^2"],  # X_vv, X_vr, X_rr, speed
+    "cubic": ["v^3", "v^2*r", "v*r^2", "r^3"],  # the hull's nonlinear sway and yaw forces
+    "rudder": ["u^2*delta", "u^2*delta^3", "u*v*delta", "u*r*delta", "u^2*delta^2"],  # inflow
+}
+
+
+def terms(inputs: np.ndarray, groups: list[str]) -> np.ndarray:
+    """The library's regressors (m, terms) from rows (m, 5) of u, v, r, delta, n."""
+    u, v, r, d, _ = inputs.T
+    columns = {
+        "linear": [u, v, r, d],
+        "second": [u * u, v * v, r * r, v * r, u * v, u * r, d * d],
+        "cubic": [v**3, v * v * r, v * r * r, r**3],
+        "rudder": [u * u * d, u * u * d**3, u * v * d, u * r * d, u * u * d * d],
+    }
+    return np.stack([c for g in groups for c in columns[g]], axis=1)
+
+
+def one_step_pairs(trials: list[Trial], history: int = 1) -> tuple[np.ndarray, np.ndarray]:
+    """Windows (m, history, 5) of INPUTS ending at row k and the rates (s[k+1] - s[k]) / dt,
+    never across two trials."""
+    windows, rates = [], []
+    for trial in trials:
+        values = trial.table[list(INPUTS)].to_numpy(float)
+        ends = np.arange(history - 1, len(values) - 1)
+        windows.append(values[ends[:, None] + np.arange(1 - history, 1)])
+        rates.append((values[ends + 1, :3] - values[ends, :3]) / trial.dt)
+    return np.concatenate(windows), np.concatenate(rates)
+
+
+@dataclass
+class Graybox:
+    groups: list[str]
+    alpha: float
+    coefficients: np.ndarray  # (terms, 3): rate of u, v, r per unit of each term
+    intercept: np.ndarray  # (3,)
+    standard_errors: np.ndarray  # (terms, 3)
+    history: int = 1
+
+    @classmethod
+    def fit(cls, trials: list[Trial], groups: list[str], alpha: float) -> "Graybox":
+        """Ridge least squares on standardised terms (penalty `alpha` per sample), with the
+        coefficients' standard errors."""
+        windows, y = one_step_pairs(trials)
+        x = terms(windows[:, -1], groups)
+        mean, scale = x.mean(axis=0), x.std(axis=0)
+        scale = np.where(scale > 0, scale, 1.0)
+        z, yc = (x - mean) / scale, y - y.mean(axis=0)
+        inverse = np.linalg.pinv(z.T @ z + alpha * len(z) * np.eye(z.shape[1]))
+        weights = inverse @ z.T @ yc
+        variance = ((yc - z @ weights) ** 2).sum(axis=0) / max(len(z) - z.shape[1] - 1, 1)
+        spread = np.sqrt(np.outer(np.diag(inverse @ z.T @ z @ inverse), variance))
+        coefficients = weights / scale[:, None]
+        intercept = y.mean(axis=0) - mean @ coefficients
+        return cls(list(groups), alpha, coefficients, intercept, spread / scale[:, None])
+
+    def rates(self, window: np.ndarray) -> np.ndarray:
+        return terms(window[-1:], self.groups)[0] @ self.coefficients + self.intercept
+
+    @property
+    def label(self) -> str:
+        return f"{'+'.join(self.groups)} ({len(self.coefficients)} terms, alpha {self.alpha:g})"
+
+    def coefficient_table(self) -> pd.DataFrame:
+        names = [n for g in self.groups for n in GROUPS[g]] + ["1"]
+        values = np.vstack([self.coefficients, self.intercept])
+        errors = np.vstack([self.standard_errors, np.full(3, np.nan)])
+        return pd.DataFrame(
+            [
+                {"term": term, "rate": f"d{s}/dt", "value": value, "standard_error": error}
+                for term, row, err in zip(names, values, errors, strict=True)
+                for s, value, error in zip(STATES, row, err, strict=True)
+            ]
+        )
+
+    def to_dict(self) -> dict:
+        return {
+            "groups": self.groups,
+            "alpha": self.alpha,
+            "coefficients": self.coefficients.tolist(),
+            "intercept": self.intercept.tolist(),
+            "standard_errors": self.standard_errors.tolist(),
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Graybox":
+        arrays = [np.asarray(data[k]) for k in ("coefficients", "intercept", "standard_errors")]
+        return cls(data["groups"], data["alpha"], *arrays)
+
+
+class DeadReckoning:
+    """The first state's body velocities and yaw rate, held for the whole trial."""
+
+    history = 1
+    label = "constant body velocities and yaw rate"
+
+    def rates(self, window: np.ndarray) -> np.ndarray:
+        return np.zeros(3)
+
+
+class Lstm:
+    """The paper's two-layer LSTM on windows of the normalised INPUTS, predicting the normalised
+    rates of u, v, r; min-max bounds and rate scales from the `ident` trials."""
+
+    def __init__(self, network: IdentificationLSTM, bounds: np.ndarray, rate_scale: np.ndarray):
+        self.network, self.bounds, self.rate_scale = network.eval(), bounds, rate_scale
+        self.history = network.config.time_step
+        self.label = f"LSTM {network.config.label}"
+
+    def normalised(self, windows: np.ndarray) -> torch.Tensor:
+        span = np.where(self.bounds[1] > self.bounds[0], self.bounds[1] - self.bounds[0], 1.0)
+        return torch.as_tensor((windows - self.bounds[0]) / span, dtype=torch.float32)
+
+    @classmethod
+    def fit(
+        cls,
+        ident: list[Trial],
+        val: list[Trial],
+        config: LSTMConfig,
+        epochs: int,
+        lr: float,
+        seed: int,
+    ) -> tuple["Lstm", list[dict]]:
+        """Adam on the one-step MSE; the epoch with the lowest val loss is kept. Returns the model
+        and the loss per epoch."""
+        torch.manual_seed(seed)
+        windows, rates = one_step_pairs(ident, config.time_step)
+        flat = windows.reshape(-1, windows.shape[-1])
+        model = cls(
+            IdentificationLSTM(config, len(INPUTS), len(STATES)),
+            np.stack([flat.min(axis=0), flat.max(axis=0)]),
+            rates.std(axis=0),
+        )
+        x, y = model.normalised(windows), torch.as_tensor(rates / model.rate_scale).float()
+        val_windows, val_rates = one_step_pairs(val, config.time_step)
+        vx = model.normalised(val_windows)
+        vy = torch.as_tensor(val_rates / model.rate_scale).float()
+        optimiser = torch.optim.Adam(model.network.parameters(), lr=lr)
+        generator = torch.Generator().manual_seed(seed)
+        best, history = (np.inf, None), []
+        for epoch in range(1, epochs + 1):
+            model.network.train()
+            for batch in torch.randperm(len(x), generator=generator).split(config.batch_size):
+                optimiser.zero_grad()
+                loss = nn.functional.mse_loss(model.network(x[batch]), y[batch])
+                loss.backward()
+                optimiser.step()
+            model.network.eval()
+            with torch.no_grad():
+                train_loss = nn.functional.mse_loss(model.network(x), y).item()
+                val_loss = nn.functional.mse_loss(model.network(vx), vy).item()
+            history.append({"epoch": epoch, "train_loss": train_loss, "val_loss": val_loss})
+            if val_loss < best[0]:
+                best = (val_loss, {k: v.clone() for k, v in model.network.state_dict().items()})
+        model.network.load_state_dict(best[1])
+        return model, history
+
+    def rates(self, window: np.ndarray) -> np.ndarray:
+        with torch.no_grad():
+            out = self.network(self.normalised(window[None]))[0].numpy()
+        return out * self.rate_scale
+
+    def to_dict(self) -> dict:
+        return {
+            "config": self.network.config.as_dict(),
+            "state_dict": self.network.state_dict(),
+            "bounds": self.bounds.tolist(),
+            "rate_scale": self.rate_scale.tolist(),
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Lstm":
+        config = LSTMConfig(**data["config"])
+        network = IdentificationLSTM(config, len(INPUTS), len(STATES))
+        network.load_state_dict(data["state_dict"])
+        return cls(network, np.asarray(data["bounds"]), np.asarray(data["rate_scale"]))
+
+
+def simulate(model, trial: Trial) -> pd.DataFrame:
+    """The trial simulated open-loop: from its first state (after the model's window of measured
+    rows, `model.history`), the measured rudder and propeller, and the model's own states fed
+    back; the pose integrated from the body velocities. Columns t, x, y, psi, u, v, r."""
+    table = trial.table
+    values = table[list(INPUTS)].to_numpy(float)
+    start = model.history - 1
+    window = values[: start + 1].copy()
+    pose = table[["x", "y", "psi"]].to_numpy(float)[start].copy()
+    rows = [np.r_[pose, window[-1, :3]]]
+    for k in range(start, len(table) - 1):
+        u, v, r = window[-1, :3]
+        state = window[-1, :3] + model.rates(window) * trial.dt
+        c, s = np.cos(pose[2]), np.sin(pose[2])
+        pose = pose + trial.dt * np.array([u * c - v * s, u * s + v * c, r])
+        window = np.vstack([window[1:], np.r_[state, values[k + 1, 3:]]])
+        rows.append(np.r_[pose, state])
+    out = pd.DataFrame(rows, columns=["x", "y", "psi", *STATES])
+    return out.assign(t=table["t"].to_numpy()[start:])[["t", "x", "y", "psi", *STATES]]

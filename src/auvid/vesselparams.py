@@ -1,0 +1,76 @@
+"""The params file of a vessel's trials (e.g. vessels/kvlcc2/params.yaml), validated when read as
+params.yaml is: every key required, unknown keys refused, messages that name the key."""
+
+from pathlib import Path
+from typing import Annotated, Literal
+
+import yaml
+from pydantic import Field, ValidationError, field_validator, model_validator
+
+from auvid.errors import AuvidError
+from auvid.params import Section, _describe, _tracked
+
+Channel = Literal["t", "x", "y", "psi", "u", "v", "x_dot", "y_dot", "r", "phi", "delta_r", "n"]
+Unit = Literal["s", "ms", "m", "m/s", "kn", "rad", "deg", "rad/s", "deg/s", "rps", "rpm"]
+Library = Annotated[list[Literal["linear", "second", "cubic", "rudder"]], Field(min_length=1)]
+
+
+class Run(Section):
+    path: str  # under data/external/, which the vessel's dvc.yaml tracks
+    role: Literal["ident", "val", "test"]
+
+    _tracked = field_validator("path")(_tracked)
+
+
+class Read(Section):
+    format: Literal["hsva", "csv"]
+    columns: dict[str, Channel]  # csv: the log's column -> channel
+    units: dict[Channel, Unit]  # csv: a channel's unit where it is not SI (rad, rev/s)
+
+
+class Graybox(Section):
+    terms: Annotated[list[Library], Field(min_length=1)]  # candidate libraries
+    ridge_alpha: Annotated[list[Annotated[float, Field(ge=0)]], Field(min_length=1)]
+
+
+class Lstm(Section):
+    config: Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=4, max_length=4)]
+    epochs: Annotated[int, Field(ge=1)]
+    learning_rate: Annotated[float, Field(gt=0)]
+
+
+class VesselParams(Section):
+    seed: int
+    runs: Annotated[list[Run], Field(min_length=3)]
+    read: Read
+    graybox: Graybox
+    lstm: Lstm
+
+    @model_validator(mode="after")
+    def _every_role(self) -> "VesselParams":
+        missing = {"ident", "val", "test"} - {run.role for run in self.runs}
+        if missing:
+            raise ValueError(
+                f"no run has the role {', '.join(sorted(missing))}: give at least one trial to "
+                "identify on (ident), one to choose the settings on (val) and one to report (test)"
+            )
+        paths = [run.path for run in self.runs]
+        if len(set(paths)) < len(paths):
+            raise ValueError("a trial is listed twice; give each one role")
+        return self
+
+
+def load_vessel_params(path: str | Path) -> VesselParams:
+    """Read and validate a vessel's params; raises AuvidError naming the file, the key and the
+    fix."""
+    path = Path(path)
+    try:
+        raw = yaml.safe_load(path.read_text()) or {}
+    except FileNotFoundError:
+        raise AuvidError(f"{path}: not found; run from the project root") from None
+    except yaml.YAMLError as exc:
+        raise AuvidError(f"{path}: not valid YAML: {exc}") from None
+    try:
+        return VesselParams.model_validate(raw)
+    except ValidationError as exc:
+        raise AuvidError(f"{path}: " + "; ".join(_describe(e) for e in exc.errors())) from None

@@ -1,0 +1,71 @@
+"""Simulate every `val` and `test` trial of a vessel with every family, over the whole trial.
+
+Reads the vessel's params file and IDENTIFY_DIR (models.json, lstm.pt, selection.csv,
+details.json). Each trial is simulated open-loop from its first state with the measured rudder
+and propeller by the gray-box, the linear model, the paper's LSTM and dead reckoning. Writes
+OUT_DIR: scores.csv (per trial and family: heading, yaw-rate, track and surge RMSE, the first
+two overshoot angles and switch times measured and predicted), metrics.json (per test trial the
+best family's heading RMSE and each family's mean), a figure per trial (<trial>.png) and
+REPORT.md.
+"""
+
+import json
+from pathlib import Path
+
+import pandas as pd
+import torch
+
+from auvid.data.runs import read_trials
+from auvid.errors import stage_cli
+from auvid.evaluation.zigzag import trial_scores
+from auvid.models.surface import DeadReckoning, Graybox, Lstm, simulate
+from auvid.outputs import staged_dir, write_json
+from auvid.report.vessel import document, trial_figure
+from auvid.vesselparams import load_vessel_params
+
+
+def main(params_path: str, identify_dir: str, out_dir: str) -> None:
+    params = load_vessel_params(params_path)
+    identified = Path(identify_dir)
+    stored = json.loads((identified / "models.json").read_text())
+    families = {name: Graybox.from_dict(stored[name]) for name in ("graybox", "linear")}
+    families["lstm"] = Lstm.from_dict(torch.load(identified / "lstm.pt", weights_only=True))
+    families["dead_reckoning"] = DeadReckoning()
+    details = json.loads((identified / "details.json").read_text())
+    details["vessel"] = Path(params_path).parent.name.upper()
+
+    rows, traces = [], {}
+    for trial in (t for t in read_trials(params) if t.role in ("val", "test")):
+        traces[trial.name] = {"measured": trial.table}
+        for family, model in families.items():
+            simulated = simulate(model, trial)
+            traces[trial.name][family] = simulated
+            rows.append({"trial": trial.name, "role": trial.role, "family": family})
+            rows[-1] |= trial_scores(trial.table, simulated)
+        print(f"evaluate: {trial.name} simulated by {len(families)} families")
+    scores = pd.DataFrame(rows)
+    test = scores[scores["role"] == "test"]
+    metrics = {
+        f"{family}_heading_rmse_deg": float(group["heading_rmse_deg"].mean())
+        for family, group in test.groupby("family", sort=False)
+    }
+
+    with staged_dir(out_dir) as tmp:
+        scores.to_csv(tmp / "scores.csv", index=False)
+        write_json(tmp / "metrics.json", metrics)
+        for name, trial_traces in traces.items():
+            trial_figure(tmp / f"{name}.png", name, trial_traces)
+        selection = pd.read_csv(identified / "selection.csv")
+        report = document(details, selection, scores, list(traces))
+        (tmp / "REPORT.md").write_text(report)
+    print(
+        "evaluate: mean test heading RMSE "
+        + ", ".join(
+            f"{k.removesuffix('_heading_rmse_deg')} {v:.2f} deg" for k, v in metrics.items()
+        )
+        + f" -> {out_dir}"
+    )
+
+
+if __name__ == "__main__":
+    stage_cli(main, __doc__, "params", "identify_dir", "out_dir")

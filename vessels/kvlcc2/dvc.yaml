@@ -1,0 +1,64 @@
+# The KVLCC2 tank trials (data/external/kvlcc2_hsva) through auvid, outside the default pipeline:
+#   dvc repro vessels/kvlcc2/dvc.yaml
+# A minute on 2 cores. Another vessel: copy this folder, list its trials in its params.yaml.
+stages:
+  identify:
+    wdir: ../..
+    cmd: python vessels/identify.py vessels/kvlcc2/params.yaml reports/kvlcc2/identify
+    deps:
+      - vessels/identify.py
+      - src/auvid/data/consistency.py
+      - src/auvid/data/hsva.py
+      - src/auvid/data/runs.py
+      - src/auvid/errors.py
+      - src/auvid/evaluation/zigzag.py
+      - src/auvid/models/network.py
+      - src/auvid/models/surface.py
+      - src/auvid/outputs.py
+      - src/auvid/params.py
+      - src/auvid/physics/kinematics.py
+      - src/auvid/vesselparams.py
+      - data/external/kvlcc2_hsva
+    params:
+      - vessels/kvlcc2/params.yaml:
+          - seed
+          - runs
+          - read
+          - graybox
+          - lstm
+    outs:
+      - reports/kvlcc2/identify:
+          cache: false
+          persist: true
+
+  evaluate:
+    wdir: ../..
+    cmd: >-
+      python vessels/evaluate.py vessels/kvlcc2/params.yaml reports/kvlcc2/identify
+      reports/kvlcc2/evaluate
+    deps:
+      - vessels/evaluate.py
+      - src/auvid/data/consistency.py
+      - src/auvid/data/hsva.py
+      - src/auvid/data/runs.py
+      - src/auvid/errors.py
+      - src/auvid/evaluation/zigzag.py
+      - src/auvid/models/network.py
+      - src/auvid/models/surface.py
+      - src/auvid/outputs.py
+      - src/auvid/params.py
+      - src/auvid/physics/kinematics.py
+      - src/auvid/report/figures.py
+      - src/auvid/report/tables.py
+      - src/auvid/report/vessel.py
+      - src/auvid/vesselparams.py
+      - reports/kvlcc2/identify
+      - data/external/kvlcc2_hsva
+    params:
+      - vessels/kvlcc2/params.yaml:
+          - runs
+          - read
+    outs:
+      - reports/kvlcc2/evaluate:
+          cache: false
+          persist: true
