@@ -31,6 +31,15 @@ def test_every_stage_depends_on_the_modules_it_imports():
         assert listed <= needed, f"{name}: {sorted(listed - needed)} are not imported"
 
 
+def test_every_vessel_stage_depends_on_the_modules_it_imports():
+    for dvc_file in sorted((REPO / "vessels").glob("*/dvc.yaml")):
+        for name, stage in yaml.safe_load(dvc_file.read_text())["stages"].items():
+            script = REPO / "vessels" / f"{name}.py"
+            needed = {f"src/auvid/{m}.py" for m in import_closure(script)}
+            listed = {d for d in stage["deps"] if d.startswith("src/auvid/")}
+            assert f"vessels/{name}.py" in stage["deps"] and listed == needed, dvc_file
+
+
 class Recorder:
     """A params model that records the dotted key of everything read from it; `model_dump`
     reads the whole (sub)section."""

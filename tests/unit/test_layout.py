@@ -63,7 +63,11 @@ def test_the_imports_have_no_circle():
 
 
 def test_no_module_or_function_is_too_long():
-    files = [*PACKAGE.rglob("*.py"), *(REPO / "stages").glob("*.py")]
+    files = [
+        *PACKAGE.rglob("*.py"),
+        *(REPO / "stages").glob("*.py"),
+        *(REPO / "vessels").glob("*.py"),
+    ]
     long_modules = [
         f"{f.name}: {n} lines"
         for f in files

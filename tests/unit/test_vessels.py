@@ -1,0 +1,152 @@
+"""A vessel's trials: reading them through params, the gray-box's fit, the zigzag marks."""
+
+import numpy as np
+import pandas as pd
+import pytest
+from helpers import REPO
+
+from auvid.data.hsva import read_hsva
+from auvid.data.runs import Trial, read_trial
+from auvid.errors import AuvidError
+from auvid.evaluation.zigzag import reversals, trial_scores, zigzag_marks
+from auvid.models.surface import GROUPS, Graybox, one_step_pairs, simulate, terms
+from auvid.vesselparams import Read, VesselParams, load_vessel_params
+
+TRIAL = REPO / "data/external/kvlcc2_hsva/HSVA_CPMC_KVLCC2_Z_20_05.dat"
+HSVA = Read(format="hsva", columns={}, units={})
+
+
+def zigzag_trial(seconds: float = 120.0, dt: float = 0.05) -> pd.DataFrame:
+    """A measured-looking rudder: switched every 15 s, ramped over 1 s, to angles of 8-30 deg
+    (so that every rudder term is excited on its own); constant n."""
+    t = np.arange(0, seconds, dt)
+    amplitude = np.radians([20, 12, 28, 16, 8, 24, 10, 30])[(t // 15).astype(int) % 8]
+    square = np.where((t // 15) % 2 == 0, -1.0, 1.0) * amplitude * (t > 1)
+    delta = np.clip(pd.Series(square).rolling(20, min_periods=1).mean(), -1, 1).to_numpy()
+    zeros = np.zeros_like(t)
+    return pd.DataFrame(
+        {"t": t, "x": zeros, "y": zeros, "psi": zeros, "u": zeros + 1.1, "v": zeros, "r": zeros}
+        | {"phi": zeros, "delta_r": delta, "n": zeros + 10.0}
+    )
+
+
+def test_the_graybox_recovers_a_model_inside_its_library_from_noise_free_trials():
+    groups = list(GROUPS)
+    rng = np.random.default_rng(0)
+    n_terms = sum(len(GROUPS[g]) for g in groups)
+    truth = Graybox(
+        groups, 0.0, rng.normal(0, 1e-3, (n_terms, 3)), np.zeros(3), np.zeros((n_terms, 3))
+    )
+    truth.coefficients[:3] = np.diag([-0.05, -0.4, -0.3])  # damped surge, sway and yaw
+    truth.coefficients[3] = [-0.01, 0.03, -0.02]  # the rudder's force
+    trials = []
+    for seconds in (90.0, 120.0):
+        table = zigzag_trial(seconds)
+        simulated = simulate(truth, Trial("z", "ident", table))
+        trials.append(Trial("z", "ident", table.assign(**{c: simulated[c] for c in simulated})))
+    fitted = Graybox.fit(trials, groups, alpha=0.0)
+    # each coefficient times its term's spread: the cubic terms of small v, r are tiny, so their
+    # coefficients are only as well determined as the rates they add
+    spread = terms(one_step_pairs(trials)[0][:, -1], groups).std(axis=0)[:, None]
+    np.testing.assert_allclose(fitted.coefficients * spread, truth.coefficients * spread, atol=1e-9)
+    np.testing.assert_allclose(fitted.intercept, truth.intercept, atol=1e-9)
+
+
+def test_a_trial_scored_against_itself_has_no_error_and_the_measured_marks():
+    table = read_hsva(TRIAL)
+    scores = trial_scores(table, table[["t", "x", "y", "psi", "u", "v", "r"]])
+    assert scores["heading_rmse_deg"] == 0 and scores["track_rmse_m"] == 0
+    for i in (1, 2):
+        assert scores[f"predicted_overshoot_{i}_deg"] == scores[f"measured_overshoot_{i}_deg"]
+    assert 5 < scores["measured_overshoot_1_deg"] < 10  # a 20/5 zigzag of a tanker
+
+
+def test_overshoots_and_switch_times_of_a_known_heading_trace():
+    t = np.arange(0, 30, 0.5)
+    ramps = [0, 1, 1.5, 5, 6, 15, 16]  # the rudder starts to move at 1 (execute), 5 and 15 s
+    delta = np.radians(np.interp(t, ramps, [0, 0, -10, -10, 10, 10, -10]))
+    heading = np.interp(t, [0, 1, 5, 8, 15, 18, 30], [0, 0, 5, 8, -5, -9, 0])
+    assert list(t[reversals(delta)]) == [1.0, 5.0, 15.0]
+    marks = zigzag_marks(t, np.radians(heading), delta, np.radians(heading))
+    assert marks["overshoot_1_deg"] == pytest.approx(3.0)
+    assert marks["overshoot_2_deg"] == pytest.approx(4.0)
+    assert marks["switch_1_s"] == 5.0 and marks["switch_2_s"] == 15.0
+
+
+def test_a_csv_log_in_other_names_and_units_reads_as_the_hsva_trial(tmp_path):
+    trial = read_hsva(TRIAL)
+    cos, sin = np.cos(trial["psi"]), np.sin(trial["psi"])
+    logger = pd.DataFrame(
+        {
+            "time": trial["t"],
+            "north": trial["x"],
+            "east": trial["y"],
+            "heading": np.degrees(trial["psi"]),
+            "vn": (cos * trial["u"] - sin * trial["v"]) / 0.514444,
+            "ve": (sin * trial["u"] + cos * trial["v"]) / 0.514444,
+            "yaw_rate": np.degrees(trial["r"]),
+            "rudder": np.degrees(trial["delta_r"]),
+            "rpm": trial["n"] * 60,
+        }
+    )
+    logger.to_csv(tmp_path / "log.csv", sep=";", index=False)
+    columns = {"time": "t", "north": "x", "east": "y", "heading": "psi", "vn": "x_dot"}
+    columns |= {"ve": "y_dot", "yaw_rate": "r", "rudder": "delta_r", "rpm": "n"}
+    units = {"psi": "deg", "x_dot": "kn", "y_dot": "kn", "r": "deg/s", "delta_r": "deg"}
+    read = Read(format="csv", columns=columns, units=units | {"n": "rpm"})
+    got = read_trial(tmp_path / "log.csv", "test", read).table
+    expected = trial.assign(phi=0.0)[list(got.columns)]
+    np.testing.assert_allclose(got.to_numpy(), expected.to_numpy(), atol=1e-9)
+
+
+def test_a_csv_log_without_a_channel_names_it_and_the_key(tmp_path):
+    pd.DataFrame({"t": [0.0, 0.1], "x": [0.0, 0.1]}).to_csv(tmp_path / "log.csv", index=False)
+    with pytest.raises(AuvidError, match=r"log.csv: no channel y, psi.*read.columns"):
+        read_trial(tmp_path / "log.csv", "ident", Read(format="csv", columns={}, units={}))
+
+
+def test_a_trial_in_degrees_is_refused_by_its_kinematics(tmp_path):
+    trial = read_hsva(TRIAL)
+    trial.assign(psi=np.degrees(trial["psi"]), r=np.degrees(trial["r"])).to_csv(
+        tmp_path / "log.csv", index=False
+    )
+    with pytest.raises(AuvidError, match="angles look like degrees"):
+        read_trial(tmp_path / "log.csv", "ident", Read(format="csv", columns={}, units={}))
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"runs": "drop test"}, "no run has the role test"),
+        ({"runs": "twice"}, "a trial is listed twice"),
+        ({"runs": "outside"}, "outside data/external/"),
+        ({"lstm": {"epochs": 0}}, "lstm.epochs"),
+        ({"graybox": {"terms": [["quartic"]]}}, "graybox.terms.0.0"),
+        ({"colour": "red"}, "colour: unknown key"),
+    ],
+)
+def test_an_invalid_vessel_params_file_names_the_key(tmp_path, change, message):
+    import yaml
+
+    raw = yaml.safe_load((REPO / "vessels/kvlcc2/params.yaml").read_text())
+    ((key, value),) = change.items()
+    if key == "runs":
+        runs = raw["runs"]
+        raw["runs"] = {
+            "drop test": [r for r in runs if r["role"] != "test"],
+            "twice": [*runs, runs[0]],
+            "outside": [*runs[1:], runs[0] | {"path": "/tmp/trial.dat"}],
+        }[value]
+    elif isinstance(value, dict):
+        raw[key] |= value
+    else:
+        raw[key] = value
+    (tmp_path / "params.yaml").write_text(yaml.safe_dump(raw))
+    with pytest.raises(AuvidError, match=message):
+        load_vessel_params(tmp_path / "params.yaml")
+
+
+def test_the_kvlcc2_params_are_valid_and_name_every_role():
+    params = load_vessel_params(REPO / "vessels/kvlcc2/params.yaml")
+    assert isinstance(params, VesselParams)
+    assert {r.role for r in params.runs} == {"ident", "val", "test"}
