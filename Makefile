@@ -1,7 +1,8 @@
 # The two commands of the README:
 #   make run    set up .venv and rebuild the whole pipeline (dvc repro, default params.yaml)
 #   make test   set up .venv, then lint, check formatting and run the test suite
-# and `make ui` to browse the project's MLflow store on http://127.0.0.1:5000.
+# and `make kvlcc2` for the KVLCC2 tank trials (README "Your own vessel"),
+# `make ui` to browse the project's MLflow store on http://127.0.0.1:5000.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(CURDIR)/$(VENV)/bin
@@ -9,7 +10,7 @@ BIN := $(CURDIR)/$(VENV)/bin
 export PATH := $(BIN):$(PATH)
 MLFLOW_STORE := $(CURDIR)/.mlflow
 
-.PHONY: setup run test ui clean
+.PHONY: setup run test kvlcc2 ui clean
 
 setup: $(VENV)/.installed
 
@@ -21,6 +22,9 @@ $(VENV)/.installed: requirements.lock pyproject.toml
 
 run: setup
 	dvc repro
+
+kvlcc2: setup
+	dvc repro vessels/kvlcc2/dvc.yaml
 
 test: setup
 	ruff check .
