@@ -1,12 +1,13 @@
 """Simulate every `val` and `test` trial of a vessel with every family, over the whole trial.
 
 Reads the vessel's params file and IDENTIFY_DIR (models.json, lstm.pt, selection.csv,
-details.json). Each trial is simulated open-loop from its first state with the measured rudder
-and propeller by the gray-box, the linear model, the paper's LSTM and dead reckoning. Writes
-OUT_DIR: scores.csv (per trial and family: heading, yaw-rate, track and surge RMSE, the first
-two overshoot angles and switch times measured and predicted), metrics.json (per test trial the
-best family's heading RMSE and each family's mean), a figure per trial (<trial>.png) and
-REPORT.md.
+details.json). Each trial is simulated open-loop from its first state with the measured
+propeller by the gray-box, the linear model, the paper's LSTM and dead reckoning, twice: with
+the measured rudder replayed, and under the zigzag rule the trial followed (the rudder reversed
+when the simulated heading reaches the switching angle, as SIMMAN simulates a zigzag). Writes
+OUT_DIR: scores.csv (per trial, rudder and family: heading, yaw-rate, track and surge RMSE, the
+first two overshoot angles and switch times measured and predicted), metrics.json (each family's
+mean over the test trials), a figure per trial (<trial>.png) and REPORT.md.
 """
 
 import json
@@ -17,7 +18,7 @@ import torch
 
 from auvid.data.runs import read_trials
 from auvid.errors import stage_cli
-from auvid.evaluation.zigzag import trial_scores
+from auvid.evaluation.zigzag import ZigzagRule, trial_scores
 from auvid.models.surface import DeadReckoning, Graybox, Lstm, simulate
 from auvid.outputs import staged_dir, write_json
 from auvid.report.vessel import document, trial_figure
@@ -36,19 +37,21 @@ def main(params_path: str, identify_dir: str, out_dir: str) -> None:
 
     rows, traces = [], {}
     for trial in (t for t in read_trials(params) if t.role in ("val", "test")):
-        traces[trial.name] = {"measured": trial.table}
+        traces[trial.name] = {"measured": {"measured": trial.table}, "zigzag rule": {}}
         for family, model in families.items():
-            simulated = simulate(model, trial)
-            traces[trial.name][family] = simulated
-            rows.append({"trial": trial.name, "role": trial.role, "family": family})
-            rows[-1] |= trial_scores(trial.table, simulated)
+            for rudder, traced in traces[trial.name].items():
+                rule = ZigzagRule.of(trial.table) if rudder == "zigzag rule" else None
+                simulated = simulate(model, trial, rule)
+                traced[family] = simulated
+                rows.append({"trial": trial.name, "role": trial.role, "rudder": rudder})
+                rows[-1] |= {"family": family} | trial_scores(trial.table, simulated, bool(rule))
         print(f"evaluate: {trial.name} simulated by {len(families)} families")
     scores = pd.DataFrame(rows)
     test = scores[scores["role"] == "test"]
-    metrics = {
-        f"{family}_heading_rmse_deg": float(group["heading_rmse_deg"].mean())
-        for family, group in test.groupby("family", sort=False)
-    }
+    metrics = {}
+    for (rudder, family), group in test.groupby(["rudder", "family"], sort=False):
+        key = family if rudder == "measured" else f"{family}_zigzag_rule"
+        metrics[f"{key}_heading_rmse_deg"] = float(group["heading_rmse_deg"].mean())
 
     with staged_dir(out_dir) as tmp:
         scores.to_csv(tmp / "scores.csv", index=False)

@@ -56,8 +56,9 @@ def test_the_stages_score_every_family_on_the_held_out_trials(vessel):
     details = json.loads((vessel / "out/identify/details.json").read_text())
     assert details["trials"]["test"] == ["HSVA_CPMC_KVLCC2_Z_15_05"]
     metrics = json.loads((vessel / "out/evaluate/metrics.json").read_text())
+    families = ("graybox", "linear", "lstm", "dead_reckoning")
     assert set(metrics) == {
-        f"{f}_heading_rmse_deg" for f in ("graybox", "linear", "lstm", "dead_reckoning")
+        f"{f}{rule}_heading_rmse_deg" for f in families for rule in ("", "_zigzag_rule")
     }
     report = (vessel / "out/evaluate/REPORT.md").read_text()
     assert "reported on HSVA_CPMC_KVLCC2_Z_15_05" in report
@@ -71,7 +72,7 @@ def test_a_further_trial_needs_only_its_line_in_the_runs(vessel):
     (vessel / "params.yaml").write_text(yaml.safe_dump(raw))
     run_both()
     scores = (vessel / "out/evaluate/scores.csv").read_text()
-    assert "HSVA_CPMC_KVLCC2_Z_20_10_S,test,graybox" in scores
+    assert "HSVA_CPMC_KVLCC2_Z_20_10_S,test,zigzag rule,graybox" in scores
 
 
 def test_bad_params_stop_the_stages_and_change_nothing(vessel, capsys):

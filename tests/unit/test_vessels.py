@@ -8,7 +8,7 @@ from helpers import REPO
 from auvid.data.hsva import read_hsva
 from auvid.data.runs import Trial, read_trial
 from auvid.errors import AuvidError
-from auvid.evaluation.zigzag import reversals, trial_scores, zigzag_marks
+from auvid.evaluation.zigzag import ZigzagRule, reversals, trial_scores, zigzag_marks
 from auvid.models.surface import GROUPS, Graybox, one_step_pairs, simulate, terms
 from auvid.vesselparams import Read, VesselParams, load_vessel_params
 
@@ -150,3 +150,22 @@ def test_the_kvlcc2_params_are_valid_and_name_every_role():
     params = load_vessel_params(REPO / "vessels/kvlcc2/params.yaml")
     assert isinstance(params, VesselParams)
     assert {r.role for r in params.runs} == {"ident", "val", "test"}
+
+
+def test_the_zigzag_rule_read_from_a_trial_reverses_the_rudder_at_the_switching_angle():
+    rule = ZigzagRule.of(read_hsva(TRIAL))  # a 20/5 zigzag
+    assert np.degrees(rule.angle) == pytest.approx(20.0, abs=0.2)
+    assert np.degrees(rule.switch) == pytest.approx(5.0, abs=0.5)
+    assert 5 < np.degrees(rule.rate) < 30  # deg/s, a model's rudder machine
+    first, turning = rule.side, rule.response * rule.side  # the heading goes this way first
+    delta, angles = 0.0, []
+    for row in range(rule.execute + 1, rule.execute + 200):  # the heading turns 0.1 deg a step
+        psi = rule.psi0 + turning * np.radians(0.1) * (row - rule.execute)
+        delta = rule(row, psi, delta)
+        angles.append(delta)
+    held = np.isclose(angles, first * rule.angle)
+    reached = np.flatnonzero(held)[0]
+    back = reached + np.flatnonzero(~held[reached:])[0]  # the first step back
+    # it starts back in the step after the heading passed the switching angle
+    assert 0.1 * back == pytest.approx(np.degrees(rule.switch), abs=0.15)
+    assert np.sign(angles[-1]) == -first

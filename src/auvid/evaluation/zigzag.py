@@ -2,11 +2,14 @@
 yaw-rate and track RMSE over the whole trial, and the figures of merit SIMMAN compares, the first
 and second overshoot angles and the times at which the heading reaches the switching angle.
 
-The rudder's reversals are read from the measured rudder (the simulation replays it); the heading
-change counts from the heading at the first rudder execute; the switching angle of reversal i is
-the measured heading change at it. Overshoot i is how far the heading goes beyond that angle
-before the next reversal, in degrees.
+The heading change counts from the heading at the first rudder execute. A simulation that
+replays the measured rudder has the measured reversals, and the switching angle of reversal i is
+the measured heading change at it; a simulation under the zigzag rule (`ZigzagRule`, the
+manoeuvre as SIMMAN simulates it) reverses its own rudder, at its own switching angles. Overshoot
+i is how far the heading goes beyond the switching angle before the next reversal, in degrees.
 """
+
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -29,6 +32,51 @@ def reversals(delta: np.ndarray, still: float = np.radians(0.02)) -> np.ndarray:
     return np.array(starts, dtype=int)
 
 
+@dataclass
+class ZigzagRule:
+    """The zigzag manoeuvre's rudder: at the execute row to `angle` on `side`, then reversed, at
+    `rate` (rad/s), each time the heading has changed by `switch` (rad) from `psi0` in the
+    direction the rudder drives it (`response`: +1 when a positive rudder turns the heading
+    positive). A fresh rule per simulation: it keeps the side it is on."""
+
+    execute: int
+    side: float
+    angle: float
+    switch: float
+    rate: float
+    dt: float
+    psi0: float
+    response: float
+
+    @classmethod
+    def of(cls, trial: pd.DataFrame) -> "ZigzagRule":
+        """The rule a measured zigzag followed: its execute, rudder angle, switching angle and
+        rudder rate."""
+        delta, psi = trial["delta_r"].to_numpy(), trial["psi"].to_numpy()
+        rows = reversals(delta)
+        side = np.sign(delta[rows[1]]) if len(rows) > 1 else np.sign(delta[-1])
+        change = wrap_angle(psi[rows[1:]] - psi[rows[0]])
+        step = np.abs(np.diff(delta))
+        return cls(
+            execute=int(rows[0]),
+            side=float(side),
+            angle=float(np.median(np.abs(delta)[np.abs(delta) > 0.9 * np.abs(delta).max()])),
+            switch=float(np.median(np.abs(change))),
+            rate=float(np.median(step[step > 0.5 * step.max()]) / np.median(np.diff(trial["t"]))),
+            dt=float(np.median(np.diff(trial["t"]))),
+            psi0=float(psi[rows[0]]),
+            response=float(np.sign(change[0]) * side),
+        )
+
+    def __call__(self, row: int, psi: float, delta: float) -> float:
+        if row <= self.execute:
+            return delta
+        if self.response * self.side * wrap_angle(psi - self.psi0) >= self.switch:
+            self.side = -self.side
+        target = self.side * self.angle
+        return float(delta + np.clip(target - delta, -self.rate * self.dt, self.rate * self.dt))
+
+
 def zigzag_marks(
     t: np.ndarray, measured: np.ndarray, delta: np.ndarray, psi: np.ndarray, count: int = 2
 ) -> dict:
@@ -49,9 +97,10 @@ def zigzag_marks(
     return marks
 
 
-def trial_scores(measured: pd.DataFrame, simulated: pd.DataFrame) -> dict:
+def trial_scores(measured: pd.DataFrame, simulated: pd.DataFrame, own_rudder: bool = False) -> dict:
     """RMSE of heading (deg), yaw rate (deg/s), track (m) and surge (m/s) over the rows both
-    cover, and the overshoots and switch times of both."""
+    cover, and the overshoots and switch times of both; `own_rudder`: the simulation set its
+    rudder itself (the zigzag rule), so its marks come from its own reversals."""
     rows = measured.set_index("t").loc[simulated["t"]]
     heading = np.degrees(wrap_angle(simulated["psi"].to_numpy() - rows["psi"].to_numpy()))
     track = np.hypot(simulated["x"].to_numpy() - rows["x"], simulated["y"].to_numpy() - rows["y"])
@@ -66,7 +115,11 @@ def trial_scores(measured: pd.DataFrame, simulated: pd.DataFrame) -> dict:
     }
     heading_measured = rows["psi"].to_numpy()
     measured_marks = zigzag_marks(t, heading_measured, delta, heading_measured)
-    predicted_marks = zigzag_marks(t, heading_measured, delta, simulated["psi"].to_numpy())
+    course = simulated["psi"].to_numpy()
+    if own_rudder:
+        predicted_marks = zigzag_marks(t, course, simulated["delta_r"].to_numpy(), course)
+    else:
+        predicted_marks = zigzag_marks(t, heading_measured, delta, course)
     for key, value in measured_marks.items():
         scores[f"measured_{key}"] = value
         scores[f"predicted_{key}"] = predicted_marks.get(key, np.nan)

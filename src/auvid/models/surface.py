@@ -10,6 +10,7 @@ channels, reading a window of them. `dead_reckoning`: the first state's body vel
 rate, held.
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,6 +22,7 @@ from auvid.data.runs import Trial
 from auvid.models.network import IdentificationLSTM, LSTMConfig
 
 STATES = ("u", "v", "r")
+Rudder = Callable[[int, float, float], float]  # (row, simulated heading, last angle) -> angle
 INPUTS = ("u", "v", "r", "delta_r", "n")
 GROUPS = {  # term group -> the terms' names (MMG: Yasukawa & Yoshimura 2015; Abkowitz 1964)
     "linear": ["u", "v", "r", "delta"],  # hull derivatives Y_v, N_r ..., the rudder's lift slope
@@ -202,22 +204,27 @@ class Lstm:
         return cls(network, np.asarray(data["bounds"]), np.asarray(data["rate_scale"]))
 
 
-def simulate(model, trial: Trial) -> pd.DataFrame:
+def simulate(model, trial: Trial, rudder: Rudder | None = None) -> pd.DataFrame:
     """The trial simulated open-loop: from its first state (after the model's window of measured
-    rows, `model.history`), the measured rudder and propeller, and the model's own states fed
-    back; the pose integrated from the body velocities. Columns t, x, y, psi, u, v, r."""
+    rows, `model.history`), the measured propeller, the measured rudder or, given `rudder`, the
+    angle it sets from the simulated heading (a zigzag manoeuvre's rule), and the model's own
+    states fed back; the pose integrated from the body velocities. Columns t, x, y, psi, u, v,
+    r, delta_r."""
     table = trial.table
     values = table[list(INPUTS)].to_numpy(float)
     start = model.history - 1
     window = values[: start + 1].copy()
     pose = table[["x", "y", "psi"]].to_numpy(float)[start].copy()
-    rows = [np.r_[pose, window[-1, :3]]]
+    rows = [np.r_[pose, window[-1, :4]]]
     for k in range(start, len(table) - 1):
         u, v, r = window[-1, :3]
         state = window[-1, :3] + model.rates(window) * trial.dt
         c, s = np.cos(pose[2]), np.sin(pose[2])
         pose = pose + trial.dt * np.array([u * c - v * s, u * s + v * c, r])
-        window = np.vstack([window[1:], np.r_[state, values[k + 1, 3:]]])
-        rows.append(np.r_[pose, state])
-    out = pd.DataFrame(rows, columns=["x", "y", "psi", *STATES])
-    return out.assign(t=table["t"].to_numpy()[start:])[["t", "x", "y", "psi", *STATES]]
+        commands = values[k + 1, 3:].copy()
+        if rudder is not None:
+            commands[0] = rudder(k + 1, pose[2], window[-1, 3])
+        window = np.vstack([window[1:], np.r_[state, commands]])
+        rows.append(np.r_[pose, state, commands[0]])
+    out = pd.DataFrame(rows, columns=["x", "y", "psi", *STATES, "delta_r"])
+    return out.assign(t=table["t"].to_numpy()[start:])[["t", "x", "y", "psi", *STATES, "delta_r"]]

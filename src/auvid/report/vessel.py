@@ -19,23 +19,28 @@ FAMILY_STYLE = {  # family: (label, colour, line)
 }
 
 
-def trial_figure(path: Path, name: str, traces: dict[str, pd.DataFrame]) -> None:
-    """Heading (deg) against time and the track (y against x) of one trial."""
+def trial_figure(path: Path, name: str, traces: dict[str, dict[str, pd.DataFrame]]) -> None:
+    """Heading (deg) against time under the measured rudder and under the zigzag rule, and the
+    track (x against y) under the measured rudder, of one trial: `traces[rudder][family]`."""
+    measured = traces["measured"]["measured"]
 
     def draw(fig):
-        heading, track = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
-        for family, trace in traces.items():
-            label, colour, line = FAMILY_STYLE[family]
-            style = {"color": colour, "linestyle": line, "label": label, "linewidth": 1.2}
-            heading.plot(trace["t"], np.degrees(trace["psi"]), **style)
-            track.plot(trace["y"], trace["x"], **style)
-        heading.set(xlabel="t (s)", ylabel="heading (deg)", title=f"{name}: heading")
-        heading.set_ylim(*heading_limits(traces["measured"]))
-        track.set(xlabel="y (m)", ylabel="x (m)", title="track")
+        replay, rule, track = (fig.add_subplot(1, 3, i) for i in (1, 2, 3))
+        for axes, rudder in ((replay, "measured"), (rule, "zigzag rule")):
+            for family, trace in ({"measured": measured} | traces[rudder]).items():
+                label, colour, line = FAMILY_STYLE[family]
+                style = {"color": colour, "linestyle": line, "label": label, "linewidth": 1.1}
+                axes.plot(trace["t"], np.degrees(trace["psi"]), **style)
+                if rudder == "measured":
+                    track.plot(trace["y"], trace["x"], **style)
+            axes.set(xlabel="t (s)", ylabel="heading (deg)", title=f"{rudder} rudder")
+            axes.set_ylim(*heading_limits(measured))
+        track.set(xlabel="y (m)", ylabel="x (m)", title="track (measured rudder)")
         track.set_aspect("equal", adjustable="datalim")
-        heading.legend(fontsize=7)
+        replay.legend(fontsize=7)
+        fig.suptitle(name)
 
-    _figure(path, draw, size=(10.0, 4.0))
+    _figure(path, draw, size=(13.0, 4.2))
 
 
 def heading_limits(measured: pd.DataFrame) -> tuple[float, float]:
@@ -52,7 +57,7 @@ def scores_table(scores: pd.DataFrame) -> str:
     for _, row in scores.iterrows():
         rows.append(
             {
-                "trial": row["trial"],
+                "trial": row["trial"].removeprefix(common_prefix(scores["trial"])),
                 "family": FAMILY_STYLE[row["family"]][0],
                 "heading RMSE (deg)": f"{row['heading_rmse_deg']:.2f}",
                 "yaw rate RMSE (deg/s)": f"{row['yaw_rate_rmse_deg_s']:.3f}",
@@ -62,6 +67,15 @@ def scores_table(scores: pd.DataFrame) -> str:
             }
         )
     return markdown(pd.DataFrame(rows))
+
+
+def common_prefix(names: pd.Series) -> str:
+    """What every trial's name starts with, up to its last underscore (HSVA_CPMC_KVLCC2_)."""
+    prefix = names.iloc[0]
+    for name in names:
+        while not name.startswith(prefix):
+            prefix = prefix[:-1]
+    return prefix[: prefix.rfind("_") + 1]
 
 
 def selection_table(selection: pd.DataFrame) -> str:
@@ -90,29 +104,30 @@ def document(
 ) -> str:
     """REPORT.md of the vessel."""
     trials = details["trials"]
-    test = scores[scores["role"] == "test"]
-    best = test.groupby("family")["heading_rmse_deg"].mean().idxmin()
+    test, val = scores[scores["role"] == "test"], scores[scores["role"] == "val"]
+    replay = test[test["rudder"] == "measured"]
+    best = replay.groupby("family")["heading_rmse_deg"].mean().idxmin()
     lines = [
         f"# {details['vessel']}: manoeuvring models on whole trials",
         "",
         f"Identified on {', '.join(trials['ident'])}; every setting chosen on "
         f"{', '.join(trials['val'])}; reported on {', '.join(trials['test'])}, which were named "
-        "before any model was fitted. Each trial is simulated open-loop from its first state "
-        "with the measured rudder and propeller, over its whole length.",
+        "before any model was fitted. Each trial is simulated open-loop over its whole length "
+        "from its first state with the measured propeller, twice: with the measured rudder "
+        "replayed, and under the zigzag rule the trial followed (the rudder reversed when the "
+        "simulated heading reaches the switching angle, as SIMMAN simulates a zigzag).",
         "",
-        f"Lowest mean heading RMSE on the test trials: **{FAMILY_STYLE[best][0]}**. The "
-        f"gray-box is {details['graybox']}; the linear model {details['linear']}; the "
-        f"{details['lstm']} trained in {details['lstm_seconds']:.0f} s.",
+        f"Lowest mean heading RMSE on the test trials under the measured rudder: "
+        f"**{FAMILY_STYLE[best][0]}**. The gray-box is {details['graybox']}; the linear model "
+        f"{details['linear']}; the {details['lstm']} trained in {details['lstm_seconds']:.0f} s.",
         "",
-        "## Test trials",
-        "",
-        "Overshoots are measured / predicted.",
-        "",
-        scores_table(test),
-        "",
-        "## Validation trial (chose the gray-box's terms and penalty)",
-        "",
-        scores_table(scores[scores["role"] == "val"]),
+    ]
+    for title, part in (("Test trials", test), ("Validation trial", val)):
+        for rudder in ("measured", "zigzag rule"):
+            lines += [f"## {title}, {rudder} rudder", "", "Overshoots are measured / predicted."]
+            lines += ["", scores_table(part[part["rudder"] == rudder]), ""]
+    lines += [
+        "## The gray-box's candidates, on the validation trial (measured rudder)",
         "",
         selection_table(selection),
         "",
