@@ -1,16 +1,17 @@
 """Identify a vessel's manoeuvring models on its `ident` trials; choose on its `val` trials.
 
 Reads the vessel's params file (runs, read, graybox, lstm; e.g. vessels/kvlcc2/params.yaml) and
-the trials it lists. Every candidate term library and ridge penalty of `graybox` is fitted on the
-`ident` trials and simulated over each whole `val` trial; the one whose heading follows best
-(lowest mean heading RMSE) is the gray-box, the best with the linear terms alone the linear
-model. The paper's LSTM is trained on the `ident` trials, its epoch chosen on the `val` trials'
+the trials it lists. Every candidate term library, ridge penalty and intercept (one, or one per
+`ident` trial) of `graybox` is fitted on the `ident` trials and simulated over each whole `val`
+trial; the one whose heading follows best (lowest mean heading RMSE) is the gray-box, the best
+with the linear terms alone the linear model. The paper's LSTM is trained on the `ident` trials, its epoch chosen on the `val` trials'
 one-step loss. Writes OUT_DIR: models.json (graybox, linear), lstm.pt, coefficients.csv (term,
 rate, value, standard error), selection.csv (every candidate's val scores), lstm_epochs.csv and
 details.json (the trials by role, what was chosen, the fitting times).
 """
 
 import time
+from itertools import product
 
 import pandas as pd
 import torch
@@ -33,18 +34,19 @@ def main(params_path: str, out_dir: str) -> None:
     if ["linear"] not in libraries:
         libraries.insert(0, ["linear"])
     rows, fitted = [], {}
-    for groups in libraries:
-        for alpha in params.graybox.ridge_alpha:
-            started = time.perf_counter()
-            model = Graybox.fit(ident, groups, alpha)
-            seconds = time.perf_counter() - started
-            scores = pd.DataFrame([trial_scores(t.table, simulate(model, t)) for t in val])
-            rows.append(
-                {"terms": "+".join(groups), "ridge_alpha": alpha, "fit_seconds": seconds}
-                | scores[["heading_rmse_deg", "track_rmse_m"]].mean().to_dict()
-            )
-            fitted[len(rows) - 1] = model
-            print(f"identify: {model.label}: val heading RMSE {rows[-1]['heading_rmse_deg']:.2f}")
+    grid = params.graybox
+    for groups, alpha, offsets in product(libraries, grid.ridge_alpha, grid.trial_offsets):
+        started = time.perf_counter()
+        model = Graybox.fit(ident, groups, alpha, offsets)
+        seconds = time.perf_counter() - started
+        scores = pd.DataFrame([trial_scores(t.table, simulate(model, t)) for t in val])
+        rows.append(
+            {"terms": "+".join(groups), "ridge_alpha": alpha, "trial_offsets": offsets}
+            | {"fit_seconds": seconds}
+            | scores[["heading_rmse_deg", "track_rmse_m"]].mean().to_dict()
+        )
+        fitted[len(rows) - 1] = model
+        print(f"identify: {model.label}: val heading RMSE {rows[-1]['heading_rmse_deg']:.2f}")
     selection = pd.DataFrame(rows)
     best = int(selection["heading_rmse_deg"].idxmin())
     linear = int(selection[selection["terms"] == "linear"]["heading_rmse_deg"].idxmin())

@@ -25,6 +25,9 @@ graybox:                   # the manoeuvring model from the equations of motion 
     - [linear, second, cubic]
     - [linear, second, cubic, rudder]
   ridge_alpha: [1.0e-6, 1.0e-4]  # ridge penalty per sample, on standardised terms
+  trial_offsets: [false, true]  # true: every ident trial its own intercept (its own asymmetry:
+                           # the neutral rudder angle differs from trial to trial); a held-out
+                           # trial gets their mean
 lstm:                      # the paper's network on the ship's channels
   config: [50, 50, 64, 10] # (N_n1, N_n2, N_b, N_ts)
   epochs: 10

@@ -63,31 +63,54 @@ class Graybox:
     coefficients: np.ndarray  # (terms, 3): rate of u, v, r per unit of each term
     intercept: np.ndarray  # (3,)
     standard_errors: np.ndarray  # (terms, 3)
+    trial_offsets: bool = False
     history: int = 1
 
     @classmethod
-    def fit(cls, trials: list[Trial], groups: list[str], alpha: float) -> "Graybox":
+    def fit(
+        cls, trials: list[Trial], groups: list[str], alpha: float, trial_offsets: bool = False
+    ) -> "Graybox":
         """Ridge least squares on standardised terms (penalty `alpha` per sample), with the
-        coefficients' standard errors."""
-        windows, y = one_step_pairs(trials)
-        x = terms(windows[:, -1], groups)
+        coefficients' standard errors. `trial_offsets`: every trial its own (unpenalised)
+        intercept, so that a trial's own asymmetry (its neutral rudder angle, how it was set up)
+        does not bias the shared coefficients; the model keeps the trials' mean intercept."""
+        pairs = [one_step_pairs([trial]) for trial in trials]
+        xs = [terms(windows[:, -1], groups) for windows, _ in pairs]
+        x, y = np.vstack(xs), np.vstack([rates for _, rates in pairs])
         mean, scale = x.mean(axis=0), x.std(axis=0)
         scale = np.where(scale > 0, scale, 1.0)
-        z, yc = (x - mean) / scale, y - y.mean(axis=0)
-        inverse = np.linalg.pinv(z.T @ z + alpha * len(z) * np.eye(z.shape[1]))
-        weights = inverse @ z.T @ yc
-        variance = ((yc - z @ weights) ** 2).sum(axis=0) / max(len(z) - z.shape[1] - 1, 1)
-        spread = np.sqrt(np.outer(np.diag(inverse @ z.T @ z @ inverse), variance))
+        z = (x - mean) / scale
+        # centring within each trial is fitting an unpenalised intercept per trial
+        ends = np.cumsum([0] + [len(part) for part in xs])
+        parts = list(zip(ends[:-1], ends[1:], strict=True)) if trial_offsets else [(0, len(z))]
+        zc, yc = z.copy(), y.copy()
+        for a, b in parts:
+            zc[a:b] -= z[a:b].mean(axis=0)
+            yc[a:b] -= y[a:b].mean(axis=0)
+        inverse = np.linalg.pinv(zc.T @ zc + alpha * len(z) * np.eye(z.shape[1]))
+        weights = inverse @ zc.T @ yc
+        dof = max(len(z) - z.shape[1] - len(parts), 1)
+        variance = ((yc - zc @ weights) ** 2).sum(axis=0) / dof
+        spread = np.sqrt(np.outer(np.diag(inverse @ zc.T @ zc @ inverse), variance))
         coefficients = weights / scale[:, None]
-        intercept = y.mean(axis=0) - mean @ coefficients
-        return cls(list(groups), alpha, coefficients, intercept, spread / scale[:, None])
+        offsets = [y[a:b].mean(axis=0) - x[a:b].mean(axis=0) @ coefficients for a, b in parts]
+        return cls(
+            list(groups),
+            alpha,
+            coefficients,
+            np.mean(offsets, axis=0),
+            spread / scale[:, None],
+            trial_offsets,
+        )
 
     def rates(self, window: np.ndarray) -> np.ndarray:
         return terms(window[-1:], self.groups)[0] @ self.coefficients + self.intercept
 
     @property
     def label(self) -> str:
-        return f"{'+'.join(self.groups)} ({len(self.coefficients)} terms, alpha {self.alpha:g})"
+        offsets = ", an offset per trial" if self.trial_offsets else ""
+        size = f"{len(self.coefficients)} terms, alpha {self.alpha:g}{offsets}"
+        return f"{'+'.join(self.groups)} ({size})"
 
     def coefficient_table(self) -> pd.DataFrame:
         names = [n for g in self.groups for n in GROUPS[g]] + ["1"]
@@ -108,12 +131,13 @@ class Graybox:
             "coefficients": self.coefficients.tolist(),
             "intercept": self.intercept.tolist(),
             "standard_errors": self.standard_errors.tolist(),
+            "trial_offsets": self.trial_offsets,
         }
 
     @classmethod
     def from_dict(cls, data: dict) -> "Graybox":
         arrays = [np.asarray(data[k]) for k in ("coefficients", "intercept", "standard_errors")]
-        return cls(data["groups"], data["alpha"], *arrays)
+        return cls(data["groups"], data["alpha"], *arrays, data["trial_offsets"])
 
 
 class DeadReckoning:

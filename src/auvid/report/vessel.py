@@ -85,6 +85,7 @@ def selection_table(selection: pd.DataFrame) -> str:
             {
                 "terms": selection["terms"],
                 "ridge penalty": selection["ridge_alpha"].map("{:g}".format),
+                "offset per trial": selection["trial_offsets"].map({True: "yes", False: "no"}),
                 "val heading RMSE (deg)": selection["heading_rmse_deg"].map("{:.2f}".format),
                 "val track RMSE (m)": selection["track_rmse_m"].map("{:.2f}".format),
                 "fit (s)": selection["fit_seconds"].map("{:.3f}".format),
