@@ -293,6 +293,7 @@ stages:
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
+      - src/auvid/evaluation/limit.py
       - src/auvid/evaluation/metrics.py
       - src/auvid/evaluation/score.py
       - src/auvid/models/base.py
@@ -308,10 +309,13 @@ stages:
       - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
+      - src/auvid/physics/batch.py
       - src/auvid/physics/kinematics.py
+      - src/auvid/physics/simulation.py
       - src/auvid/physics/vehicle.py
     params:
       - common
+      - simulate.substeps
     outs:
       - reports/evaluate/details.json:
           cache: false

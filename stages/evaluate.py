@@ -1,19 +1,20 @@
 """Score every identified model one step and many steps ahead (paper Eq. 24-25).
 
-Reads params.yaml (common.horizons and common.ridge_alpha), WINDOWS_DIR
-({train,val,test}.npz, scaler.json), PREPARED_DIR ({ident,test}.csv and, for simulated logs,
-their *_truth.csv), BASELINE, BEST, HYBRID and GRAYBOX (models/baseline.pt, best.pt, hybrid.pt,
-graybox.pt). Methods: the unoptimised and the optimised paper LSTM, the hybrid, the gray-box
-(over the whole window, which its actuator lags run over) and two ridge references
-fitted here on the training windows at the hybrid's time step: `ridge` (the paper's
-formulation) and `ridge_structured` (the hybrid's). Writes OUT_DIR (reports/evaluate/):
-metrics.json (per method: one-step val and test MSE x 1e6, the test position error at the
-longest horizon), details.json (every one-step score, per state group and state, against the
-recorded states and the truth), multistep.csv (method, split, target, horizon, m_h,
-state_mse_at_h, position_error_m, starts), position_error_test.csv (its test position error
-by horizon, one column per method and target: the DVC plot), series.csv (the recorded and
-one-step predicted test states) and trajectories.csv (open-loop test positions from a few start
-points, and the truth's).
+Reads params.yaml (common.horizons, common.ridge_alpha, and simulate.substeps for the limit),
+WINDOWS_DIR ({train,val,test}.npz, scaler.json), PREPARED_DIR ({ident,test}.csv and, for simulated
+logs, their *_truth.csv), BASELINE, BEST, HYBRID and GRAYBOX (models/baseline.pt, best.pt,
+hybrid.pt, graybox.pt). Methods: the unoptimised and the optimised paper LSTM, the hybrid, the
+gray-box (over the whole window, which its actuator lags run over) and two ridge references fitted
+here on the training windows at the hybrid's time step: `ridge` (the paper's formulation) and
+`ridge_structured` (the hybrid's); on simulated logs the multi-step rows and open-loop paths add
+`limit`, the simulator's own vehicle model from the recorded state. Writes OUT_DIR
+(reports/evaluate/): metrics.json (per method: one- step val and test MSE x 1e6, the test position
+error at the longest horizon), details.json (every one-step score, per state group and state,
+against the recorded states and the truth), multistep.csv (method, split, target, horizon, m_h,
+state_mse_at_h, position_error_m, starts), position_error_test.csv (its test position error by
+horizon, one column per method and target: the DVC plot), series.csv (the recorded and one-step
+predicted test states) and trajectories.csv (open- loop test positions from a few start points, and
+the truth's).
 """
 
 import pandas as pd
@@ -21,11 +22,13 @@ import pandas as pd
 from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import load_windows
 from auvid.errors import stage_cli
+from auvid.evaluation.limit import limit_rows
 from auvid.evaluation.score import (
     load_inputs,
     method_headline,
     reference_paths,
     score,
+    test_paths,
     true_series,
     write_scores,
 )
@@ -33,6 +36,7 @@ from auvid.models.checkpoint import load_checkpoint
 from auvid.models.hybrid import HybridFamily
 from auvid.models.lstm import LSTMFamily
 from auvid.models.ridge import ridge_predictor
+from auvid.models.rollout import start_rows
 from auvid.models.training import predictor
 from auvid.params import load_params
 
@@ -90,6 +94,16 @@ def main(
             f"{one_step['test_mse']:.3g}, position error after {longest['horizon']} steps "
             f"{longest['position_error_m']:.2f} m (test)"
         )
+    if truths:  # a simulated log: its own vehicle model is the limit, from the same starts
+        horizons = params.common.horizons
+        starts = {s: start_rows(tables[s], windows[s]["t"], max(horizons), length) for s in tables}
+        limit, states = limit_rows(
+            tables, truths, starts, scaler, horizons, dt, params.simulate.substeps
+        )
+        rows += limit
+        last = [r for r in limit if r["split"] == "test" and r["target"] == "truth"][-1]
+        print(f"evaluate limit: {last['position_error_m']:.4f} m after {last['horizon']} steps")
+        paths.append(test_paths("limit", states["test"], starts["test"], tables["test"]))
     series = pd.concat(
         [true_series(tables["test"], series[0])] + [s.iloc[:, 1:] for s in series], axis=1
     )

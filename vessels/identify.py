@@ -1,13 +1,13 @@
 """Identify a vessel's manoeuvring models on its `ident` trials; choose on its `val` trials.
 
-Reads the vessel's params file (runs, read, graybox, lstm; e.g. vessels/kvlcc2/params.yaml) and
-the trials it lists. Every candidate term library, ridge penalty and intercept (one, or one per
-`ident` trial) of `graybox` is fitted on the `ident` trials and simulated over each whole `val`
-trial; the one whose heading follows best (lowest mean heading RMSE) is the gray-box, the best
-with the linear terms alone the linear model. The paper's LSTM is trained on the `ident` trials, its epoch chosen on the `val` trials'
-one-step loss. Writes OUT_DIR: models.json (graybox, linear), lstm.pt, coefficients.csv (term,
-rate, value, standard error), selection.csv (every candidate's val scores), lstm_epochs.csv and
-details.json (the trials by role, what was chosen, the fitting times).
+Reads the vessel's params file (runs, read, graybox, lstm; e.g. vessels/kvlcc2/params.yaml) and the
+trials it lists. Every candidate term library, ridge penalty and intercept (one, or one per `ident`
+trial) of `graybox` is fitted on the `ident` trials and simulated over each whole `val` trial; the
+one whose heading follows best (lowest mean heading RMSE) is the gray-box, the best with the linear
+terms alone the linear model. The paper's LSTM is trained on the `ident` trials, its epoch chosen
+on the `val` trials' one-step loss. Writes OUT_DIR: models.json (graybox, linear), lstm.pt,
+coefficients.csv (term, rate, value, standard error), selection.csv (every candidate's val scores),
+lstm_epochs.csv and details.json (the trials by role, what was chosen, the fitting times).
 """
 
 import time

@@ -122,3 +122,20 @@ def test_euler_rate_matrix_matches_finite_differences():
         rates = np.array([omega[2, 1], omega[0, 2], omega[1, 0]])
         euler_dot = (euler(t + h) - euler(t - h)) / (2 * h)
         np.testing.assert_allclose(euler_rate_matrix(phi, theta) @ rates, euler_dot, atol=1e-6)
+
+
+def test_the_batched_equations_of_motion_equal_the_simulators_row_by_row():
+    from auvid.physics.batch import derivatives
+
+    model = VehicleModel()
+    rng = np.random.default_rng(0)
+    states = rng.normal(0, 0.3, (50, 15))
+    states[:, 6] += 1.5  # cruising
+    states[:, 12] = rng.uniform(-100, 1500, 50)  # rpm, some stopped
+    states[:3, 12] = 0.0
+    states[:2, 6:9] = 0.0  # at rest: no hull lift
+    commands = model.saturate(rng.uniform([0, -0.3, -0.3], [1500, 0.3, 0.3], (50, 3)))
+    expected = np.array([model.derivatives(s, c) for s, c in zip(states, commands, strict=True)])
+    np.testing.assert_allclose(
+        derivatives(model, states, commands), expected, rtol=1e-12, atol=1e-12
+    )

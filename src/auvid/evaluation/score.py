@@ -124,9 +124,7 @@ def score(
             for row in multistep_errors(path, changes, reference, scaler, starts, horizons):
                 rows.append({"method": name, "split": split, "target": target, **row})
         if split == "test":
-            chosen = np.unique(np.linspace(0, len(starts) - 1, N_PATHS).round().astype(int))
-            start_t = tables["test"]["t"].to_numpy()[starts[chosen]]
-            paths = open_loop_paths(name, path[chosen], start_t)
+            paths = test_paths(name, path, starts, tables["test"])
     test = tables["test"]
     starts = start_rows(test, windows["test"]["t"], 1, windows["test"]["inputs"].shape[1])
     path, _ = rollout(predict, test, scaler, starts, 1, time_step)
@@ -150,6 +148,13 @@ def position_error(
         raise AuvidError(f"no window leaves room for {horizon} steps ahead; shorten it")
     path, changes = rollout(predict, table, scaler, starts, horizon, time_step)
     return multistep_errors(path, changes, table, scaler, starts, [horizon])[0]["position_error_m"]
+
+
+def test_paths(name: str, path: np.ndarray, starts: np.ndarray, test: pd.DataFrame) -> pd.DataFrame:
+    """The open-loop paths of the report's figure: N_PATHS of the rolled-out states (n, H + 1, 12)
+    from evenly spaced start points."""
+    chosen = np.unique(np.linspace(0, len(starts) - 1, N_PATHS).round().astype(int))
+    return open_loop_paths(name, path[chosen], test["t"].to_numpy()[starts[chosen]])
 
 
 def open_loop_paths(method: str, states: np.ndarray, start_t: np.ndarray) -> pd.DataFrame:

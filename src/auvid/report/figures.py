@@ -27,6 +27,7 @@ METHOD_STYLE = {
     "graybox": ("tab:cyan", "-"),
     "ridge": ("tab:purple", "-."),
     "ridge_structured": ("tab:brown", "--"),
+    "limit": ("tab:gray", ":"),
 }
 
 
@@ -121,7 +122,7 @@ def open_loop_figure(
     start points, and the position error against horizon of every method."""
     shown = [
         m
-        for m in ("truth", "recorded", "dr", "optimized", "hybrid", "graybox")
+        for m in ("truth", "recorded", "limit", "dr", "optimized", "hybrid", "graybox")
         if m in set(paths.method)
     ]
 

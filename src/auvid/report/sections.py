@@ -41,6 +41,7 @@ from auvid.report.tables import (
     differences_table,
     fmt,
     group_table,
+    limit_table,
     markdown,
     method_table,
     monitor_table,
@@ -147,6 +148,17 @@ def accuracy_sections(details: dict, multistep: pd.DataFrame, split: str) -> lis
     lines += [multistep_table(multistep, "test"), ""]
     if truth:
         lines += ["Against the truth:", "", multistep_table(multistep, "test", "truth"), ""]
+    if "limit" in set(multistep["method"]):
+        horizons = tuple(h for h in sorted(set(multistep["horizon"])) if h >= 10)
+        lines += [
+            "`limit` is the simulator's own vehicle model started from the recorded state, with "
+            "the actuators from the recorded commands through its own lags: what no identified "
+            "model can beat (the start state's noise). Each method's position error against the "
+            "truth, as a multiple of it:",
+            "",
+            limit_table(multistep, "test", horizons),
+            "",
+        ]
     return lines
 
 

@@ -128,7 +128,7 @@ def multistep_table(multistep: pd.DataFrame, split: str, target: str = "recorded
     """M^H and position error at every horizon, one column per method, one table per measure."""
     rows = multistep[(multistep["split"] == split) & (multistep["target"] == target)]
     wide = rows.pivot(index="horizon", columns="method", values=["m_h", "position_error_m"])
-    methods = [m for m in METHODS.values() if m in rows["method"].values]
+    methods = [m for m in ("limit", *METHODS.values()) if m in rows["method"].values]
     tables = []
     for value, name, show in [
         ("m_h", "M^H", fmt),
@@ -144,6 +144,20 @@ def multistep_table(multistep: pd.DataFrame, split: str, target: str = "recorded
         "normalised change error, each change predicted from fed-back states); the position "
         f"error is the distance from the {target} position after H steps."
     )
+
+
+def limit_table(multistep: pd.DataFrame, split: str, horizons: tuple[int, ...]) -> str:
+    """Every method's position error against the truth as a multiple of the limit's (the true
+    model from the recorded state), at the given horizons."""
+    rows = multistep[(multistep["split"] == split) & (multistep["target"] == "truth")]
+    wide = rows.pivot(index="method", columns="horizon", values="position_error_m")
+    methods = [m for m in METHODS.values() if m in wide.index]
+    table = pd.DataFrame({"method": methods})
+    for h in horizons:
+        table[f"H = {h}: x the limit ({wide.loc['limit', h]:.4f} m)"] = [
+            f"{wide.loc[m, h] / wide.loc['limit', h]:.1f}" for m in methods
+        ]
+    return markdown(table)
 
 
 def monitor_table(metrics: dict) -> str:
