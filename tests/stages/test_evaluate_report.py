@@ -74,13 +74,13 @@ def test_evaluate_and_compare_score_the_same_targets(reported):
     multi = pd.concat(
         [pd.read_csv(reported / f"reports/{s}/multistep.csv") for s in ("evaluate", "compare")]
     )
-    assert set(multi["method"]) == methods | {"dr"}
+    assert set(multi["method"]) == methods | {"dr", "limit"}  # the limit: a simulated log
     assert set(multi["target"]) == {"recorded", "truth"}
     assert multi.groupby(["split"])["starts"].nunique().eq(1).all()  # same start points
     details = json.loads((reported / "reports/evaluate/details.json").read_text())
     assert {"test_truth_mse", "test_truth_mse_position"} <= set(details["hybrid"])
     paths = pd.read_csv(reported / "reports/evaluate/trajectories.csv")
-    assert {"truth", "optimized", "hybrid"} <= set(paths["method"])
+    assert {"truth", "optimized", "hybrid", "limit"} <= set(paths["method"])
     series = pd.read_csv(reported / "reports/evaluate/series.csv")
     assert {"x_true", "x_unoptimized", "r_optimized"} <= set(series.columns)
     dr = pd.read_csv(reported / "reports/compare/series.csv")
