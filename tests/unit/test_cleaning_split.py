@@ -62,7 +62,8 @@ def test_the_tail_cannot_change_the_prepared_identification_log(trial, tmp_path,
     noise = np.random.default_rng(6).normal(0.0, 0.02, (tail.sum(), 2))
     # twice the noise of x and y: another spike scale (noisier angles would fail the kinematics)
     corrupted.loc[tail, ["x", "y"]] += noise
-    corrupted = corrupted.drop(tail[tail].index[20:60])  # a long gap
+    stuck = tail[tail].index[20:60]  # three sensors frozen for 4 s: blanked, a long gap
+    corrupted.loc[stuck, ["u", "q", "z"]] = corrupted.loc[stuck[0], ["u", "q", "z"]].to_numpy()
     outputs = {}
     for name, log in [("field", field), ("corrupted", corrupted)]:
         write_log(log, tmp_path / f"data/external/{name}.csv")

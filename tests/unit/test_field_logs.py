@@ -69,6 +69,14 @@ def test_a_valid_noisy_log_is_accepted_with_nothing_dropped(recorded, tmp_path, 
     assert untouched(counts, len(log)), counts
 
 
+def test_a_long_freeze_in_a_short_log_is_found(recorded, tmp_path):
+    log = recorded.iloc[:300].copy()  # 40 frozen readings of 300: more than natural repeats
+    stuck = log.index[100:140]
+    log.loc[stuck, ["u", "q", "z"]] = log.loc[stuck[0], ["u", "q", "z"]].to_numpy()
+    _, counts = read_and_clean(log, tmp_path)
+    assert counts["frozen_cells"] == 3 * 39 and counts["segments"] == 2
+
+
 def test_inf_readings_are_blanked_and_bridged(recorded, tmp_path):
     log = recorded.copy()
     log.loc[[100, 500, 900], ["u", "q", "z"]] = [np.inf, -np.inf, np.inf]

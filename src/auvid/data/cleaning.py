@@ -137,8 +137,14 @@ def frozen_mask(sensors: pd.DataFrame, run_length: int, t: np.ndarray) -> pd.Dat
         return frozen
     rates = implied_rates(sensors)
     for name in sensors.columns:
-        runs = repeated_runs(same[name].to_numpy(), run_length)
-        if not runs or same[name].mean() > NATURAL_REPEATS:
+        repeats = same[name].to_numpy()
+        runs = repeated_runs(repeats, run_length)
+        in_runs = np.zeros(len(repeats), dtype=bool)
+        for first, last in runs:
+            in_runs[first + 1 : last + 1] = True
+        # judged on the repeats outside the runs: a long freeze must not make the channel look
+        # quantised (in a short log, one frozen stretch is a large share of its readings)
+        if not runs or (repeats & ~in_runs).mean() > NATURAL_REPEATS:
             continue
         readings = sensors[name].to_numpy()
         noisy, step = zigzags(readings), typical_step(readings)
