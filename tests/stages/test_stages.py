@@ -108,6 +108,19 @@ def test_a_failing_prepare_leaves_earlier_outputs_intact(built, capsys, changes,
     assert snapshot(built / "data/prepared", built / "reports") == before
 
 
+def test_a_log_whose_heading_contradicts_its_yaw_rate_stops_prepare(built, capsys):
+    log = read_log(built / "data/raw/ident_recorded.csv")  # heading in degrees, the rest in rad
+    (built / "data/external").mkdir(parents=True, exist_ok=True)
+    write_log(log.assign(psi=np.degrees(log["psi"])), built / "data/external/trial.csv")
+    before = snapshot(built / "data/prepared", built / "reports")
+    write_params(built / "params.yaml", **{"prepare.source": "data/external/trial.csv"})
+    assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 1
+    error = capsys.readouterr().err
+    assert "data/external/trial.csv: '" in error and "psi looks like degrees" in error
+    assert error.count("\n") == 1
+    assert snapshot(built / "data/prepared", built / "reports") == before
+
+
 def test_leaving_the_envelope_is_a_clear_error(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     write_params(tmp_path / "params.yaml", **{"simulate.envelope.max_pitch_deg": 1.0})

@@ -87,6 +87,10 @@ def _scaled(columns: tuple[str, ...], factor: float) -> Callable[[pd.DataFrame],
 CANDIDATES: list[tuple[str, Callable[[pd.DataFrame], pd.DataFrame]]] = [
     ("the angles look like degrees: set prepare.angle_unit: deg", _scaled(ANGLES, np.pi / 180)),
     (
+        "psi looks like degrees where the other angles are radians: convert psi to radians",
+        _scaled(("psi",), np.pi / 180),
+    ),
+    (
         "z looks positive up: the log format's z is depth, positive down; negate it",
         _scaled(("z",), -1.0),
     ),
