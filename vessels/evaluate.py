@@ -36,7 +36,7 @@ def main(params_path: str, identify_dir: str, out_dir: str) -> None:
     details["vessel"] = Path(params_path).parent.name.upper()
 
     rows, traces = [], {}
-    for trial in (t for t in read_trials(params) if t.role in ("val", "test")):
+    for trial in read_trials(params, roles=("val", "test")):
         traces[trial.name] = {"measured": {"measured": trial.table}, "zigzag rule": {}}
         for family, model in families.items():
             for rudder, traced in traces[trial.name].items():

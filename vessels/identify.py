@@ -33,7 +33,7 @@ def main(params_path: str, out_dir: str) -> None:
     libraries = [list(terms) for terms in params.graybox.terms]
     if ["linear"] not in libraries:
         libraries.insert(0, ["linear"])
-    rows, fitted = [], {}
+    rows, fitted = [], []
     grid = params.graybox
     for groups, alpha, offsets in product(libraries, grid.ridge_alpha, grid.trial_offsets):
         started = time.perf_counter()
@@ -45,7 +45,7 @@ def main(params_path: str, out_dir: str) -> None:
             | {"fit_seconds": seconds}
             | scores[["heading_rmse_deg", "track_rmse_m"]].mean().to_dict()
         )
-        fitted[len(rows) - 1] = model
+        fitted.append(model)
         print(f"identify: {model.label}: val heading RMSE {rows[-1]['heading_rmse_deg']:.2f}")
     selection = pd.DataFrame(rows)
     best = int(selection["heading_rmse_deg"].idxmin())

@@ -328,8 +328,8 @@ class Params(Section):
         return self
 
 
-def load_params(path: str | Path = "params.yaml") -> Params:
-    """Read and validate params.yaml; raises AuvidError naming the file, the key and the fix."""
+def load_params(path: str | Path = "params.yaml", model: type[BaseModel] = Params) -> Params:
+    """Read and validate a params file against `model`; AuvidError names the file, key and fix."""
     path = Path(path)
     try:
         raw = yaml.safe_load(path.read_text()) or {}
@@ -338,7 +338,7 @@ def load_params(path: str | Path = "params.yaml") -> Params:
     except yaml.YAMLError as exc:
         raise AuvidError(f"{path}: not valid YAML: {exc}") from None
     try:
-        return Params.model_validate(raw)
+        return model.model_validate(raw)
     except ValidationError as exc:
         raise AuvidError(f"{path}: " + "; ".join(_describe(e) for e in exc.errors())) from None
 

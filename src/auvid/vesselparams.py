@@ -4,11 +4,9 @@ params.yaml is: every key required, unknown keys refused, messages that name the
 from pathlib import Path
 from typing import Annotated, Literal
 
-import yaml
-from pydantic import Field, ValidationError, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
-from auvid.errors import AuvidError
-from auvid.params import Section, _describe, _tracked
+from auvid.params import Section, _tracked, load_params
 
 Channel = Literal["t", "x", "y", "psi", "u", "v", "x_dot", "y_dot", "r", "phi", "delta_r", "n"]
 Unit = Literal["s", "ms", "m", "m/s", "kn", "rad", "deg", "rad/s", "deg/s", "rps", "rpm"]
@@ -64,14 +62,4 @@ class VesselParams(Section):
 def load_vessel_params(path: str | Path) -> VesselParams:
     """Read and validate a vessel's params; raises AuvidError naming the file, the key and the
     fix."""
-    path = Path(path)
-    try:
-        raw = yaml.safe_load(path.read_text()) or {}
-    except FileNotFoundError:
-        raise AuvidError(f"{path}: not found; run from the project root") from None
-    except yaml.YAMLError as exc:
-        raise AuvidError(f"{path}: not valid YAML: {exc}") from None
-    try:
-        return VesselParams.model_validate(raw)
-    except ValidationError as exc:
-        raise AuvidError(f"{path}: " + "; ".join(_describe(e) for e in exc.errors())) from None
+    return load_params(path, VesselParams)

@@ -7,7 +7,7 @@ Two formats: the HSVA free-running format (auvid.data.hsva), and any CSV whose c
 are named in params (`read.columns`, `read.units`), so that a logger's format is a params block.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -28,10 +28,10 @@ class Trial:
     name: str  # the file's stem
     role: str
     table: pd.DataFrame  # CHANNELS (phi 0 where it is not logged)
+    dt: float = field(init=False)  # the sampling interval, s
 
-    @property
-    def dt(self) -> float:
-        return float(np.median(np.diff(self.table["t"])))
+    def __post_init__(self):
+        object.__setattr__(self, "dt", float(np.median(np.diff(self.table["t"]))))
 
 
 def read_csv_run(path: Path, read: Read) -> pd.DataFrame:
@@ -77,9 +77,13 @@ def read_trial(path: str | Path, role: str, read: Read) -> Trial:
     return Trial(path.stem, role, table.reset_index(drop=True))
 
 
-def read_trials(params: VesselParams) -> list[Trial]:
-    """Every trial of `params.runs`, in their order; all at one sampling interval."""
-    trials = [read_trial(run.path, run.role, params.read) for run in params.runs]
+def read_trials(
+    params: VesselParams, roles: tuple[str, ...] = ("ident", "val", "test")
+) -> list[Trial]:
+    """The trials of `params.runs` with one of `roles`, in their order; all at one sampling
+    interval."""
+    runs = [run for run in params.runs if run.role in roles]
+    trials = [read_trial(run.path, run.role, params.read) for run in runs]
     rates = {round(trial.dt, 6) for trial in trials}
     if len(rates) > 1:
         raise AuvidError(

@@ -56,14 +56,14 @@ class ZigzagRule:
         rows = reversals(delta)
         side = np.sign(delta[rows[1]]) if len(rows) > 1 else np.sign(delta[-1])
         change = wrap_angle(psi[rows[1:]] - psi[rows[0]])
-        step = np.abs(np.diff(delta))
+        step, dt = np.abs(np.diff(delta)), float(np.median(np.diff(trial["t"])))
         return cls(
             execute=int(rows[0]),
             side=float(side),
             angle=float(np.median(np.abs(delta)[np.abs(delta) > 0.9 * np.abs(delta).max()])),
             switch=float(np.median(np.abs(change))),
-            rate=float(np.median(step[step > 0.5 * step.max()]) / np.median(np.diff(trial["t"]))),
-            dt=float(np.median(np.diff(trial["t"]))),
+            rate=float(np.median(step[step > 0.5 * step.max()]) / dt),
+            dt=dt,
             psi0=float(psi[rows[0]]),
             response=float(np.sign(change[0]) * side),
         )
