@@ -152,9 +152,9 @@ def accuracy_sections(details: dict, multistep: pd.DataFrame, split: str) -> lis
         horizons = tuple(h for h in sorted(set(multistep["horizon"])) if h >= 10)
         lines += [
             "`limit` is the simulator's own vehicle model started from the recorded state, with "
-            "the actuators from the recorded commands through its own lags: what no identified "
-            "model can beat (the start state's noise). Each method's position error against the "
-            "truth, as a multiple of it:",
+            "the actuators from the recorded commands through its own lags: the error of the true "
+            "dynamics from the same noisy start. Each method's position error against the truth, "
+            "as a multiple of it:",
             "",
             limit_table(multistep, "test", horizons),
             "",
