@@ -241,6 +241,7 @@ stages:
       - src/auvid/evaluation/metrics.py
       - src/auvid/evaluation/onestep.py
       - src/auvid/evaluation/score.py
+      - src/auvid/hpo/grayboxgrid.py
       - src/auvid/models/base.py
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
@@ -254,6 +255,7 @@ stages:
       - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
+      - src/auvid/physics/implied.py
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
       - src/auvid/tracking.py
@@ -261,13 +263,14 @@ stages:
       - graybox
       - common
       - prepare.dt
+      - prepare.source
     outs:
       - models/graybox.pt:
           persist: true
       - reports/train_graybox/coefficients.csv:
           cache: false
           persist: true
-      - reports/train_graybox/lags.csv:
+      - reports/train_graybox/candidates.csv:
           cache: false
           persist: true
       - reports/train_graybox/details.json:

@@ -113,8 +113,9 @@ hybrid:                    # the physics-structured family (README "Model famili
 
 graybox:                   # the gray-box family from the equations of motion (docs/graybox.md)
   terms: [linear, coriolis, quadratic, crossflow, restoring, thrust, fins]  # term groups
-  propeller_lag_s: [0.6, 0.8, 1.0, 1.2]  # candidate time constants of the actuator lags: the pair
-  fin_lag_s: [0.1, 0.2, 0.3, 0.4]        # whose val rollouts drift least is kept (train_graybox)
+  propeller_lag_s: [0.6, 0.8, 1.0, 1.2]  # candidates (train_graybox keeps the one whose val
+  fin_lag_s: [0.05, 0.1, 0.2, 0.4]       # rollouts drift least): time constants of the lags,
+  sum_steps: [1, 2, 5, 10, 20]           # and K: fitted on the change over K steps (docs/graybox.md)
 
 monitor:                   # online check and re-identification (README "Monitoring")
   source: simulated        # simulated: data/raw/changed_recorded.csv | a log under data/external/

@@ -1,6 +1,6 @@
 """What each term group of the gray-box family is worth: the family fitted with every group, and
-with each group left out, at the actuator lags `train_graybox` chose, scored as `evaluate` scores
-it. The validation split judges; the test trajectory is only reported.
+with each group left out, at the actuator lags and K that `train_graybox` chose, scored as
+`evaluate` scores it. The validation split judges; the test trajectory is only reported.
 
 Run after `dvc repro` (it reads data/windows, data/prepared and reports/train_graybox/details.json):
     python benchmarks/graybox_terms.py     # writes benchmarks/graybox_terms.csv
@@ -35,7 +35,14 @@ def main() -> None:
     for left_out in [None, *GROUPS]:
         groups = tuple(g for g in params.graybox.terms if g != left_out)
         family = GrayboxFamily.fit(
-            train, scaler, params.prepare.dt, length, groups, lags, params.common.ridge_alpha
+            train,
+            scaler,
+            params.prepare.dt,
+            length,
+            groups,
+            lags,
+            params.common.ridge_alpha,
+            chosen["sum_steps"],
         )
         with warnings.catch_warnings():  # a rollout without thrust or fins diverges: inf, not noise
             warnings.simplefilter("ignore", RuntimeWarning)

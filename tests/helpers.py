@@ -46,6 +46,9 @@ TINY = {
     "hybrid.epochs": 2,
     "hybrid.rollout_steps": 3,
     "graybox.terms": ["linear", "restoring", "thrust", "fins"],  # 250 windows: a small library
+    "graybox.propeller_lag_s": [0.8, 1.0],
+    "graybox.fin_lag_s": [0.1],
+    "graybox.sum_steps": [1, 5],  # 2 pairs of lags x (2 K + K per degree of freedom)
     "simulate.change.samples": 900,
     "simulate.change.at_s": 45.0,
     "monitor.window_s": 10.0,

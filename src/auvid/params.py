@@ -118,11 +118,7 @@ class Simulate(Section):
         return self
 
 
-class SpikeFloor(Section):  # SI units: m, rad, m/s, rad/s
-    position: NonNegative
-    attitude: NonNegative
-    linear_velocity: NonNegative
-    angular_velocity: NonNegative
+SpikeFloor = Noise  # the same four sensor groups, SI units: m, rad, m/s, rad/s
 
 
 class Prepare(Section):
@@ -195,6 +191,7 @@ class Graybox(Section):
     terms: Annotated[list[TermGroup], Field(min_length=1)]  # docs/graybox.md
     propeller_lag_s: Annotated[list[NonNegative], Field(min_length=1)]
     fin_lag_s: Annotated[list[NonNegative], Field(min_length=1)]
+    sum_steps: Grid
 
 
 class Space(Section):

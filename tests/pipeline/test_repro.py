@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 from helpers import REPO, write_params
 
 
@@ -78,8 +79,13 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     assert not (project / ".mlflow").exists()  # the test's store, never the project's
     assert (project / "models/best.pt").is_file() and (project / ".auvid/trials").is_dir()
     assert (project / "models/hybrid.pt").is_file() and (project / "models/graybox.pt").is_file()
+    candidates = pd.read_csv(project / "reports/train_graybox/candidates.csv")
+    assert len(candidates) == 6 and candidates["val_position_error_m"].notna().all()
+    coefficients = pd.read_csv(project / "reports/train_graybox/coefficients.csv")
+    assert coefficients["implied"].notna().sum() >= 9  # the simulator's own, where one to one
     text = (project / "reports/REPORT.md").read_text()
     assert "## Table 5." in text and "## Monitoring" in text
+    assert "identified / simulator" in text
     assert "## Is the search worth it?" in text
     assert "Reading: " in text and "seed-to-seed std" in text
     shown = sh("dvc", "metrics", "show", cwd=project)

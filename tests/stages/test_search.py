@@ -166,7 +166,7 @@ def test_bad_search_params_name_the_key(built, bad, capsys):
 
 def test_changed_network_code_makes_the_cache_stale(built, mlflow_store, monkeypatch):
     assert run_stage(search.main, *ARGS) == 0
-    monkeypatch.setattr(auvid.hpo.trialcache, "code_fingerprint", lambda: "edited model.py")
+    monkeypatch.setattr(auvid.hpo.trialcache, "code_fingerprint", lambda family: "edited model.py")
     assert run_stage(search.main, *ARGS) == 0
     assert set(trials(built)["source"]) == {"trained", "revisit"}
 

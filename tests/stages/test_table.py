@@ -52,7 +52,7 @@ def test_a_build_under_another_key_keeps_every_row(built, mlflow_store, tmp_path
     path = built / "benchmarks/hpo/table.csv"
     under_a = pd.read_csv(path)
     monkeypatch.setenv("AUVID_STATE", str(tmp_path / "elsewhere"))  # another machine's cache
-    monkeypatch.setattr(auvid.hpo.trialcache, "code_fingerprint", lambda: "edited model.py")
+    monkeypatch.setattr(auvid.hpo.trialcache, "code_fingerprint", lambda family: "edited model.py")
     assert run_stage(table.main, *ARGS) == 0
     both = pd.read_csv(path)
     assert len(both) == 4 and set(under_a["key"]) < set(both["key"])

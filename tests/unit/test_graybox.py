@@ -8,10 +8,11 @@ import pytest
 from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import FEATURE_NAMES
 from auvid.models.checkpoint import load_checkpoint, save_checkpoint
-from auvid.models.graybox import GROUPS, VELOCITIES, GrayboxFamily, lagged, term_names, terms
+from auvid.models.graybox import DOFS, GROUPS, VELOCITIES, GrayboxFamily, lagged, term_names, terms
 from auvid.models.training import predict_windows
 from auvid.params import TermGroup
-from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
+from auvid.physics.implied import implied_coefficients
+from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
 
 DT = 0.1
 LO = np.array([-1, -1, -1, -1, -1, -1, 0.5, -0.3, -0.3, -0.2, -0.2, -0.3, 600, -0.26, -0.17])
@@ -25,17 +26,24 @@ def test_the_params_name_every_term_group():
 def test_a_lag_follows_a_step_command_as_a_first_order_system():
     commands = np.zeros((1, 11, 3))
     commands[:, 1:] = 1.0  # a unit step after the first sample
-    position = lagged(commands, DT, np.array([1.0, 0.1, 0.0]))
-    np.testing.assert_allclose(position[0, :2], 1 - np.exp(-10 * DT / np.array([1.0, 0.1])))
+    tau = np.array([1.0, 0.1])
+    position = lagged(commands, DT, np.append(tau, 0.0))
+    # at the last row the lag has followed 9 steps of the command; over the next step it moves
+    # on towards it, and its mean over that step is what acts
+    at_last_row = 1 - np.exp(-9 * DT / tau)
+    mean_next_step = 1 - (1 - at_last_row) * tau / DT * (1 - np.exp(-DT / tau))
+    np.testing.assert_allclose(position[0, :2], mean_next_step)
     assert position[0, 2] == 1.0  # no lag: the command itself
 
 
 def windows(n: int, rng: np.random.Generator, length: int = 8) -> dict[str, np.ndarray]:
     inputs = rng.uniform(0.1, 0.9, size=(n, length, len(FEATURE_NAMES))).astype(np.float32)
-    return {"inputs": inputs, "targets": np.zeros((n, 12), dtype=np.float32)}
+    t = DT * np.arange(n) + 5 * DT * (np.arange(n) >= n // 2)  # a gap: sums never span it
+    return {"inputs": inputs, "targets": np.zeros((n, 12), dtype=np.float32), "t": t}
 
 
-def test_the_fit_recovers_coefficients_that_generated_the_changes():
+@pytest.mark.parametrize("sum_steps", [1, 5])
+def test_the_fit_recovers_coefficients_that_generated_the_changes(sum_steps):
     rng = np.random.default_rng(0)
     train, groups = windows(3000, rng), ["linear", "thrust", "fins", "restoring"]
     family = GrayboxFamily(SCALER, DT, groups, [0.5, 0.1, 0.1])
@@ -43,7 +51,7 @@ def test_the_fit_recovers_coefficients_that_generated_the_changes():
     theta = rng.normal(size=(x.shape[1], 6)) * 1e-3
     span = SCALER.select(STATE_NAMES).span
     train["targets"][:, VELOCITIES] = (x @ theta + 2e-3) / span[VELOCITIES]
-    fitted = GrayboxFamily.fit(train, SCALER, DT, 8, groups, (0.5, 0.1), alpha=0.0)
+    fitted = GrayboxFamily.fit(train, SCALER, DT, 8, groups, (0.5, 0.1), 0.0, sum_steps)
     np.testing.assert_allclose(fitted.coefficients, theta, atol=1e-6)
     np.testing.assert_allclose(fitted.intercept, 2e-3, atol=1e-6)
     assert len(fitted.coefficient_table()) == 6 * (len(term_names(groups)) + 1)
@@ -70,3 +78,27 @@ def test_a_graybox_checkpoint_has_no_network_and_predicts_the_same(tmp_path):
     )
     with pytest.raises(Exception, match="'graybox' checkpoint where a 'lstm' one"):
         load_checkpoint(tmp_path / "g.pt", "lstm")
+
+
+def test_the_implied_coefficients_are_the_simulators_own_equations_of_motion():
+    """Each implied value times its term is the velocity change the simulator's equations give
+    (a first-order difference of `derivatives` in that term alone)."""
+    model, dt, u, n = VehicleModel(), 0.1, 1.5, 15.0  # n in rev/s
+    implied = {(r["term"], r["dof"]): r["implied"] for r in implied_coefficients(model, dt)}
+
+    def change(speed=u, eta=(0, 0, 0, 0, 0, 0), actuators=(60 * n, 0, 0)):
+        state = np.concatenate([eta, [speed, 0, 0, 0, 0, 0], actuators])
+        return dt * model.derivatives(state, np.asarray(actuators, dtype=float))[6:12]
+
+    eps = 1e-4
+    cases = {  # term: (the velocity change a small amount of it causes, that amount)
+        "u^2*delta_r": (change(actuators=(60 * n, eps, 0)) - change(), u * u * eps),
+        "u^2*delta_s": (change(actuators=(60 * n, 0, eps)) - change(), u * u * eps),
+        "sin(theta)": (change(eta=(0, 0, 0, 0, eps, 0)) - change(), np.sin(eps)),
+        "cos(theta)sin(phi)": (change(eta=(0, 0, 0, eps, 0, 0)) - change(), np.sin(eps)),
+        "n|n|": (change(speed=0.0) - change(speed=0.0, actuators=(0, 0, 0)), n * n),  # J = 0
+    }
+    for term, (caused, amount) in cases.items():
+        expected = np.array([implied.get((term, dof), 0.0) for dof in DOFS]) * amount
+        # a degree of freedom under 1 % of the largest is left out of the implied rows
+        np.testing.assert_allclose(caused, expected, rtol=1e-3, atol=0.011 * abs(caused).max())

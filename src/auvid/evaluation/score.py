@@ -133,21 +133,25 @@ def score(
     return Scores(details, rows, series, paths)
 
 
-def position_error(
+def open_loop_errors(
     predict: Predictor,
     time_step: int,
     windows: dict[str, np.ndarray],
     table: pd.DataFrame,
     scaler: MinMaxScaler,
     horizon: int,
-) -> float:
-    """Mean open-loop position error (m) after `horizon` steps from a split's window ends, against
-    the log it was cut from (recorded states): what a choice among settings is made on."""
+) -> tuple[float, np.ndarray]:
+    """Open-loop errors after `horizon` steps from a split's window ends, against the log it was
+    cut from (recorded states): the mean position error (m) and the rms error of each of u..r
+    (6,): what a choice among settings is made on."""
     starts = start_rows(table, windows["t"], horizon, windows["inputs"].shape[1])
     if len(starts) == 0:
         raise AuvidError(f"no window leaves room for {horizon} steps ahead; shorten it")
-    path, changes = rollout(predict, table, scaler, starts, horizon, time_step)
-    return multistep_errors(path, changes, table, scaler, starts, [horizon])[0]["position_error_m"]
+    with np.errstate(over="ignore", invalid="ignore"):  # a diverged rollout scores inf or nan
+        path, _ = rollout(predict, table, scaler, starts, horizon, time_step)
+        error = path[:, horizon] - table[list(STATE_NAMES)].to_numpy(dtype=float)[starts + horizon]
+        position = float(np.linalg.norm(error[:, :3], axis=1).mean())
+        return position, np.sqrt((error[:, 6:] ** 2).mean(axis=0))
 
 
 def test_paths(name: str, path: np.ndarray, starts: np.ndarray, test: pd.DataFrame) -> pd.DataFrame:

@@ -25,7 +25,7 @@ from auvid.models.network import LSTMConfig
 from auvid.models.training import TrainResult
 from auvid.outputs import write_json
 from auvid.params import Train
-from auvid.sources import PACKAGE, import_closure
+from auvid.sources import PACKAGE, import_closure, module_name
 from auvid.tracking import log_training, project_root
 
 
@@ -48,11 +48,12 @@ def data_fingerprint(*splits: dict[str, np.ndarray]) -> str:
     return sha.hexdigest()[:20]
 
 
-def code_fingerprint() -> str:
-    """A hash of the code a cached training and its scores depend on (the trainer, the scoring
-    and every auvid module they import: network, families, metrics...) and the torch version: a
-    change to any makes every cached training stale."""
-    modules = {"models/training", "models/families", "evaluation/onestep"}
+def code_fingerprint(family: str) -> str:
+    """A hash of the code a cached training of `family` (its module, `models/lstm`) and its
+    scores depend on (the trainer, the scoring, the family and every auvid module they import:
+    network, metrics...) and the torch version: a change to any makes the family's cached
+    trainings stale; another family's module does not."""
+    modules = {"models/training", "evaluation/onestep", family}
     for name in list(modules):
         modules |= import_closure(PACKAGE / f"{name}.py")
     sources = [(PACKAGE / f"{name}.py").read_bytes() for name in sorted(modules)]
@@ -127,7 +128,7 @@ def trial_cache(
         # 1, 2 threads give bit-identical trainings here, 8 do not (docs/definitions.md)
         "threads": (threads or device.cpu_threads()) if kind == "cpu" else None,
         "family": family.settings(),
-        "code": code_fingerprint(),
+        "code": code_fingerprint(module_name(type(family).__module__)),
         "test": data_fingerprint(splits["test"]) if "test" in splits else None,
     }
     fingerprint = data_fingerprint(splits["train"], splits["val"])

@@ -35,13 +35,18 @@ GROUPS = {
 
 
 def lagged(commands: np.ndarray, dt: float, tau: np.ndarray) -> np.ndarray:
-    """Actuator positions (n, 3) at the end of command windows (n, T, 3) under first-order lags of
-    time constants `tau` (3,) s, started at the window's first command; tau 0: the command."""
-    keep = np.exp(-dt / np.maximum(tau, 1e-9)) * (tau > 0)
+    """Actuator positions (n, 3) over the step after command windows (n, T, 3) under first-order
+    lags of time constants `tau` (3,) s: the lag's state at the last row (started at the window's
+    first command, each row's command held over the step after it), then its mean over the next
+    step, when it moves towards the last command (the force acts over the whole step); tau 0:
+    the command."""
+    tau = np.maximum(tau, 1e-9)
+    keep = np.exp(-dt / tau)
     position = commands[:, 0].copy()
     for k in range(1, commands.shape[1]):
-        position = keep * position + (1 - keep) * commands[:, k]
-    return position
+        position = keep * position + (1 - keep) * commands[:, k - 1]
+    command = commands[:, -1]
+    return command + (position - command) * tau / dt * (1 - keep)
 
 
 def terms(states: np.ndarray, actuators: np.ndarray, groups: list[str]) -> np.ndarray:
@@ -68,6 +73,28 @@ def terms(states: np.ndarray, actuators: np.ndarray, groups: list[str]) -> np.nd
     return np.stack([c for g in groups for c in columns[g]], axis=1)
 
 
+def step_sums(values: np.ndarray, t: np.ndarray, dt: float, steps: int) -> np.ndarray:
+    """Sums of `values` (n, k) over every run of `steps` consecutive windows (times `t` dt apart:
+    never across a gap or a segment)."""
+    starts = np.flatnonzero(np.isclose(t[steps - 1 :] - t[: len(t) - steps + 1], (steps - 1) * dt))
+    return values[starts[:, None] + np.arange(steps)].sum(axis=1)
+
+
+def ridge(x: np.ndarray, y: np.ndarray, alpha: float = 1e-6) -> tuple[np.ndarray, ...]:
+    """Ridge least squares of y (n, k) on x (n, terms), standardised, penalty `alpha` per
+    sample: coefficients, intercept and the coefficients' standard errors,
+    sqrt(diag((Z'Z + aI)^-1 Z'Z (Z'Z + aI)^-1)) times each column's residual deviation."""
+    mean, scale = x.mean(axis=0), x.std(axis=0)
+    scale = np.where(scale > 0, scale, 1.0)
+    z, yc = (x - mean) / scale, y - y.mean(axis=0)
+    inverse = np.linalg.pinv(z.T @ z + alpha * len(z) * np.eye(z.shape[1]))  # pinv: a constant
+    weights = inverse @ z.T @ yc  # or repeated term leaves the gram matrix singular
+    variance = ((yc - z @ weights) ** 2).sum(axis=0) / max(len(z) - z.shape[1] - 1, 1)
+    spread = np.sqrt(np.outer(np.diag(inverse @ z.T @ z @ inverse), variance))
+    coefficients = weights / scale[:, None]
+    return coefficients, y.mean(axis=0) - mean @ coefficients, spread / scale[:, None]
+
+
 def term_names(groups: list[str]) -> list[str]:
     return [name for g in groups for name in GROUPS[g]]
 
@@ -86,11 +113,14 @@ class GrayboxFamily(Family):
         coefficients: np.ndarray | None = None,
         intercept: np.ndarray | None = None,
         standard_errors: np.ndarray | None = None,
+        sum_steps: list[int] | None = None,
     ):
         """`coefficients` (terms, 6): physical velocity change per step per unit of each term;
-        `lags_s`: the time constants of the propeller and of both fins."""
+        `lags_s`: the time constants of the propeller and of both fins; `sum_steps`: the K each
+        degree of freedom was fitted with (a record)."""
         super().__init__(scaler, dt)
         self.groups, self.lags_s = list(groups), list(lags_s)
+        self.sum_steps = list(sum_steps or [1] * len(DOFS))
         self.coefficients, self.intercept = coefficients, intercept
         self.standard_errors = standard_errors
         self.features = scaler.select(FEATURE_NAMES)
@@ -106,24 +136,35 @@ class GrayboxFamily(Family):
         groups: tuple[str, ...] = tuple(GROUPS),
         lags_s: tuple[float, float] = (1.0, 0.1),
         alpha: float = 1e-6,
+        sum_steps: int | list[int] = 1,
     ) -> "GrayboxFamily":
         """Ridge least squares of the velocity changes on the terms (standardised, penalty
-        `alpha` per sample), with the coefficients' standard errors; `lags_s`: (propeller, fins)."""
+        `alpha` per sample), with the coefficients' standard errors; `lags_s`: (propeller, fins).
+        `sum_steps` K > 1 (one for all, or one per degree of freedom): the change over K
+        consecutive steps on the sum of the terms along them (still linear in the coefficients;
+        the signal grows K-fold, the noise of the two end readings does not)."""
         family = cls(scaler, dt, list(groups), [lags_s[0], lags_s[1], lags_s[1]])
+        steps = [sum_steps] * len(DOFS) if isinstance(sum_steps, int) else list(sum_steps)
         x = family.inputs(train["inputs"][:, -time_step:])[:, -1].astype(np.float64)
-        y = train["targets"][:, VELOCITIES].astype(np.float64) * family.span[VELOCITIES]
-        mean, scale = x.mean(axis=0), x.std(axis=0)
-        scale = np.where(scale > 0, scale, 1.0)
-        z, yc = (x - mean) / scale, y - y.mean(axis=0)
-        gram = z.T @ z + alpha * len(z) * np.eye(z.shape[1])
-        inverse = np.linalg.pinv(gram)  # a constant or repeated term leaves it singular
-        weights = inverse @ z.T @ yc
-        residual = yc - z @ weights
-        variance = (residual**2).sum(axis=0) / max(len(z) - z.shape[1] - 1, 1)
-        spread = np.sqrt(np.outer(np.diag(inverse @ z.T @ z @ inverse), variance))
-        family.coefficients = weights / scale[:, None]
-        family.standard_errors = spread / scale[:, None]
-        family.intercept = y.mean(axis=0) - mean @ family.coefficients
+        y = family.targets(train)
+        family.coefficients = np.zeros((x.shape[1], len(DOFS)))
+        family.standard_errors = np.zeros_like(family.coefficients)
+        family.intercept, family.sum_steps = np.zeros(len(DOFS)), steps
+        # a term equal to a later one on every sample (u*u and |u|u while the vehicle only goes
+        # ahead) is left out, so that its coefficient is not split between the two
+        kept = [
+            i
+            for i in range(x.shape[1])
+            if not any(np.allclose(x[:, i], x[:, j]) for j in range(i + 1, x.shape[1]))
+        ]
+        family.standard_errors[:] = np.nan
+        for k in sorted(set(steps)):
+            dofs = [i for i, s in enumerate(steps) if s == k]
+            sums = [step_sums(a, train["t"], dt, k) for a in (x[:, kept], y[:, dofs])]
+            fit = ridge(*sums, alpha)
+            family.coefficients[np.ix_(kept, dofs)], family.intercept[dofs] = fit[0], fit[1] / k
+            # overlapping sums share their residuals: about 1 / K of them are independent
+            family.standard_errors[np.ix_(kept, dofs)] = fit[2] * np.sqrt(k)
         return family
 
     @classmethod
@@ -159,11 +200,13 @@ class GrayboxFamily(Family):
     @property
     def label(self) -> str:
         lags = f"lags {self.lags_s[0]:g} s (propeller), {self.lags_s[1]:g} s (fins)"
-        return f"{len(self.coefficients)} terms, {lags}"
+        sums = ", ".join(f"{d} {k}" for d, k in zip(DOFS, self.sum_steps, strict=True))
+        return f"{len(self.coefficients)} terms, {lags}, sums of K steps ({sums})"
 
     def coefficient_table(self) -> list[dict]:
         """One row per term and degree of freedom: value and standard error (physical units: the
-        velocity change per step per unit of the term)."""
+        velocity change per step per unit of the term; a term left out for repeating another:
+        0, without a standard error)."""
         return [
             {"term": term, "dof": dof, "value": value, "standard_error": error}
             for term, values, errors in zip(
@@ -182,12 +225,17 @@ class GrayboxFamily(Family):
             "coefficients": self.coefficients.tolist(),
             "intercept": self.intercept.tolist(),
             "standard_errors": self.standard_errors.tolist(),
+            "sum_steps": self.sum_steps,
         }
 
     @classmethod
     def from_dict(cls, data: dict, scaler: MinMaxScaler) -> "GrayboxFamily":
         arrays = [np.asarray(data[k]) for k in ("coefficients", "intercept", "standard_errors")]
-        return cls(scaler, data["dt"], data["groups"], data["lags_s"], *arrays)
+        return cls(scaler, data["dt"], data["groups"], data["lags_s"], *arrays, data["sum_steps"])
 
     def settings(self) -> dict:
-        return super().settings() | {"groups": self.groups, "lags_s": self.lags_s}
+        return super().settings() | {
+            "groups": self.groups,
+            "lags_s": self.lags_s,
+            "sum_steps": self.sum_steps,
+        }

@@ -41,6 +41,7 @@ from auvid.report.tables import (
     differences_table,
     fmt,
     group_table,
+    implied_table,
     limit_table,
     markdown,
     method_table,
@@ -109,17 +110,30 @@ def table5_sections(details: dict, split: SplitName, floor: float | None) -> lis
 
 
 def graybox_section(graybox: dict, coefficients: pd.DataFrame) -> list[str]:
-    """The identified gray-box model: its actuator lags and every coefficient."""
+    """The identified gray-box model: its actuator lags, its K, every coefficient, and beside
+    the simulator's own values where a term maps one to one."""
+    sums = ", ".join(f"{d} {k}" for d, k in zip("uvwpqr", graybox["sum_steps"], strict=True))
     lines = ["## The gray-box model's coefficients", ""]
     lines += [
         f"{graybox['terms']} terms of the equations of motion (docs/graybox.md), fitted by ridge "
-        f"least squares in {graybox['fit_seconds']:.1f} s with every pair of candidate actuator "
-        f"lags; kept on the validation rollouts: propeller {graybox['propeller_lag_s']:g} s, fins "
-        f"{graybox['fin_lag_s']:g} s. Each value is the change of the degree of freedom over one "
-        "step per unit of the term (SI units, n in rev/s), with its standard error in brackets.",
+        f"least squares ({graybox['fit_seconds']:.2f} s a fit) for {graybox['candidates']} "
+        "candidates of actuator lags and steps summed over; kept on the validation rollouts: "
+        f"propeller {graybox['propeller_lag_s']:g} s, fins {graybox['fin_lag_s']:g} s, "
+        f"K = {sums}. Each value is the change of the degree of freedom over one step per unit "
+        "of the term (SI units, n in rev/s), with its standard error in brackets.",
         "",
     ]
-    return lines + [coefficient_table(coefficients), ""]
+    lines += [coefficient_table(coefficients), ""]
+    if "implied" in coefficients:
+        lines += [
+            "Beside the values the simulated vehicle's own equations of motion imply "
+            "(docs/vehicle.md: dt M^-1 times the force per unit of the term), for the terms "
+            "that map one to one:",
+            "",
+            implied_table(coefficients),
+            "",
+        ]
+    return lines
 
 
 def table6_section(details: dict, source: str) -> list[str]:

@@ -230,3 +230,20 @@ def coefficient_table(coefficients: pd.DataFrame) -> str:
     order = list(dict.fromkeys(coefficients["term"]))
     wide = wide.loc[order, list(dict.fromkeys(coefficients["dof"]))].reset_index()
     return markdown(wide)
+
+
+def implied_table(coefficients: pd.DataFrame) -> str:
+    """The identified coefficients beside the simulator's (`implied`), with their ratio."""
+    rows = coefficients[coefficients["implied"].notna()]
+    return markdown(
+        pd.DataFrame(
+            {
+                "term": rows["term"],
+                "DOF": rows["dof"],
+                "identified": rows["value"].map(fmt),
+                "standard error": rows["standard_error"].map(fmt),
+                "simulator": rows["implied"].map(fmt),
+                "identified / simulator": (rows["value"] / rows["implied"]).map("{:.2f}".format),
+            }
+        )
+    )
