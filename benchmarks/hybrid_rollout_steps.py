@@ -29,8 +29,7 @@ import torch
 from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import load_windows
 from auvid.evaluation.score import load_inputs, score
-from auvid.models.hybrid import HybridFamily
-from auvid.models.network import LSTMConfig
+from auvid.models.hybrid import HybridFamily, hybrid_config
 from auvid.models.training import predictor, train_settings, train_with_bar
 from auvid.params import load_params
 
@@ -43,13 +42,9 @@ def main() -> None:
     torch.set_num_threads(int(os.environ.get("OMP_NUM_THREADS") or 1))
     params = load_params()
     cfg = params.hybrid
-    if cfg.config == "search":
-        best = json.loads(Path("reports/search/best.json").read_text())["configuration"]
-        config = LSTMConfig(**best)
-    else:
-        config = LSTMConfig(*cfg.config)
-    splits = {s: load_windows(f"data/windows/{s}.npz") for s in ("train", "val", "test")}
-    windows, tables, truths = load_inputs("data/windows", "data/prepared")
+    config = hybrid_config(cfg.config)
+    windows, tables, truths = load_inputs("data/windows", "data/prepared")  # val and test
+    splits = {"train": load_windows("data/windows/train.npz"), **windows}
     scaler = MinMaxScaler.load("data/windows/scaler.json")
     options = HybridFamily.options(params)
     settings = train_settings(params, epochs=cfg.epochs, patience=cfg.patience)

@@ -22,7 +22,7 @@ import torch
 from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import load_windows
 from auvid.evaluation.score import load_inputs, score
-from auvid.models.hybrid import HybridFamily
+from auvid.models.hybrid import HybridFamily, hybrid_config
 from auvid.models.lstm import LSTMFamily
 from auvid.models.network import LSTMConfig
 from auvid.models.training import predictor, train_settings, train_with_bar
@@ -37,9 +37,9 @@ def main() -> None:
     torch.set_num_threads(int(os.environ.get("OMP_NUM_THREADS") or 1))
     params = load_params()
     best = LSTMConfig(**json.loads(Path("reports/search/best.json").read_text())["configuration"])
-    hybrid = best if params.hybrid.config == "search" else LSTMConfig(*params.hybrid.config)
-    splits = {s: load_windows(f"data/windows/{s}.npz") for s in ("train", "val", "test")}
-    windows, tables, truths = load_inputs("data/windows", "data/prepared")
+    hybrid = hybrid_config(params.hybrid.config)
+    windows, tables, truths = load_inputs("data/windows", "data/prepared")  # val and test
+    splits = {"train": load_windows("data/windows/train.npz"), **windows}
     scaler, dt = MinMaxScaler.load("data/windows/scaler.json"), params.prepare.dt
     horizon, rows = max(params.common.horizons), []
     for seed in args.seeds:

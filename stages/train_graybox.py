@@ -50,11 +50,10 @@ def main(
 
     started, start = time.time(), time.perf_counter()
     grid = {key: getattr(cfg, key) for key in ("propeller_lag_s", "fin_lag_s", "sum_steps")}
-    family, candidates, fit_seconds = identify(
+    family, best, candidates, fit_seconds = identify(
         splits, tables["val"], scaler, dt, horizon, grid, **options
     )
     seconds = time.perf_counter() - start
-    best = candidates.loc[candidates["val_position_error_m"].fillna(np.inf).idxmin()]
     if not np.isfinite(best["val_position_error_m"]):
         print(
             "train_graybox: warning: every candidate's validation rollouts diverge; identify "
@@ -93,8 +92,9 @@ def main(
         details_file.write_text(json.dumps(metrics, indent=2) + "\n")
         metrics_file.write_text(json.dumps(headline(metrics, headline_keys), indent=2) + "\n")
         chosen = {"family": "graybox", "chosen_sum_steps": family.sum_steps}
-        run_params, scores = cfg.model_dump() | options | chosen, dict(metrics)
-        span, tags, _ = (started, time.time()), {"stage": "train_graybox"}, scores.pop("sum_steps")
+        run_params = cfg.model_dump() | options | chosen
+        scores = {k: v for k, v in metrics.items() if k != "sum_steps"}  # MLflow: numbers
+        span, tags = (started, time.time()), {"stage": "train_graybox"}
         log_training("train_graybox", run_params, {}, scores, [model_file], span, tags=tags)
     print(
         f"train_graybox: {metrics['terms']} terms, lags {best['propeller_lag_s']:g} s (propeller), "

@@ -21,8 +21,7 @@ from auvid.errors import stage_cli
 from auvid.evaluation.metrics import headline
 from auvid.evaluation.onestep import split_scores
 from auvid.models.checkpoint import save_checkpoint
-from auvid.models.hybrid import HybridFamily
-from auvid.models.network import LSTMConfig
+from auvid.models.hybrid import HybridFamily, hybrid_config
 from auvid.models.training import train_settings, train_with_bar
 from auvid.outputs import staged_files
 from auvid.params import load_params
@@ -39,10 +38,7 @@ def main(
 ) -> None:
     params = load_params(params_path)
     cfg = params.hybrid
-    if cfg.config == "search":
-        config = LSTMConfig(**json.loads(Path(search_best).read_text())["configuration"])
-    else:
-        config = LSTMConfig(*cfg.config)
+    config = hybrid_config(cfg.config, search_best)
     splits = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in ("train", "val", "test")}
     scaler = MinMaxScaler.load(scaler_path)
     family = HybridFamily.fit(

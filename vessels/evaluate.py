@@ -10,6 +10,7 @@ first two overshoot angles and switch times measured and predicted), metrics.jso
 mean over the test trials), a figure per trial (<trial>.png) and REPORT.md.
 """
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -38,9 +39,11 @@ def main(params_path: str, identify_dir: str, out_dir: str) -> None:
     rows, traces = [], {}
     for trial in read_trials(params, roles=("val", "test")):
         traces[trial.name] = {"measured": {"measured": trial.table}, "zigzag rule": {}}
+        zigzag = ZigzagRule.of(trial.table)
         for family, model in families.items():
             for rudder, traced in traces[trial.name].items():
-                rule = ZigzagRule.of(trial.table) if rudder == "zigzag rule" else None
+                # a fresh copy per simulation: the rule keeps the side its rudder is on
+                rule = dataclasses.replace(zigzag) if rudder == "zigzag rule" else None
                 simulated = simulate(model, trial, rule)
                 traced[family] = simulated
                 rows.append({"trial": trial.name, "role": trial.role, "rudder": rudder})

@@ -10,13 +10,23 @@ stages:
       - src/auvid/data/consistency.py
       - src/auvid/data/hsva.py
       - src/auvid/data/runs.py
+      - src/auvid/data/scaling.py
+      - src/auvid/data/windowing.py
       - src/auvid/errors.py
       - src/auvid/evaluation/zigzag.py
+      - src/auvid/models/base.py
+      - src/auvid/models/device.py
+      - src/auvid/models/graybox.py
+      - src/auvid/models/hybrid.py
       - src/auvid/models/network.py
+      - src/auvid/models/ridge.py
+      - src/auvid/models/rollout.py
       - src/auvid/models/surface.py
+      - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
+      - src/auvid/physics/vehicle.py
       - src/auvid/vesselparams.py
       - data/external/kvlcc2_hsva
     params:
@@ -41,13 +51,23 @@ stages:
       - src/auvid/data/consistency.py
       - src/auvid/data/hsva.py
       - src/auvid/data/runs.py
+      - src/auvid/data/scaling.py
+      - src/auvid/data/windowing.py
       - src/auvid/errors.py
       - src/auvid/evaluation/zigzag.py
+      - src/auvid/models/base.py
+      - src/auvid/models/device.py
+      - src/auvid/models/graybox.py
+      - src/auvid/models/hybrid.py
       - src/auvid/models/network.py
+      - src/auvid/models/ridge.py
+      - src/auvid/models/rollout.py
       - src/auvid/models/surface.py
+      - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
+      - src/auvid/physics/vehicle.py
       - src/auvid/report/figures.py
       - src/auvid/report/tables.py
       - src/auvid/report/vessel.py

@@ -42,7 +42,13 @@ def read_hsva(path: str | Path) -> pd.DataFrame:
         column = numbers.columns[numbers.loc[bad.idxmax()].isna()][0]
         raise AuvidError(f"{path}, line {line}: {column} is not a number; fix or drop the row")
     numbers[DEGREES] = np.radians(numbers[DEGREES])
+    return body_velocities(numbers)[COLUMNS]
+
+
+def body_velocities(numbers: pd.DataFrame) -> pd.DataFrame:
+    """`numbers` with the earth-fixed velocities x_dot, y_dot rotated by the heading psi into
+    the body's u (ahead) and v (starboard)."""
     cos, sin = np.cos(numbers["psi"]), np.sin(numbers["psi"])
     numbers["u"] = cos * numbers["x_dot"] + sin * numbers["y_dot"]
     numbers["v"] = -sin * numbers["x_dot"] + cos * numbers["y_dot"]
-    return numbers[COLUMNS]
+    return numbers

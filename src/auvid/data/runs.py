@@ -13,14 +13,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvid.data.consistency import check_kinematics
-from auvid.data.hsva import read_hsva
+from auvid.data.consistency import KNOT, check_kinematics
+from auvid.data.hsva import body_velocities, read_hsva
 from auvid.errors import AuvidError
 from auvid.vesselparams import Read, VesselParams
 
 CHANNELS = ("t", "x", "y", "psi", "u", "v", "r", "phi", "delta_r", "n")
 REQUIRED = ("t", "x", "y", "psi", "r", "delta_r", "n")  # and u, v or x_dot, y_dot
-TO_SI = {"ms": 1e-3, "kn": 0.514444, "deg": np.pi / 180, "deg/s": np.pi / 180, "rpm": 1 / 60}
+TO_SI = {"ms": 1e-3, "kn": KNOT, "deg": np.pi / 180, "deg/s": np.pi / 180, "rpm": 1 / 60}
 
 
 @dataclass(frozen=True)
@@ -52,11 +52,7 @@ def read_csv_run(path: Path, read: Read) -> pd.DataFrame:
     numbers = table.apply(pd.to_numeric, errors="coerce")
     for channel, unit in read.units.items():
         numbers[channel] = numbers[channel] * TO_SI.get(unit, 1.0)
-    if "u" not in numbers:
-        cos, sin = np.cos(numbers["psi"]), np.sin(numbers["psi"])
-        numbers["u"] = cos * numbers["x_dot"] + sin * numbers["y_dot"]
-        numbers["v"] = -sin * numbers["x_dot"] + cos * numbers["y_dot"]
-    return numbers
+    return numbers if "u" in numbers else body_velocities(numbers)
 
 
 def read_trial(path: str | Path, role: str, read: Read) -> Trial:

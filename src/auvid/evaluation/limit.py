@@ -16,11 +16,12 @@ from auvid.physics.simulation import rk4_step
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
 
 
-def actuator_positions(model: VehicleModel, table: pd.DataFrame, dt: float, substeps: int):
-    """The actuators (N, 3) at every row: each segment starts at its first command, then every
-    recorded command is held over its sample, as the simulator holds it."""
-    commands = model.saturate(table[list(CONTROL_NAMES)].to_numpy(dtype=float))
-    segment = table["segment"].to_numpy()
+def actuator_positions(
+    model: VehicleModel, commands: np.ndarray, segment: np.ndarray, dt: float, substeps: int
+) -> np.ndarray:
+    """The actuators (N, 3) at every row under the (saturated) commands (N, 3): each segment
+    starts at its first command, then every command is held over its sample, as the simulator
+    holds it."""
     positions = np.empty_like(commands)
     position = commands[0].copy()
     for k, command in enumerate(commands):
@@ -47,7 +48,8 @@ def limit_rollout(
     model = VehicleModel()
     commands = model.saturate(table[list(CONTROL_NAMES)].to_numpy(dtype=float))
     recorded = table[list(STATE_NAMES)].to_numpy(dtype=float)
-    state = np.hstack([recorded[starts], actuator_positions(model, table, dt, substeps)[starts]])
+    actuators = actuator_positions(model, commands, table["segment"].to_numpy(), dt, substeps)
+    state = np.hstack([recorded[starts], actuators[starts]])
     path = [state[:, :12]]
     for h in range(horizon):
         held = commands[starts + h]

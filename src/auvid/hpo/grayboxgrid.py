@@ -4,6 +4,7 @@ the table of all of them is written (reports/train_graybox/candidates.csv)."""
 
 import itertools
 import time
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -11,7 +12,14 @@ from tqdm import tqdm
 
 from auvid.data.scaling import MinMaxScaler
 from auvid.evaluation.score import open_loop_errors
-from auvid.models.graybox import DOFS, GrayboxFamily
+from auvid.models.graybox import DOFS, Design, GrayboxFamily
+
+
+class Identified(NamedTuple):
+    family: GrayboxFamily  # the candidate kept
+    best: pd.Series  # its row of `candidates`
+    candidates: pd.DataFrame  # every candidate: lags, K per degree of freedom, val score
+    fit_seconds: float  # the slowest fit (design and solve)
 
 
 def identify(
@@ -21,21 +29,29 @@ def identify(
     dt: float,
     horizon: int,
     grid: dict[str, list],
-    **options,
-) -> tuple[GrayboxFamily, pd.DataFrame, float]:
-    """The gray-box kept on validation, every candidate's score and the slowest fit's seconds.
+    groups: tuple[str, ...],
+    alpha: float,
+) -> Identified:
+    """The gray-box kept on validation, beside every candidate's score.
 
     For each pair of lags of `grid` (propeller_lag_s x fin_lag_s) the terms are fitted at every
     K of grid["sum_steps"], and once more with each degree of freedom at the K whose val
     rollouts end with the smallest error in it (fast modes such as roll want few steps, slow
     ones such as surge many). The candidate whose val rollouts (from `splits["val"]`, cut from
-    `val_log`) end nearest in position after `horizon` steps is kept; test is never looked at."""
+    `val_log`) end nearest in position after `horizon` steps is kept (the first of equals; a
+    diverged rollout counts as the worst); test is never looked at."""
     train, val = splits["train"], splits["val"]
-    time_step, rows, fitted, slowest = train["inputs"].shape[1], [], [], 0.0
-    pairs = list(itertools.product(grid["propeller_lag_s"], grid["fin_lag_s"]))
-    for lags in tqdm(pairs, desc="graybox candidates", mininterval=5):
-        velocity_errors = {}
-        per_dof = ["per dof"] if len(grid["sum_steps"]) > 1 else []
+    time_step, rows, slowest = train["inputs"].shape[1], [], 0.0
+    kept, kept_error = None, np.inf
+    per_dof = ["per dof"] if len(grid["sum_steps"]) > 1 else []
+    for lags in tqdm(
+        list(itertools.product(grid["propeller_lag_s"], grid["fin_lag_s"])),
+        desc="graybox candidates",
+        mininterval=5,
+    ):
+        start = time.perf_counter()
+        design, velocity_errors = Design.of(train, scaler, dt, time_step, groups, lags), {}
+        built = time.perf_counter() - start  # a fit is the design and its solve
         for steps in [*grid["sum_steps"], *per_dof]:
             if steps == "per dof":
                 steps = [
@@ -43,24 +59,21 @@ def identify(
                     for d in range(len(DOFS))
                 ]
             start = time.perf_counter()
-            family = GrayboxFamily.fit(
-                train, scaler, dt, time_step, lags_s=lags, sum_steps=steps, **options
-            )
-            slowest = max(slowest, time.perf_counter() - start)
+            family = design.fit(alpha, steps)
+            slowest = max(slowest, built + time.perf_counter() - start)
             predict = family.predictor(family.regress)
             position, velocity = open_loop_errors(predict, time_step, val, val_log, scaler, horizon)
             if isinstance(steps, int):
                 velocity_errors[steps] = np.nan_to_num(velocity, nan=np.inf)
-            label = " ".join(map(str, family.sum_steps))
+            if kept is None or position < kept_error:  # nan never is
+                kept, kept_error, best = family, position, len(rows)
             rows.append(
                 {
                     "propeller_lag_s": lags[0],
                     "fin_lag_s": lags[1],
-                    "sum_steps": label,
+                    "sum_steps": " ".join(map(str, family.sum_steps)),
                     "val_position_error_m": position,
                 }
             )
-            fitted.append(family)
     candidates = pd.DataFrame(rows)
-    drift = candidates["val_position_error_m"].fillna(np.inf)  # a diverged rollout is the worst
-    return fitted[drift.idxmin()], candidates, slowest
+    return Identified(kept, candidates.loc[best], candidates, slowest)

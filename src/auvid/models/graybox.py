@@ -11,6 +11,7 @@ the window, with time constants picked on the validation windows.
 """
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -80,23 +81,74 @@ def step_sums(values: np.ndarray, t: np.ndarray, dt: float, steps: int) -> np.nd
     return values[starts[:, None] + np.arange(steps)].sum(axis=1)
 
 
-def ridge(x: np.ndarray, y: np.ndarray, alpha: float = 1e-6) -> tuple[np.ndarray, ...]:
-    """Ridge least squares of y (n, k) on x (n, terms), standardised, penalty `alpha` per
-    sample: coefficients, intercept and the coefficients' standard errors,
-    sqrt(diag((Z'Z + aI)^-1 Z'Z (Z'Z + aI)^-1)) times each column's residual deviation."""
+def standardised_ridge(
+    x: np.ndarray, y: np.ndarray, alpha: float, parts: list[tuple[int, int]] | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Ridge least squares of y (n, k) on the terms x (n, p), standardised, penalty `alpha` per
+    sample: coefficients (p, k), intercept (k,) and the coefficients' standard errors,
+    sqrt(diag((Z'Z + aI)^-1 Z'Z (Z'Z + aI)^-1)) times each column's residual deviation.
+    `parts`: row ranges each centred on its own, i.e. an unpenalised intercept per part (the
+    mean of theirs is returned); by default one. The pseudo-inverse: a constant or repeated term
+    leaves the gram matrix singular."""
+    parts = parts or [(0, len(x))]
     mean, scale = x.mean(axis=0), x.std(axis=0)
     scale = np.where(scale > 0, scale, 1.0)
-    z, yc = (x - mean) / scale, y - y.mean(axis=0)
-    inverse = np.linalg.pinv(z.T @ z + alpha * len(z) * np.eye(z.shape[1]))  # pinv: a constant
-    weights = inverse @ z.T @ yc  # or repeated term leaves the gram matrix singular
-    variance = ((yc - z @ weights) ** 2).sum(axis=0) / max(len(z) - z.shape[1] - 1, 1)
-    spread = np.sqrt(np.outer(np.diag(inverse @ z.T @ z @ inverse), variance))
+    z = (x - mean) / scale
+    zc, yc = z.copy(), y.copy()
+    for a, b in parts:
+        zc[a:b] -= z[a:b].mean(axis=0)
+        yc[a:b] -= y[a:b].mean(axis=0)
+    inverse = np.linalg.pinv(zc.T @ zc + alpha * len(z) * np.eye(z.shape[1]))
+    weights = inverse @ zc.T @ yc
+    dof = max(len(z) - z.shape[1] - len(parts), 1)
+    variance = ((yc - zc @ weights) ** 2).sum(axis=0) / dof
+    spread = np.sqrt(np.outer(np.diag(inverse @ zc.T @ zc @ inverse), variance))
     coefficients = weights / scale[:, None]
-    return coefficients, y.mean(axis=0) - mean @ coefficients, spread / scale[:, None]
+    offsets = [y[a:b].mean(axis=0) - x[a:b].mean(axis=0) @ coefficients for a, b in parts]
+    return coefficients, np.mean(offsets, axis=0), spread / scale[:, None]
 
 
 def term_names(groups: list[str]) -> list[str]:
     return [name for g in groups for name in GROUPS[g]]
+
+
+class Design(NamedTuple):
+    """What a fit regresses, whatever K: the terms x (n, p) at the training windows' last rows,
+    the velocity changes y (n, 6), the windows' times, and the terms kept (a term equal to a
+    later one on every sample, u*u and |u|u while the vehicle only goes ahead, is left out, so
+    that its coefficient is not split between the two)."""
+
+    family: "GrayboxFamily"  # without coefficients: the settings the design was built with
+    x: np.ndarray
+    y: np.ndarray
+    t: np.ndarray
+    kept: list[int]
+
+    @classmethod
+    def of(cls, train, scaler, dt, time_step, groups, lags_s) -> "Design":
+        family = GrayboxFamily(scaler, dt, list(groups), [lags_s[0], lags_s[1], lags_s[1]])
+        x = family.inputs(train["inputs"][:, -time_step:])[:, -1].astype(np.float64)
+        later = range(x.shape[1])
+        kept = [i for i in later if not any(np.allclose(x[:, i], x[:, j]) for j in later[i + 1 :])]
+        return cls(family, x, family.targets(train), train["t"], kept)
+
+    def fit(self, alpha: float, sum_steps: int | list[int]) -> "GrayboxFamily":
+        """The family fitted on this design (see `GrayboxFamily.fit`)."""
+        steps = [sum_steps] * len(DOFS) if isinstance(sum_steps, int) else list(sum_steps)
+        base = self.family
+        family = GrayboxFamily(base.scaler, base.dt, base.groups, base.lags_s, sum_steps=steps)
+        family.coefficients = np.zeros((self.x.shape[1], len(DOFS)))
+        family.standard_errors = np.full_like(family.coefficients, np.nan)
+        family.intercept, kept, dt = np.zeros(len(DOFS)), self.kept, base.dt
+        for k in sorted(set(steps)):
+            dofs = [i for i, s in enumerate(steps) if s == k]
+            sums = [step_sums(a, self.t, dt, k) for a in (self.x[:, kept], self.y[:, dofs])]
+            coefficients, intercept, errors = standardised_ridge(*sums, alpha)
+            family.coefficients[np.ix_(kept, dofs)] = coefficients
+            family.intercept[dofs] = intercept / k
+            # overlapping sums share their residuals: about 1 / K of them are independent
+            family.standard_errors[np.ix_(kept, dofs)] = errors * np.sqrt(k)
+        return family
 
 
 class GrayboxFamily(Family):
@@ -143,29 +195,8 @@ class GrayboxFamily(Family):
         `sum_steps` K > 1 (one for all, or one per degree of freedom): the change over K
         consecutive steps on the sum of the terms along them (still linear in the coefficients;
         the signal grows K-fold, the noise of the two end readings does not)."""
-        family = cls(scaler, dt, list(groups), [lags_s[0], lags_s[1], lags_s[1]])
-        steps = [sum_steps] * len(DOFS) if isinstance(sum_steps, int) else list(sum_steps)
-        x = family.inputs(train["inputs"][:, -time_step:])[:, -1].astype(np.float64)
-        y = family.targets(train)
-        family.coefficients = np.zeros((x.shape[1], len(DOFS)))
-        family.standard_errors = np.zeros_like(family.coefficients)
-        family.intercept, family.sum_steps = np.zeros(len(DOFS)), steps
-        # a term equal to a later one on every sample (u*u and |u|u while the vehicle only goes
-        # ahead) is left out, so that its coefficient is not split between the two
-        kept = [
-            i
-            for i in range(x.shape[1])
-            if not any(np.allclose(x[:, i], x[:, j]) for j in range(i + 1, x.shape[1]))
-        ]
-        family.standard_errors[:] = np.nan
-        for k in sorted(set(steps)):
-            dofs = [i for i, s in enumerate(steps) if s == k]
-            sums = [step_sums(a, train["t"], dt, k) for a in (x[:, kept], y[:, dofs])]
-            fit = ridge(*sums, alpha)
-            family.coefficients[np.ix_(kept, dofs)], family.intercept[dofs] = fit[0], fit[1] / k
-            # overlapping sums share their residuals: about 1 / K of them are independent
-            family.standard_errors[np.ix_(kept, dofs)] = fit[2] * np.sqrt(k)
-        return family
+        design = Design.of(train, scaler, dt, time_step, groups, lags_s)
+        return design.fit(alpha, sum_steps)
 
     @classmethod
     def options(cls, params) -> dict:

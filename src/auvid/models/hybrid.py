@@ -16,6 +16,7 @@ of system identification), which sees the slow drift that a one-step loss drowns
 import copy
 import hashlib
 import json
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -25,6 +26,7 @@ from torch import nn
 from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES
 from auvid.models.base import Family
+from auvid.models.network import LSTMConfig
 from auvid.models.ridge import RidgeOneStep
 from auvid.physics.kinematics import pose_step
 
@@ -42,6 +44,16 @@ def body_changes(
         states[:, 3:6], mean_velocities[:, :3], mean_velocities[:, 3:], dt
     )
     return np.concatenate([position, attitude, velocity_change], axis=1) / span
+
+
+def hybrid_config(
+    config: str | list[int], search_best: str | Path = "reports/search/best.json"
+) -> LSTMConfig:
+    """The hybrid's network (`hybrid.config`): the given [N_n1, N_n2, N_b, N_ts], or with
+    `search` the configuration the search found (its best.json)."""
+    if config == "search":
+        return LSTMConfig(**json.loads(Path(search_best).read_text())["configuration"])
+    return LSTMConfig(*config)
 
 
 def base_digest(base: dict) -> str:

@@ -19,7 +19,9 @@ import torch
 from torch import nn
 
 from auvid.data.runs import Trial
+from auvid.models.graybox import standardised_ridge
 from auvid.models.network import IdentificationLSTM, LSTMConfig
+from auvid.models.training import train_epoch
 
 STATES = ("u", "v", "r")
 Rudder = Callable[[int, float, float], float]  # (row, simulated heading, last angle) -> angle
@@ -77,31 +79,11 @@ class Graybox:
         pairs = [one_step_pairs([trial]) for trial in trials]
         xs = [terms(windows[:, -1], groups) for windows, _ in pairs]
         x, y = np.vstack(xs), np.vstack([rates for _, rates in pairs])
-        mean, scale = x.mean(axis=0), x.std(axis=0)
-        scale = np.where(scale > 0, scale, 1.0)
-        z = (x - mean) / scale
         # centring within each trial is fitting an unpenalised intercept per trial
         ends = np.cumsum([0] + [len(part) for part in xs])
-        parts = list(zip(ends[:-1], ends[1:], strict=True)) if trial_offsets else [(0, len(z))]
-        zc, yc = z.copy(), y.copy()
-        for a, b in parts:
-            zc[a:b] -= z[a:b].mean(axis=0)
-            yc[a:b] -= y[a:b].mean(axis=0)
-        inverse = np.linalg.pinv(zc.T @ zc + alpha * len(z) * np.eye(z.shape[1]))
-        weights = inverse @ zc.T @ yc
-        dof = max(len(z) - z.shape[1] - len(parts), 1)
-        variance = ((yc - zc @ weights) ** 2).sum(axis=0) / dof
-        spread = np.sqrt(np.outer(np.diag(inverse @ zc.T @ zc @ inverse), variance))
-        coefficients = weights / scale[:, None]
-        offsets = [y[a:b].mean(axis=0) - x[a:b].mean(axis=0) @ coefficients for a, b in parts]
-        return cls(
-            list(groups),
-            alpha,
-            coefficients,
-            np.mean(offsets, axis=0),
-            spread / scale[:, None],
-            trial_offsets,
-        )
+        parts = list(zip(ends[:-1], ends[1:], strict=True)) if trial_offsets else None
+        coefficients, intercept, errors = standardised_ridge(x, y, alpha, parts)
+        return cls(list(groups), alpha, coefficients, intercept, errors, trial_offsets)
 
     def rates(self, window: np.ndarray) -> np.ndarray:
         return terms(window[-1:], self.groups)[0] @ self.coefficients + self.intercept
@@ -191,12 +173,7 @@ class Lstm:
         generator = torch.Generator().manual_seed(seed)
         best, history = (np.inf, None), []
         for epoch in range(1, epochs + 1):
-            model.network.train()
-            for batch in torch.randperm(len(x), generator=generator).split(config.batch_size):
-                optimiser.zero_grad()
-                loss = nn.functional.mse_loss(model.network(x[batch]), y[batch])
-                loss.backward()
-                optimiser.step()
+            train_epoch(model.network, optimiser, x, y, config.batch_size, generator)
             model.network.eval()
             with torch.no_grad():
                 train_loss = nn.functional.mse_loss(model.network(x), y).item()

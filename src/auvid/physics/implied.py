@@ -10,9 +10,9 @@ of the angle of attack.
 
 import numpy as np
 
-from auvid.physics.vehicle import VehicleModel
+from auvid.physics.vehicle import STATE_NAMES, VehicleModel
 
-DOFS = ("u", "v", "w", "p", "q", "r")
+DOFS = STATE_NAMES[6:]  # u v w p q r
 
 
 def implied_coefficients(model: VehicleModel, dt: float) -> list[dict]:

@@ -2,6 +2,7 @@
 figures of merit measured beside predicted, and a figure per trial (heading against time, and the
 track) with the measured trace and every family's simulation."""
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -53,11 +54,11 @@ def heading_limits(measured: pd.DataFrame) -> tuple[float, float]:
 
 def scores_table(scores: pd.DataFrame) -> str:
     """One row per trial and family: RMSEs and the overshoots, measured / predicted."""
-    rows = []
+    rows, prefix = [], common_prefix(scores["trial"])
     for _, row in scores.iterrows():
         rows.append(
             {
-                "trial": row["trial"].removeprefix(common_prefix(scores["trial"])),
+                "trial": row["trial"].removeprefix(prefix),
                 "family": FAMILY_STYLE[row["family"]][0],
                 "heading RMSE (deg)": f"{row['heading_rmse_deg']:.2f}",
                 "yaw rate RMSE (deg/s)": f"{row['yaw_rate_rmse_deg_s']:.3f}",
@@ -71,10 +72,7 @@ def scores_table(scores: pd.DataFrame) -> str:
 
 def common_prefix(names: pd.Series) -> str:
     """What every trial's name starts with, up to its last underscore (HSVA_CPMC_KVLCC2_)."""
-    prefix = names.iloc[0]
-    for name in names:
-        while not name.startswith(prefix):
-            prefix = prefix[:-1]
+    prefix = os.path.commonprefix(list(names))
     return prefix[: prefix.rfind("_") + 1]
 
 
