@@ -178,55 +178,6 @@ stages:
           cache: false
           persist: true
 
-  train_hybrid:
-    cmd: >-
-      python stages/train_hybrid.py data/windows data/windows/scaler.json
-      reports/search/best.json models/hybrid.pt reports/train_hybrid
-    deps:
-      - stages/train_hybrid.py
-      - data/windows
-      - reports/search/best.json
-      - src/auvid/data/scaling.py
-      - src/auvid/data/windowing.py
-      - src/auvid/errors.py
-      - src/auvid/evaluation/metrics.py
-      - src/auvid/evaluation/onestep.py
-      - src/auvid/models/base.py
-      - src/auvid/models/checkpoint.py
-      - src/auvid/models/device.py
-      - src/auvid/models/families.py
-      - src/auvid/models/graybox.py
-      - src/auvid/models/hybrid.py
-      - src/auvid/models/lstm.py
-      - src/auvid/models/network.py
-      - src/auvid/models/ridge.py
-      - src/auvid/models/rollout.py
-      - src/auvid/models/training.py
-      - src/auvid/outputs.py
-      - src/auvid/params.py
-      - src/auvid/physics/kinematics.py
-      - src/auvid/physics/vehicle.py
-      - src/auvid/tracking.py
-    params:
-      - seed
-      - train
-      - hybrid
-      - common.ridge_alpha
-      - prepare.dt
-    outs:
-      - models/hybrid.pt:
-          persist: true
-      - reports/train_hybrid/details.json:
-          cache: false
-          persist: true
-      - reports/train_hybrid/loss.csv:
-          cache: false
-          persist: true
-    metrics:
-      - reports/train_hybrid/metrics.json:
-          cache: false
-          persist: true
-
   train_graybox:
     cmd: >-
       python stages/train_graybox.py data/windows data/prepared models/graybox.pt
@@ -278,6 +229,56 @@ stages:
           persist: true
     metrics:
       - reports/train_graybox/metrics.json:
+          cache: false
+          persist: true
+
+  train_hybrid:
+    cmd: >-
+      python stages/train_hybrid.py data/windows data/windows/scaler.json
+      reports/search/best.json models/graybox.pt models/hybrid.pt reports/train_hybrid
+    deps:
+      - stages/train_hybrid.py
+      - data/windows
+      - models/graybox.pt
+      - reports/search/best.json
+      - src/auvid/data/scaling.py
+      - src/auvid/data/windowing.py
+      - src/auvid/errors.py
+      - src/auvid/evaluation/metrics.py
+      - src/auvid/evaluation/onestep.py
+      - src/auvid/models/base.py
+      - src/auvid/models/checkpoint.py
+      - src/auvid/models/device.py
+      - src/auvid/models/families.py
+      - src/auvid/models/graybox.py
+      - src/auvid/models/hybrid.py
+      - src/auvid/models/lstm.py
+      - src/auvid/models/network.py
+      - src/auvid/models/ridge.py
+      - src/auvid/models/rollout.py
+      - src/auvid/models/training.py
+      - src/auvid/outputs.py
+      - src/auvid/params.py
+      - src/auvid/physics/kinematics.py
+      - src/auvid/physics/vehicle.py
+      - src/auvid/tracking.py
+    params:
+      - seed
+      - train
+      - hybrid
+      - common.ridge_alpha
+      - prepare.dt
+    outs:
+      - models/hybrid.pt:
+          persist: true
+      - reports/train_hybrid/details.json:
+          cache: false
+          persist: true
+      - reports/train_hybrid/loss.csv:
+          cache: false
+          persist: true
+    metrics:
+      - reports/train_hybrid/metrics.json:
           cache: false
           persist: true
 

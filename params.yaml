@@ -109,7 +109,10 @@ hybrid:                    # the physics-structured family (README "Model famili
   patience: 5              # stop after this many epochs without a better val loss, keep the best
   rollout_steps: 10        # K of the multi-step training loss (1: the one-step loss); 10 of
                            # {1, 5, 10} on the val split: benchmarks/hybrid_rollout_steps.json
-  residual: true           # the network corrects the structured ridge (common.ridge_alpha)
+  residual: graybox        # the base the network corrects: graybox (models/graybox.pt) |
+                           # ridge (the structured ridge, common.ridge_alpha) | none; graybox
+                           # of the two on the val split (10 s position error 0.045 m, ridge
+                           # 0.351 m; README "Model families")
 
 graybox:                   # the gray-box family from the equations of motion (docs/graybox.md)
   terms: [linear, coriolis, quadratic, crossflow, restoring, thrust, fins]  # term groups

@@ -29,6 +29,7 @@ import torch
 from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import load_windows
 from auvid.evaluation.score import load_inputs, score
+from auvid.models.checkpoint import residual_base
 from auvid.models.hybrid import HybridFamily, hybrid_config
 from auvid.models.training import predictor, train_settings, train_with_bar
 from auvid.params import load_params
@@ -46,7 +47,9 @@ def main() -> None:
     windows, tables, truths = load_inputs("data/windows", "data/prepared")  # val and test
     splits = {"train": load_windows("data/windows/train.npz"), **windows}
     scaler = MinMaxScaler.load("data/windows/scaler.json")
-    options = HybridFamily.options(params)
+    options = HybridFamily.options(
+        params, residual_base(params.hybrid.residual, "models/graybox.pt")
+    )
     settings = train_settings(params, epochs=cfg.epochs, patience=cfg.patience)
     horizons, rows = params.common.horizons, []
     for steps in args.steps:

@@ -22,6 +22,7 @@ import torch
 from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import load_windows
 from auvid.evaluation.score import load_inputs, score
+from auvid.models.checkpoint import residual_base
 from auvid.models.hybrid import HybridFamily, hybrid_config
 from auvid.models.lstm import LSTMFamily
 from auvid.models.network import LSTMConfig
@@ -42,11 +43,17 @@ def main() -> None:
     splits = {"train": load_windows("data/windows/train.npz"), **windows}
     scaler, dt = MinMaxScaler.load("data/windows/scaler.json"), params.prepare.dt
     horizon, rows = max(params.common.horizons), []
+    base = residual_base(params.hybrid.residual, "models/graybox.pt")
+    options = HybridFamily.options(params, base)
     for seed in args.seeds:
         for name, config in (("hybrid", hybrid), ("optimized", best)):
             if name == "hybrid":
                 family = HybridFamily.fit(
-                    splits["train"], scaler, dt, config.time_step, **HybridFamily.options(params)
+                    splits["train"],
+                    scaler,
+                    dt,
+                    config.time_step,
+                    **options,
                 )
                 overrides = {"epochs": params.hybrid.epochs, "patience": params.hybrid.patience}
             else:

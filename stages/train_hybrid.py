@@ -1,8 +1,9 @@
 """Train the physics-structured `hybrid` model (README "Model families").
 
 Reads params.yaml (seed, train, hybrid, common.ridge_alpha for its base, prepare.dt),
-WINDOWS_DIR/{train,val,test}.npz, SCALER and SEARCH_BEST (reports/search/best.json: the
-configuration when `hybrid.config: search`). Writes MODEL (models/hybrid.pt: weights,
+WINDOWS_DIR/{train,val,test}.npz, SCALER, SEARCH_BEST (reports/search/best.json: the
+configuration when `hybrid.config: search`) and GRAYBOX (models/graybox.pt: the base when
+`hybrid.residual: graybox`). Writes MODEL (models/hybrid.pt: weights,
 configuration, the fitted family, scaler), OUT_DIR (reports/train_hybrid/): details.json
 (one-step val and test errors on the 12 normalised changes, train seconds, best epoch),
 metrics.json (a few of them, MSEs x 1e6) and
@@ -20,7 +21,7 @@ from auvid.data.windowing import load_windows
 from auvid.errors import stage_cli
 from auvid.evaluation.metrics import headline
 from auvid.evaluation.onestep import split_scores
-from auvid.models.checkpoint import save_checkpoint
+from auvid.models.checkpoint import residual_base, save_checkpoint
 from auvid.models.hybrid import HybridFamily, hybrid_config
 from auvid.models.training import train_settings, train_with_bar
 from auvid.outputs import staged_files
@@ -32,6 +33,7 @@ def main(
     windows_dir: str,
     scaler_path: str,
     search_best: str,
+    graybox_path: str,
     model_path: str,
     out_dir: str,
     params_path: str = "params.yaml",
@@ -41,8 +43,13 @@ def main(
     config = hybrid_config(cfg.config, search_best)
     splits = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in ("train", "val", "test")}
     scaler = MinMaxScaler.load(scaler_path)
+    options = HybridFamily.options(params, residual_base(cfg.residual, graybox_path))
     family = HybridFamily.fit(
-        splits["train"], scaler, params.prepare.dt, config.time_step, **HybridFamily.options(params)
+        splits["train"],
+        scaler,
+        params.prepare.dt,
+        config.time_step,
+        **options,
     )
     settings = train_settings(params, epochs=cfg.epochs, patience=cfg.patience)
 
@@ -74,4 +81,4 @@ def main(
 
 
 if __name__ == "__main__":
-    stage_cli(main, __doc__, "windows_dir", "scaler", "search_best", "model", "out_dir")
+    stage_cli(main, __doc__, "windows_dir", "scaler", "search_best", "graybox", "model", "out_dir")

@@ -29,18 +29,19 @@ STAGE_ARGS = {  # each stage's paths, in pipeline order, as in dvc.yaml
         "reports/train_baseline",
     ],
     "search": ["data/windows", "data/windows/scaler.json", "models/best.pt", "reports/search"],
-    "train_hybrid": [
-        "data/windows",
-        "data/windows/scaler.json",
-        "reports/search/best.json",
-        "models/hybrid.pt",
-        "reports/train_hybrid",
-    ],
     "train_graybox": [
         "data/windows",
         "data/prepared",
         "models/graybox.pt",
         "reports/train_graybox",
+    ],
+    "train_hybrid": [
+        "data/windows",
+        "data/windows/scaler.json",
+        "reports/search/best.json",
+        "models/graybox.pt",
+        "models/hybrid.pt",
+        "reports/train_hybrid",
     ],
     "evaluate": [
         "data/windows",

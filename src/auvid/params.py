@@ -184,7 +184,7 @@ class Hybrid(Section):
     epochs: Annotated[int, Field(ge=1)]
     patience: Annotated[int, Field(ge=1)] | None
     rollout_steps: Annotated[int, Field(ge=1)]
-    residual: bool
+    residual: Literal["ridge", "graybox", "none"]  # the base the network corrects
 
 
 class Graybox(Section):

@@ -1,14 +1,19 @@
 """The gray-box family: its actuator lags, its closed-form fit, its checkpoint."""
 
 import typing
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
+import torch
 
 from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import FEATURE_NAMES
+from auvid.models.base import current_states
 from auvid.models.checkpoint import load_checkpoint, save_checkpoint
 from auvid.models.graybox import DOFS, GROUPS, VELOCITIES, GrayboxFamily, lagged, term_names, terms
+from auvid.models.hybrid import HybridFamily
+from auvid.models.network import LSTMConfig
 from auvid.models.training import predict_windows
 from auvid.params import TermGroup
 from auvid.physics.implied import implied_coefficients
@@ -102,3 +107,27 @@ def test_the_implied_coefficients_are_the_simulators_own_equations_of_motion():
         expected = np.array([implied.get((term, dof), 0.0) for dof in DOFS]) * amount
         # a degree of freedom under 1 % of the largest is left out of the implied rows
         np.testing.assert_allclose(caused, expected, rtol=1e-3, atol=0.011 * abs(caused).max())
+
+
+def test_the_hybrid_on_the_graybox_starts_from_the_graybox_and_survives_its_checkpoint(tmp_path):
+    """A hybrid whose network adds nothing predicts what the gray-box predicts, whether its
+    base is evaluated in numpy (rollouts) or in torch (training), and keeps it on disk."""
+    rng = np.random.default_rng(3)
+    train = windows(500, rng)
+    train["targets"] = rng.normal(scale=1e-3, size=(500, 12)).astype(np.float32)
+    graybox = GrayboxFamily.fit(train, SCALER, DT, 8, ["linear", "thrust", "fins"], (0.5, 0.1))
+    hybrid = HybridFamily.fit(train, SCALER, DT, 8, graybox=graybox)
+    states = current_states(train["inputs"], SCALER)
+    nothing = hybrid.predictor(lambda inputs: np.zeros((len(inputs), 6)))
+    expected = graybox.predictor(graybox.regress)(train["inputs"].astype(float), states)
+    np.testing.assert_allclose(nothing(train["inputs"].astype(float), states), expected, atol=1e-6)
+    inputs = hybrid.inputs(train["inputs"])
+    in_torch = hybrid.graybox_outputs(torch.from_numpy(inputs).double()).numpy()
+    np.testing.assert_allclose(in_torch, hybrid.graybox_outputs(inputs.astype(float)), atol=1e-9)
+
+    model = hybrid.build(LSTMConfig(4, 4, 8, 8))
+    save_checkpoint(tmp_path / "h.pt", model, hybrid)
+    _, loaded = load_checkpoint(tmp_path / "h.pt", "hybrid")
+    assert loaded.settings() == hybrid.settings() and loaded.graybox.label == graybox.label
+    with pytest.raises(Exception, match="hybrid.residual: graybox"):
+        HybridFamily.options(SimpleNamespace(hybrid=SimpleNamespace(residual="graybox")))

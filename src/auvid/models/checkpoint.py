@@ -29,6 +29,12 @@ def save_checkpoint(path: str | Path, model: IdentificationLSTM | None, family: 
     )
 
 
+def residual_base(residual: str, graybox_path: str | Path) -> Family | None:
+    """The base of the hybrid's network under `hybrid.residual`: the gray-box model stage
+    train_graybox identified (graybox), else None (the structured ridge is fitted with it)."""
+    return load_checkpoint(graybox_path, "graybox")[1] if residual == "graybox" else None
+
+
 def load_checkpoint(
     path: str | Path, kind: str | None = None
 ) -> tuple[IdentificationLSTM | None, Family]:

@@ -14,6 +14,7 @@ import math
 from typing import NamedTuple
 
 import numpy as np
+import torch
 
 from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES
@@ -40,10 +41,13 @@ def lagged(commands: np.ndarray, dt: float, tau: np.ndarray) -> np.ndarray:
     lags of time constants `tau` (3,) s: the lag's state at the last row (started at the window's
     first command, each row's command held over the step after it), then its mean over the next
     step, when it moves towards the last command (the force acts over the whole step); tau 0:
-    the command."""
+    the command. Numpy arrays or torch tensors (the hybrid trains on the gray-box through it)."""
     tau = np.maximum(tau, 1e-9)
     keep = np.exp(-dt / tau)
-    position = commands[:, 0].copy()
+    if isinstance(commands, torch.Tensor):
+        like = {"dtype": commands.dtype, "device": commands.device}
+        tau, keep = (torch.as_tensor(a, **like) for a in (tau, keep))
+    position = commands[:, 0]
     for k in range(1, commands.shape[1]):
         position = keep * position + (1 - keep) * commands[:, k - 1]
     command = commands[:, -1]
@@ -52,7 +56,9 @@ def lagged(commands: np.ndarray, dt: float, tau: np.ndarray) -> np.ndarray:
 
 def terms(states: np.ndarray, actuators: np.ndarray, groups: list[str]) -> np.ndarray:
     """The library's regressors (n, terms) from physical states phi, theta, u..r (n, 8) and
-    actuator positions n (rev/s), delta_r, delta_s (n, 3), in the order of `term_names`."""
+    actuator positions n (rev/s), delta_r, delta_s (n, 3), in the order of `term_names`; numpy
+    arrays or torch tensors."""
+    xp = torch if isinstance(states, torch.Tensor) else np
     phi, theta = states[:, 0], states[:, 1]
     nu = dict(zip(DOFS, states[:, 2:8].T, strict=True))
     n, dr, ds = actuators.T
@@ -60,18 +66,18 @@ def terms(states: np.ndarray, actuators: np.ndarray, groups: list[str]) -> np.nd
     columns = {
         "linear": [nu[a] for a in DOFS],
         "coriolis": [nu[a] * nu[b] for a, b in PAIRS],
-        "quadratic": [np.abs(nu[a]) * nu[a] for a in DOFS],
+        "quadratic": [xp.abs(nu[a]) * nu[a] for a in DOFS],
         "crossflow": [
-            np.abs(nu["v"]) * nu["r"],
-            np.abs(nu["r"]) * nu["v"],
-            np.abs(nu["w"]) * nu["q"],
-            np.abs(nu["q"]) * nu["w"],
+            xp.abs(nu["v"]) * nu["r"],
+            xp.abs(nu["r"]) * nu["v"],
+            xp.abs(nu["w"]) * nu["q"],
+            xp.abs(nu["q"]) * nu["w"],
         ],
-        "restoring": [np.sin(theta), np.cos(theta) * np.sin(phi), np.cos(theta) * np.cos(phi)],
-        "thrust": [n * np.abs(n), n * u, u * np.abs(u)],
+        "restoring": [xp.sin(theta), xp.cos(theta) * xp.sin(phi), xp.cos(theta) * xp.cos(phi)],
+        "thrust": [n * xp.abs(n), n * u, u * xp.abs(u)],
         "fins": [u * u * dr, u * u * ds, u * u * dr * dr, u * u * ds * ds, nu["v"] * u * dr],
     }
-    return np.stack([c for g in groups for c in columns[g]], axis=1)
+    return xp.stack([c for g in groups for c in columns[g]], 1)
 
 
 def step_sums(values: np.ndarray, t: np.ndarray, dt: float, steps: int) -> np.ndarray:
@@ -220,6 +226,18 @@ class GrayboxFamily(Family):
 
     def targets(self, windows: dict[str, np.ndarray]) -> np.ndarray:
         return windows["targets"][:, VELOCITIES].astype(np.float64) * self.span[VELOCITIES]
+
+    def velocity_change(self, states, commands):
+        """Physical velocity changes (n, 6) from phi, theta, u..r (n, 8) and the window's
+        commands (n, T, 3), n in rev/s: numpy arrays or torch tensors (the hybrid's residual)."""
+        actuators = lagged(commands, self.dt, np.asarray(self.lags_s))
+        coefficients, intercept = self.coefficients, self.intercept
+        if isinstance(states, torch.Tensor):
+            like = {"dtype": states.dtype, "device": states.device}
+            coefficients, intercept = (
+                torch.as_tensor(a, **like) for a in (coefficients, intercept)
+            )
+        return terms(states, actuators, self.groups) @ coefficients + intercept
 
     def regress(self, inputs: np.ndarray) -> np.ndarray:
         """The identified model: physical velocity changes (n, 6) from the terms (n, 1, terms)."""

@@ -8,7 +8,8 @@ Dynamics do not depend on where the vehicle is or which way it heads; an unwrapp
 input would make the network extrapolate on every new course.
 
 Two options, both in params.yaml (`hybrid`): the network as a residual on top of the structured
-ridge model (`base`: it learns what the linear model misses), and a multi-step training loss
+ridge model (`base`: it learns what the linear model misses) or of the identified gray-box model
+(`graybox`: what the equations of motion miss), and a multi-step training loss
 (`rollout_steps`: the velocity error of a K-step open-loop rollout, the truncated simulation loss
 of system identification), which sees the slow drift that a one-step loss drowns in noise.
 """
@@ -25,7 +26,8 @@ from torch import nn
 
 from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES
-from auvid.models.base import Family
+from auvid.errors import AuvidError
+from auvid.models.base import Family, registered
 from auvid.models.network import LSTMConfig
 from auvid.models.ridge import RidgeOneStep
 from auvid.physics.kinematics import pose_step
@@ -73,12 +75,14 @@ class HybridFamily(Family):
         std: np.ndarray,
         rollout_steps: int = 1,
         base: dict | None = None,
+        graybox: Family | None = None,
     ):
         """`base`: {"weights" (T * 13, 6), "bias" (6,)} of a linear model of the flattened
-        window that the network's output is added to; None: the network alone."""
+        window that the network's output is added to; `graybox`: an identified gray-box family
+        (`models.graybox`) whose velocity change it is added to; neither: the network alone."""
         super().__init__(scaler, dt)
         self.mean, self.std = np.asarray(mean, dtype=float), np.asarray(std, dtype=float)
-        self.rollout_steps, self.base = rollout_steps, base
+        self.rollout_steps, self.base, self.graybox = rollout_steps, base, graybox
         self.features = scaler.select(FEATURE_NAMES)
         self.span = scaler.select(TARGET_NAMES).span
 
@@ -91,13 +95,16 @@ class HybridFamily(Family):
         time_step: int,
         rollout_steps: int = 1,
         base_alpha: float | None = None,
+        graybox: Family | None = None,
     ) -> "HybridFamily":
         """Targets standardised per channel on the training windows, so each counts alike; with
-        `base_alpha`, the structured ridge model (windows of `time_step`) as the base."""
+        `base_alpha`, the structured ridge model (windows of `time_step`) as the base; with
+        `graybox`, that identified model (the network learns what it misses)."""
         span = scaler.select(TARGET_NAMES).span[VELOCITIES]
         change = train["targets"][:, VELOCITIES].astype(np.float64) * span
         std = change.std(axis=0)
         family = cls(scaler, dt, change.mean(axis=0), np.where(std > 0, std, 1.0), rollout_steps)
+        family.graybox = graybox
         if base_alpha is not None:
             inputs = family.inputs(train["inputs"][:, -time_step:])
             ridge = RidgeOneStep(base_alpha).fit(inputs, family.targets(train))
@@ -105,10 +112,19 @@ class HybridFamily(Family):
         return family
 
     @classmethod
-    def options(cls, params) -> dict:
+    def options(cls, params, graybox: Family | None = None) -> dict:
+        """`hybrid.residual`: ridge, the structured ridge (common.ridge_alpha) as the base;
+        graybox, the identified gray-box model `graybox` (`checkpoint.residual_base`)."""
         cfg = params.hybrid
-        base_alpha = params.common.ridge_alpha if cfg.residual else None
-        return {"rollout_steps": cfg.rollout_steps, "base_alpha": base_alpha}
+        if cfg.residual == "graybox" and graybox is None:
+            raise AuvidError(
+                "hybrid.residual: graybox, but no gray-box model was given; identify it first "
+                "(stage train_graybox: models/graybox.pt)"
+            )
+        alpha = params.common.ridge_alpha  # read whatever the base: DVC tracks it for the stage
+        base_alpha = alpha if cfg.residual == "ridge" else None
+        graybox = graybox if cfg.residual == "graybox" else None
+        return {"rollout_steps": cfg.rollout_steps, "base_alpha": base_alpha, "graybox": graybox}
 
     def inputs(self, windows: np.ndarray) -> np.ndarray:
         lo, span = self.features.minimum[:2], self.features.span[:2]
@@ -124,10 +140,30 @@ class HybridFamily(Family):
         velocity_change = np.asarray(outputs, dtype=np.float64) * self.std + self.mean
         return body_changes(velocity_change, states, self.dt, self.span)
 
+    def graybox_outputs(self, inputs):
+        """The gray-box model's standardised velocity changes (n, 6) from the family's inputs
+        (n, T, 13): numpy arrays or torch tensors (its training adds them to the network's)."""
+        lo, span = self.features.minimum, self.features.span
+        constants = [lo[3:], span[3:], np.array([1 / 60, 1.0, 1.0]), self.mean, self.std]
+        if isinstance(inputs, torch.Tensor):
+            like = {"dtype": inputs.dtype, "device": inputs.device}
+            constants = [torch.as_tensor(c, **like) for c in constants]
+        xp = torch if isinstance(inputs, torch.Tensor) else np
+        lo, span, per_second, mean, std = constants
+        last = inputs[:, -1]
+        angles = [xp.arctan2(last[:, 0], last[:, 2]), xp.arctan2(last[:, 1], last[:, 3])]
+        velocities = last[:, 4:10] * span[:6] + lo[:6]
+        states = xp.concatenate([xp.stack(angles, 1), velocities], 1)
+        commands = (inputs[..., 10:13] * span[6:] + lo[6:]) * per_second  # n in rev/s
+        change = self.graybox.velocity_change(states, commands)
+        return (change - mean) / std
+
     def predictor(self, regress):
         def predict(windows: np.ndarray, states: np.ndarray) -> np.ndarray:
             inputs = self.inputs(windows)
             outputs = regress(inputs)
+            if self.graybox is not None:
+                outputs = outputs + self.graybox_outputs(inputs.astype(np.float64))
             if self.base is not None:
                 flat = inputs.reshape(len(inputs), -1).astype(np.float64)
                 outputs = outputs + flat @ np.asarray(self.base["weights"]) + self.base["bias"]
@@ -157,6 +193,7 @@ class HybridFamily(Family):
             "std": self.std.tolist(),
             "rollout_steps": self.rollout_steps,
             "base": self.base,
+            "graybox": None if self.graybox is None else self.graybox.to_dict(),
         }
 
     def settings(self) -> dict:
@@ -164,18 +201,29 @@ class HybridFamily(Family):
             "rollout_steps": self.rollout_steps,
             # the base's coefficients: they carry its penalty, time step and training windows
             "base": None if self.base is None else base_digest(self.base),
+            "graybox": None if self.graybox is None else base_digest(self.graybox.to_dict()),
         }
 
     @classmethod
     def from_dict(cls, data: dict, scaler: MinMaxScaler) -> "HybridFamily":
+        gray = data.get("graybox")  # None in checkpoints from before it
+        graybox = None if gray is None else registered("graybox").from_dict(gray, scaler)
         return cls(
-            scaler, data["dt"], data["mean"], data["std"], data["rollout_steps"], data["base"]
+            scaler,
+            data["dt"],
+            data["mean"],
+            data["std"],
+            data["rollout_steps"],
+            data["base"],
+            graybox,
         )
 
     # -- training: the network's output on its inputs, and the multi-step loss -------------------
     def forward(self, model: nn.Module, inputs: torch.Tensor) -> torch.Tensor:
-        """Standardised velocity changes: the network's output, plus the base model's."""
+        """Standardised velocity changes: the network's output, plus the base models'."""
         outputs = model(inputs)
+        if self.graybox is not None:
+            outputs = outputs + self.graybox_outputs(inputs)
         if self.base is None:
             return outputs
         weights = torch.as_tensor(self.base["weights"], dtype=inputs.dtype, device=inputs.device)

@@ -12,6 +12,12 @@ from auvid.hpo.hpobench import regrets
 from auvid.params import Monitor, Params
 from auvid.report.tables import METRICS, fmt, sides
 
+RESIDUALS = {  # hybrid.residual: what the report says the network corrects
+    "ridge": "residual on the structured ridge",
+    "graybox": "residual on the gray-box model",
+    "none": "no base model",
+}
+
 GROUPS_NOTE = (
     "The paper's tables score the recorded (noisy) state changes, on which a one-step model "
     "gains by predicting the noise of the current reading. Where the log is simulated, the same "
@@ -130,7 +136,7 @@ def settings(
         f"hybrid {details['hybrid']['configuration']}: {params.hybrid.epochs} epochs at most "
         f"(patience {params.hybrid.patience}, best epoch {hybrid['best_epoch']}), "
         f"{params.hybrid.rollout_steps}-step training loss, "
-        f"{'residual on the structured ridge' if params.hybrid.residual else 'no base model'}; "
+        f"{RESIDUALS[params.hybrid.residual]}; "
         f"{hybrid['train_seconds']:.0f} s of training; ridge references at time step "
         f"{details['ridge']['configuration'].split()[-1]}, alpha "
         f"{params.common.ridge_alpha:g}",
