@@ -13,6 +13,7 @@ stages:
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/simulation.py
       - src/auvid/physics/vehicle.py
+      - src/auvid/schema.py
     params:
       - seed
       - simulate
@@ -34,6 +35,7 @@ stages:
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
+      - src/auvid/schema.py
     params:
       - prepare
     outs:
@@ -59,6 +61,7 @@ stages:
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
+      - src/auvid/schema.py
     params:
       - window
     outs:
@@ -92,6 +95,7 @@ stages:
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
+      - src/auvid/schema.py
       - src/auvid/tracking.py
     params:
       - seed
@@ -117,19 +121,22 @@ stages:
 
   search:
     cmd: >-
-      python stages/search.py data/windows data/windows/scaler.json
+      python stages/search.py data/windows data/windows/scaler.json data/prepared
       models/best.pt reports/search
     deps:
       - stages/search.py
       - data/windows
+      - data/prepared
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
       - src/auvid/evaluation/metrics.py
       - src/auvid/evaluation/onestep.py
+      - src/auvid/evaluation/score.py
       - src/auvid/hpo/qlearning.py
       - src/auvid/hpo/search.py
       - src/auvid/hpo/trialcache.py
+      - src/auvid/hpo/trials.py
       - src/auvid/models/base.py
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
@@ -145,6 +152,7 @@ stages:
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
+      - src/auvid/schema.py
       - src/auvid/sources.py
       - src/auvid/tracking.py
     params:
@@ -152,6 +160,9 @@ stages:
       - train
       - search
       - prepare.dt
+      - common.horizons
+      - common.ridge_alpha
+      - graybox.terms
     outs:
       - models/best.pt:
           persist: true
@@ -193,6 +204,10 @@ stages:
       - src/auvid/evaluation/onestep.py
       - src/auvid/evaluation/score.py
       - src/auvid/hpo/grayboxgrid.py
+      - src/auvid/hpo/hpobench.py
+      - src/auvid/hpo/qlearning.py
+      - src/auvid/hpo/trialcache.py
+      - src/auvid/hpo/trials.py
       - src/auvid/models/base.py
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
@@ -209,9 +224,12 @@ stages:
       - src/auvid/physics/implied.py
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
+      - src/auvid/schema.py
+      - src/auvid/sources.py
       - src/auvid/tracking.py
     params:
       - graybox
+      - search.space.graybox
       - common
       - prepare.dt
       - prepare.source
@@ -261,6 +279,7 @@ stages:
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
+      - src/auvid/schema.py
       - src/auvid/tracking.py
     params:
       - seed
@@ -317,8 +336,10 @@ stages:
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/simulation.py
       - src/auvid/physics/vehicle.py
+      - src/auvid/schema.py
     params:
       - common
+      - search.family
       - simulate.substeps
     outs:
       - reports/evaluate/details.json:
@@ -360,6 +381,7 @@ stages:
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
+      - src/auvid/schema.py
     params:
       - prepare.dt
       - common.horizons
@@ -419,6 +441,7 @@ stages:
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
+      - src/auvid/schema.py
       - src/auvid/tracking.py
     params:
       - seed
@@ -458,6 +481,7 @@ stages:
       - reports/train_hybrid/details.json
       - reports/train_graybox/details.json
       - reports/train_graybox/coefficients.csv
+      - reports/train_graybox/candidates.csv
       - reports/evaluate/details.json
       - reports/evaluate/multistep.csv
       - reports/evaluate/series.csv
@@ -469,15 +493,40 @@ stages:
       - reports/monitor/checks.csv
       - reports/monitor/events.csv
       - reports/monitor/details.json
+      - src/auvid/data/scaling.py
+      - src/auvid/data/windowing.py
       - src/auvid/errors.py
+      - src/auvid/evaluation/metrics.py
+      - src/auvid/evaluation/onestep.py
+      - src/auvid/evaluation/score.py
+      - src/auvid/hpo/grayboxgrid.py
       - src/auvid/hpo/hpobench.py
       - src/auvid/hpo/qlearning.py
+      - src/auvid/hpo/search.py
+      - src/auvid/hpo/trialcache.py
+      - src/auvid/hpo/trials.py
+      - src/auvid/models/base.py
+      - src/auvid/models/checkpoint.py
+      - src/auvid/models/device.py
+      - src/auvid/models/families.py
+      - src/auvid/models/graybox.py
+      - src/auvid/models/hybrid.py
+      - src/auvid/models/lstm.py
+      - src/auvid/models/network.py
+      - src/auvid/models/ridge.py
+      - src/auvid/models/rollout.py
+      - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
+      - src/auvid/physics/kinematics.py
+      - src/auvid/physics/vehicle.py
       - src/auvid/report/figures.py
       - src/auvid/report/reading.py
       - src/auvid/report/sections.py
       - src/auvid/report/tables.py
+      - src/auvid/schema.py
+      - src/auvid/sources.py
+      - src/auvid/tracking.py
     params:
       - seed
       - common

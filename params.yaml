@@ -73,7 +73,7 @@ prepare:
 
 window:
   length: 20               # steps a window holds: the longest time step any model reads (every
-                           # search.space.time_step and configuration must fit)
+                           # search.space.lstm.time_step and configuration must fit)
   n_train: paper           # training windows, the first of the identification log (the rest
                            # validate): a count, a share (e.g. 0.8) or `paper`, the paper's
                            # share 4000/4990 (4000 windows on the simulated log)
@@ -88,11 +88,19 @@ train_baseline:            # the "unoptimised" LSTM of Table 5
   config: [50, 50, 8, 10]  # (N_n1, N_n2, N_b, N_ts): the paper's episode 0
 
 search:
-  space:                   # the paper's grid (Table 2)
-    n_n1: [50, 100, 150, 200]
-    n_n2: [50, 100, 150, 200]
-    batch_size: [8, 16, 32, 64]
-    time_step: [5, 10, 15, 20]
+  family: lstm             # the family searched: lstm (the paper's, Table 4) | graybox
+  objective: mse           # what it minimises: mse, the one-step val MSE (the paper's) | position,
+                           # the val open-loop position error after max(common.horizons) steps
+  space:                   # a grid per family
+    lstm:                  # the paper's grid (Table 2)
+      n_n1: [50, 100, 150, 200]
+      n_n2: [50, 100, 150, 200]
+      batch_size: [8, 16, 32, 64]
+      time_step: [5, 10, 15, 20]
+    graybox:               # train_graybox fits every candidate, keeps the one whose val rollouts
+      propeller_lag_s: [0.6, 0.8, 1.0, 1.2]  # drift least (docs/graybox.md): time constants
+      fin_lag_s: [0.05, 0.1, 0.2, 0.4]       # of the actuator lags, and K: fitted on the
+      sum_steps: [1, 2, 5, 10, 20]           # change over K steps
   actions: neighbour       # neighbour: one hyperparameter one grid step, or stay | any: jump anywhere
   start: best              # best: every episode after the first starts at the best so far | random
   max_trainings: 30        # budget: distinct configurations trained (the paper: 100 episodes)
@@ -115,10 +123,8 @@ hybrid:                    # the physics-structured family (README "Model famili
                            # 0.351 m; README "Model families")
 
 graybox:                   # the gray-box family from the equations of motion (docs/graybox.md)
-  terms: [linear, coriolis, quadratic, crossflow, restoring, thrust, fins]  # term groups
-  propeller_lag_s: [0.6, 0.8, 1.0, 1.2]  # candidates (train_graybox keeps the one whose val
-  fin_lag_s: [0.05, 0.1, 0.2, 0.4]       # rollouts drift least): time constants of the lags,
-  sum_steps: [1, 2, 5, 10, 20]           # and K: fitted on the change over K steps (docs/graybox.md)
+  terms: [linear, coriolis, quadratic, crossflow, restoring, thrust, fins]  # term groups;
+                           # its candidates: search.space.graybox
 
 monitor:                   # online check and re-identification (README "Monitoring")
   source: simulated        # simulated: data/raw/changed_recorded.csv | a log under data/external/
@@ -140,6 +146,6 @@ report:
   stretch_s: [0.0, 60.0]   # part of the test trajectory drawn in Figures 10-13, s from its start
 
 table:                     # the exhaustive table of the grid: dvc repro benchmarks/hpo/dvc.yaml
-  seeds: [2022, 1, 2]      # every configuration of search.space is trained once per seed
+  seeds: [2022, 1, 2]      # every configuration of search.space.lstm is trained once per seed
   workers: 0               # local Ray workers (one CPU and one torch thread each); 0: one per core
   address: null            # an existing Ray cluster, e.g. 10.0.0.1:6379 (RAY_ADDRESS overrides)

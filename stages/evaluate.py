@@ -1,20 +1,18 @@
 """Score every identified model one step and many steps ahead (paper Eq. 24-25).
 
-Reads params.yaml (common.horizons, common.ridge_alpha, and simulate.substeps for the limit),
-WINDOWS_DIR ({train,val,test}.npz, scaler.json), PREPARED_DIR ({ident,test}.csv and, for simulated
-logs, their *_truth.csv), BASELINE, BEST, HYBRID and GRAYBOX (models/baseline.pt, best.pt,
-hybrid.pt, graybox.pt). Methods: the unoptimised and the optimised paper LSTM, the hybrid, the
-gray-box (over the whole window, which its actuator lags run over) and two ridge references fitted
-here on the training windows at the hybrid's time step: `ridge` (the paper's formulation) and
-`ridge_structured` (the hybrid's); on simulated logs the multi-step rows and open-loop paths add
-`limit`, the simulator's own vehicle model from the recorded state. Writes OUT_DIR
-(reports/evaluate/): metrics.json (per method: one- step val and test MSE x 1e6, the test position
-error at the longest horizon), details.json (every one-step score, per state group and state,
-against the recorded states and the truth), multistep.csv (method, split, target, horizon, m_h,
-state_mse_at_h, position_error_m, starts), position_error_test.csv (its test position error by
-horizon, one column per method and target: the DVC plot), series.csv (the recorded and one-step
-predicted test states) and trajectories.csv (open- loop test positions from a few start points, and
-the truth's).
+Reads params.yaml (common.horizons, common.ridge_alpha, search.family, simulate.substeps),
+WINDOWS_DIR ({train,val,test}.npz, scaler.json), PREPARED_DIR ({ident,test}.csv and, for
+simulated logs, their *_truth.csv), BASELINE, BEST, HYBRID and GRAYBOX (models/*.pt). Methods:
+the unoptimised paper LSTM, the optimised one (the search's best, of search.family), the
+hybrid, the gray-box and two ridge references fitted here at the hybrid's time step: `ridge`
+(the paper's formulation) and `ridge_structured` (the hybrid's); on simulated logs the
+multi-step rows and open-loop paths add `limit`, the simulator's own vehicle model from the
+recorded state. Writes OUT_DIR (reports/evaluate/): metrics.json (per method: one-step val and
+test MSE x 1e6, the test position error at the longest horizon), details.json (every one-step
+score, per state group and state, against the recorded states and the truth), multistep.csv
+(method, split, target, horizon, m_h, state_mse_at_h, position_error_m, starts),
+position_error_test.csv (the DVC plot), series.csv (the one-step predicted test states) and
+trajectories.csv (open-loop test positions from a few start points, and the truth's).
 """
 
 import pandas as pd
@@ -54,22 +52,19 @@ def main(
     params = load_params(params_path)
     windows, tables, truths = load_inputs(windows_dir, prepared_dir)
     train = load_windows(f"{windows_dir}/train.npz")
-    models = {
-        name: load_checkpoint(path, kind)
-        for name, path, kind in [
-            ("unoptimized", baseline_path, "lstm"),
-            ("optimized", best_path, "lstm"),
-            ("hybrid", hybrid_path, "hybrid"),
-        ]
-    }
-    methods = {
-        name: (predictor(model, family), model.config.time_step, model.config.label)
-        for name, (model, family) in models.items()
-    }
-    _, graybox = load_checkpoint(graybox_path, "graybox")
-    length = train["inputs"].shape[1]
-    methods["graybox"] = (predictor(None, graybox), length, graybox.label)
-    scaler, dt = MinMaxScaler.load(f"{windows_dir}/scaler.json"), models["hybrid"][1].dt
+    length, methods = train["inputs"].shape[1], {}
+    for name, path, kind in [
+        ("unoptimized", baseline_path, "lstm"),
+        ("optimized", best_path, params.search.family),
+        ("hybrid", hybrid_path, "hybrid"),
+        ("graybox", graybox_path, "graybox"),
+    ]:
+        model, family = load_checkpoint(path, kind)
+        if model is None:  # no network: it reads the whole window, which its actuator lags run over
+            methods[name] = (predictor(None, family), length, family.label)
+        else:
+            methods[name] = (predictor(model, family), model.config.time_step, model.config.label)
+    scaler, dt = MinMaxScaler.load(f"{windows_dir}/scaler.json"), family.dt
     time_step, alpha = methods["hybrid"][1], params.common.ridge_alpha
     for name, family in [
         ("ridge", LSTMFamily(scaler, dt)),

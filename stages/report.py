@@ -3,7 +3,8 @@
 Reads params.yaml and REPORTS_DIR: prepare/metrics.json (`test_split`: how the test split is
 named), train_baseline/ (loss.csv, details.json), search/
 (episodes.csv, losses.csv, summary.json), train_hybrid/details.json, train_graybox/
-(details.json, coefficients.csv), evaluate/ and compare/
+(details.json, coefficients.csv, candidates.csv: the optimizers are replayed on it here, in
+seconds), evaluate/ and compare/
 (details.json, multistep.csv, series.csv, trajectories.csv), monitor/ (checks.csv, events.csv,
 details.json). Writes REPORT (Tables 4, 5 and, for
 a field log, 6, each beside the paper's numbers; per-group and multi-step tables, against the
@@ -20,6 +21,9 @@ from pathlib import Path
 import pandas as pd
 
 from auvid.errors import stage_cli
+from auvid.hpo.grayboxgrid import replay_candidates
+from auvid.hpo.qlearning import Grid
+from auvid.hpo.search import agent_settings
 from auvid.outputs import staged_dir, staged_file
 from auvid.params import load_params
 from auvid.report import figures, reading, sections, tables
@@ -50,6 +54,8 @@ def main(
     # checked before anything is read for the text, so that a bad stretch fails first
     stretch = figures.stretch(series, params.report.stretch_s, split.short)
     baseline, monitor = read("train_baseline/details.json"), read("monitor/details.json")
+    candidates = pd.read_csv(r / "train_graybox/candidates.csv")
+    grid, agent = Grid(params.search.space.graybox.model_dump()), agent_settings(params.search)
     lines = sections.document(
         params,
         split,
@@ -62,6 +68,7 @@ def main(
         hybrid=read("train_hybrid/details.json"),
         graybox=read("train_graybox/details.json"),
         coefficients=pd.read_csv(r / "train_graybox/coefficients.csv"),
+        graybox_replay=replay_candidates(candidates, grid, agent, params.seed),
         monitor=monitor,
         hpo=sections.load_hpo(hpo_dir),
     )

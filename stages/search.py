@@ -1,11 +1,14 @@
-"""Search the LSTM hyperparameters with improved Q-learning (paper Sec. 3.3, Tables 2-4).
+"""Search the hyperparameters of `search.family` with improved Q-learning (paper Sec. 3.3,
+Tables 2-4): the paper's LSTM by default, or the gray-box's lags and K.
 
-Reads params.yaml (seed, train, search, prepare.dt), WINDOWS_DIR/{train,val,test}.npz (test
-only for the scores on each training's MLflow run) and SCALER. Writes MODEL
-(models/best.pt, the best configuration's checkpoint) and OUT_DIR (reports/search/): trials.csv
-(one row per agent step), episodes.csv (the best so far per episode: Table 4), losses.csv
-(per-epoch losses of every configuration: Fig. 8), q_table.csv, best.json, summary.json and
-metrics.json (its headline: best val MSE x 1e6, configurations, trained, cached, seconds); and
+Reads params.yaml (seed, train, search, prepare.dt, common.horizons, graybox.terms,
+common.ridge_alpha), WINDOWS_DIR/{train,val,test}.npz (test only for the scores on each
+training's MLflow run), SCALER and PREPARED_DIR/ident.csv (the log of the val windows, for
+`search.objective: position`). Writes MODEL (models/best.pt, the best configuration's
+checkpoint) and OUT_DIR (reports/search/): trials.csv (one row per agent step), episodes.csv
+(the best so far per episode: Table 4), losses.csv (per-epoch losses of every configuration:
+Fig. 8; none for the gray-box), q_table.csv, best.json, summary.json and metrics.json (its
+headline: best val MSE x 1e6, configurations, trained, cached, seconds); and
 MLflow runs: a parent for the search, a nested child per training. Trainings are cached in
 .auvid/ (or $AUVID_STATE) and the search checkpoints every step: run it again after a kill and it
 resumes.
@@ -23,7 +26,6 @@ from auvid.data.windowing import load_windows
 from auvid.errors import stage_cli
 from auvid.evaluation.metrics import headline
 from auvid.hpo.search import episodes_table, finish, loss_table, q_table, run_search
-from auvid.models.network import LSTMConfig
 from auvid.outputs import staged_files
 from auvid.params import load_params
 
@@ -36,12 +38,18 @@ def interrupt(signum: int, frame: object) -> None:
 
 
 def main(
-    windows_dir: str, scaler_path: str, model_path: str, out_dir: str, params_path="params.yaml"
+    windows_dir: str,
+    scaler_path: str,
+    prepared_dir: str,
+    model_path: str,
+    out_dir: str,
+    params_path="params.yaml",
 ) -> None:
     params = load_params(params_path)
     signal.signal(signal.SIGTERM, interrupt)
     splits = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in ("train", "val", "test")}
-    outcome = run_search(params, splits, MinMaxScaler.load(scaler_path))
+    val_log = pd.read_csv(Path(prepared_dir) / "ident.csv")
+    outcome = run_search(params, splits, MinMaxScaler.load(scaler_path), val_log)
 
     agent = outcome.agent
     best = outcome.trials[agent.best]
@@ -49,9 +57,12 @@ def main(
     label = agent.grid.label(agent.best)
     first_found = next(r for r in outcome.rows if r["configuration"] == label)
     summary = {
+        "family": params.search.family,
+        "objective": params.search.objective,
         "configuration": best.config,
         "label": label,
         **best.metrics,
+        "score": agent.mse[agent.best],
         "episode": first_found["episode"],
         "step": first_found["step"],
         "run_id": best.run_id,
@@ -70,7 +81,7 @@ def main(
     names = [*TABLES, "metrics.json"]
     with staged_files(model_path, *(Path(out_dir) / name for name in names)) as staged:
         model_file, files = staged[0], dict(zip(names, staged[1:], strict=True))
-        shutil.copyfile(outcome.cache.model_path(LSTMConfig(**best.config)), model_file)
+        shutil.copyfile(outcome.cache.model_path(best.config), model_file)
         pd.DataFrame(outcome.rows).to_csv(files["trials.csv"], index=False)
         episodes_table(outcome).to_csv(files["episodes.csv"], index=False)
         loss_table(outcome).to_csv(files["losses.csv"], index=False)
@@ -83,9 +94,10 @@ def main(
         f"search: {agent.evaluations} configurations in {agent.episode} episodes and "
         f"{agent.steps} steps ({outcome.trained_now} trained now, {metrics['cached']} from the "
         f"cache, {metrics['revisits']} revisits), {outcome.seconds:.0f} s; best "
-        f"{summary['label']} val MSE {best.metrics['val_mse']:.3g} -> {model_path}"
+        f"{params.search.family} {summary['label']} {params.search.objective} "
+        f"{summary['score']:.3g} (val MSE {best.metrics['val_mse']:.3g}) -> {model_path}"
     )
 
 
 if __name__ == "__main__":
-    stage_cli(main, __doc__, "windows_dir", "scaler", "model", "out_dir")
+    stage_cli(main, __doc__, "windows_dir", "scaler", "prepared_dir", "model", "out_dir")

@@ -1,9 +1,10 @@
 """Identify the gray-box model from the equations of motion (docs/graybox.md).
 
-Reads params.yaml (graybox, common.ridge_alpha, common.horizons, prepare.dt, prepare.source),
+Reads params.yaml (graybox, search.space.graybox, common.ridge_alpha, common.horizons,
+prepare.dt, prepare.source),
 WINDOWS_DIR ({train,val,test}.npz, scaler.json) and PREPARED_DIR (ident.csv, test.csv: the logs
 the windows were cut from, for the validation rollouts). Fits the terms by ridge least squares
-for every candidate of graybox.propeller_lag_s x graybox.fin_lag_s x graybox.sum_steps (and per
+for every candidate of search.space.graybox: propeller_lag_s x fin_lag_s x sum_steps (and per
 pair of lags, each degree of freedom at its best K) and keeps the one whose validation rollouts
 drift least after the longest of common.horizons (`graybox.identify`; test is never looked at
 to choose). Writes MODEL (models/graybox.pt: the family with its coefficients, no network) and
@@ -42,14 +43,14 @@ def main(
     windows_dir: str, prepared_dir: str, model_path: str, out_dir: str, params_path="params.yaml"
 ) -> None:
     params = load_params(params_path)
-    cfg, dt = params.graybox, params.prepare.dt
+    dt = params.prepare.dt
     windows, tables, _ = load_inputs(windows_dir, prepared_dir)  # val and test, and their logs
     splits = {"train": load_windows(Path(windows_dir) / "train.npz"), **windows}
     scaler = MinMaxScaler.load(Path(windows_dir) / "scaler.json")
     horizon, options = max(params.common.horizons), GrayboxFamily.options(params)
 
     started, start = time.time(), time.perf_counter()
-    grid = {key: getattr(cfg, key) for key in ("propeller_lag_s", "fin_lag_s", "sum_steps")}
+    grid = params.search.space.graybox.model_dump()
     family, best, candidates, fit_seconds = identify(
         splits, tables["val"], scaler, dt, horizon, grid, **options
     )
@@ -92,7 +93,7 @@ def main(
         details_file.write_text(json.dumps(metrics, indent=2) + "\n")
         metrics_file.write_text(json.dumps(headline(metrics, headline_keys), indent=2) + "\n")
         chosen = {"family": "graybox", "chosen_sum_steps": family.sum_steps}
-        run_params = cfg.model_dump() | options | chosen
+        run_params = params.graybox.model_dump() | grid | options | chosen
         scores = {k: v for k, v in metrics.items() if k != "sum_steps"}  # MLflow: numbers
         span, tags = (started, time.time()), {"stage": "train_graybox"}
         log_training("train_graybox", run_params, {}, scores, [model_file], span, tags=tags)

@@ -32,10 +32,10 @@ TINY = {
     "simulate.test_samples": 120,
     "window.length": 10,
     "window.n_train": 250,
-    "search.space.n_n1": [8, 16],
-    "search.space.n_n2": [8, 16],
-    "search.space.batch_size": [32, 64],
-    "search.space.time_step": [5, 10],
+    "search.space.lstm.n_n1": [8, 16],
+    "search.space.lstm.n_n2": [8, 16],
+    "search.space.lstm.batch_size": [32, 64],
+    "search.space.lstm.time_step": [5, 10],
     "search.max_trainings": 5,
     "search.max_episodes": 4,
     "search.steps_per_episode": 2,
@@ -46,9 +46,9 @@ TINY = {
     "hybrid.epochs": 2,
     "hybrid.rollout_steps": 3,
     "graybox.terms": ["linear", "restoring", "thrust", "fins"],  # 250 windows: a small library
-    "graybox.propeller_lag_s": [0.8, 1.0],
-    "graybox.fin_lag_s": [0.1],
-    "graybox.sum_steps": [1, 5],  # 2 pairs of lags x (2 K + K per degree of freedom)
+    "search.space.graybox.propeller_lag_s": [0.8, 1.0],
+    "search.space.graybox.fin_lag_s": [0.1],
+    "search.space.graybox.sum_steps": [1, 5],  # 2 pairs of lags x (2 K + K per degree of freedom)
     "simulate.change.samples": 900,
     "simulate.change.at_s": 45.0,
     "monitor.window_s": 10.0,

@@ -28,7 +28,13 @@ STAGE_ARGS = {  # each stage's paths, in pipeline order, as in dvc.yaml
         "models/baseline.pt",
         "reports/train_baseline",
     ],
-    "search": ["data/windows", "data/windows/scaler.json", "models/best.pt", "reports/search"],
+    "search": [
+        "data/windows",
+        "data/windows/scaler.json",
+        "data/prepared",
+        "models/best.pt",
+        "reports/search",
+    ],
     "train_graybox": [
         "data/windows",
         "data/prepared",

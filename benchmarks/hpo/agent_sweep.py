@@ -62,7 +62,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--provenance", help="a prefix of the table's provenance to replay")
     args = parser.parse_args(argv)
     params = load_params(args.params)
-    space, seeds = params.search.space.model_dump(), params.table.seeds
+    space, seeds = params.search.space.lstm.model_dump(), params.table.seeds
     grid = Grid(space)
     table, provenance = load_table(args.table, space, seeds, args.provenance)
     print(f"table: {provenance}")

@@ -37,7 +37,7 @@ stages:
     params:
       - prepare.dt
       - train
-      - search.space
+      - search.space.lstm
       - table
     outs:
       - benchmarks/hpo/table.csv:

@@ -3,7 +3,7 @@ the chance to have trained a top-1 % configuration, and the seed-to-seed spread.
 
     python benchmarks/hpo/replay.py [--repeats 200] [--budget 100] [--table T] [--out DIR]
 
-Checks that the table holds every configuration of params.yaml's search.space once per seed of
+Checks that the table holds every configuration of params.yaml's search.space.lstm once per seed of
 table.seeds (and nothing else), then writes to DIR (benchmarks/hpo/): regret.csv (per optimizer
 and budget: median and quartiles of the regret), summary.csv (median regret and top-1 % share at
 10, 25, 50 and 100 trainings), repeats.csv (the regret of every repeat at those budgets),
@@ -58,7 +58,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--provenance", help="a prefix of the table's provenance to replay")
     args = parser.parse_args(argv)
     params, out = load_params(args.params), Path(args.out)
-    space, seeds = params.search.space.model_dump(), params.table.seeds
+    space, seeds = params.search.space.lstm.model_dump(), params.table.seeds
     grid = Grid(space)
     table, provenance = load_table(args.table, space, seeds, args.provenance)
     print(f"table: {provenance}")

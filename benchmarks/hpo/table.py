@@ -1,10 +1,10 @@
 """Train the exhaustive table of the search grid (every configuration x `table.seeds`) on Ray.
 
-Reads params.yaml (seed, prepare.dt, train, search.space, table), WINDOWS_DIR/{train,val,test}.npz
-and SCALER. Writes OUT (benchmarks/hpo/table.csv: per configuration and seed the val and test
-MSE overall and per state group, seconds, epochs, the trial-cache key), rewritten after every
-training; MLflow: a parent run `table` with a nested run per training. Run again after a kill:
-it trains only what is missing.
+Reads params.yaml (seed, prepare.dt, train, search.space.lstm, table),
+WINDOWS_DIR/{train,val,test}.npz and SCALER. Writes OUT (benchmarks/hpo/table.csv: per
+configuration and seed the val and test MSE overall and per state group, seconds, epochs, the
+trial-cache key), rewritten after every training; MLflow: a parent run `table` with a nested run
+per training. Run again after a kill: it trains only what is missing.
 """
 
 import signal

@@ -5,41 +5,22 @@ from pathlib import Path
 from typing import Annotated, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, Field, ValidationError, field_validator, model_validator
 
 from auvid.errors import AuvidError
-
-TRACKED_LOGS = (("data", "external"), ("data", "raw"))  # where dvc.yaml tracks a field log
-Positive = Annotated[float, Field(gt=0)]
-NonNegative = Annotated[float, Field(ge=0)]
-Rate = Annotated[float, Field(ge=0, lt=0.2)]
-Range = Annotated[list[float], Field(min_length=2, max_length=2)]
-Grid = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=1)]
-TermGroup = Literal["linear", "coriolis", "quadratic", "crossflow", "restoring", "thrust", "fins"]
-Hyperparameters = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=4, max_length=4)]
-
-
-class Section(BaseModel):
-    """Every key is required (params.yaml is the one place defaults live); unknown keys fail."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
-
-
-def _ascending(value: list[float]) -> list[float]:
-    if value[0] > value[1]:
-        raise ValueError(f"must be [low, high] with low <= high, got {value}")
-    return value
-
-
-def _tracked(value: str | None) -> str | None:
-    """A log DVC tracks: under data/external/ (or the simulator's data/raw/)."""
-    if value in (None, "simulated") or Path(value).parts[:2] in TRACKED_LOGS:
-        return value
-    raise ValueError(
-        f"{value} is outside data/external/, which dvc.yaml tracks, so editing it later "
-        "would not re-run the pipeline; move the log under data/external/ and name it "
-        "relative to the project, e.g. data/external/trial.csv"
-    )
+from auvid.schema import (
+    Candidates,
+    Grid,
+    Hyperparameters,
+    NonNegative,
+    Positive,
+    Range,
+    Rate,
+    Section,
+    TermGroup,
+    ascending,
+    tracked,
+)
 
 
 class Excitation(Section):
@@ -48,7 +29,7 @@ class Excitation(Section):
     stern_deg: Range
     hold_s: Range
 
-    _check = field_validator("rpm", "rudder_deg", "stern_deg", "hold_s")(_ascending)
+    _check = field_validator("rpm", "rudder_deg", "stern_deg", "hold_s")(ascending)
 
 
 class Initial(Section):
@@ -137,7 +118,7 @@ class Prepare(Section):
     spike_floor: SpikeFloor
     frozen_samples: Annotated[int, Field(ge=0)]
 
-    _check = field_validator("source", "test_source")(_tracked)
+    _check = field_validator("source", "test_source")(tracked)
 
 
 class Common(Section):
@@ -189,25 +170,24 @@ class Hybrid(Section):
 
 class Graybox(Section):
     terms: Annotated[list[TermGroup], Field(min_length=1)]  # docs/graybox.md
-    propeller_lag_s: Annotated[list[NonNegative], Field(min_length=1)]
-    fin_lag_s: Annotated[list[NonNegative], Field(min_length=1)]
-    sum_steps: Grid
 
 
-class Space(Section):
+class LstmSpace(Section):
     n_n1: Grid
     n_n2: Grid
     batch_size: Grid
     time_step: Grid
 
-    @field_validator("n_n1", "n_n2", "batch_size", "time_step")
-    @classmethod
-    def _distinct(cls, value: list[int]) -> list[int]:
-        if len(set(value)) != len(value):
-            raise ValueError(
-                f"lists a value twice; give each candidate once, e.g. {sorted(set(value))}"
-            )
-        return value
+
+class GrayboxSpace(Section):
+    propeller_lag_s: Candidates
+    fin_lag_s: Candidates
+    sum_steps: Grid
+
+
+class Space(Section):  # a grid per family
+    lstm: LstmSpace
+    graybox: GrayboxSpace
 
 
 class Epsilon(Section):
@@ -217,6 +197,8 @@ class Epsilon(Section):
 
 
 class Search(Section):
+    family: Literal["lstm", "graybox"]
+    objective: Literal["mse", "position"]
     space: Space
     actions: Literal["neighbour", "any"]
     start: Literal["best", "random"]
@@ -249,7 +231,7 @@ class Monitor(Section):
     learning_rate: Positive
     original_share: NonNegative
 
-    _check = field_validator("source")(_tracked)
+    _check = field_validator("source")(tracked)
 
     @model_validator(mode="after")
     def _spans(self) -> "Monitor":
@@ -275,7 +257,7 @@ class Monitor(Section):
 class Report(Section):
     stretch_s: Range  # [start, end] of the test trajectory shown in Figures 10-13
 
-    _check = field_validator("stretch_s")(_ascending)
+    _check = field_validator("stretch_s")(ascending)
 
 
 class Params(Section):
@@ -295,12 +277,21 @@ class Params(Section):
 
     @model_validator(mode="after")
     def _windows_fit(self) -> "Params":
-        longest = self.window.length
-        if max(self.search.space.time_step) > longest:
+        longest, time_step = self.window.length, max(self.search.space.lstm.time_step)
+        if time_step > longest:
             raise ValueError(
-                f"search.space.time_step reaches {max(self.search.space.time_step)}, longer than "
-                f"the windows (window.length = {longest}); raise window.length or drop the value"
+                f"search.space.lstm.time_step reaches {time_step}, longer than the windows "
+                f"(window.length = {longest}); raise window.length or drop the value"
             )
+        for key, value, fix in [
+            ("hybrid.config", self.hybrid.config, "give it as [N_n1, N_n2, N_b, N_ts]"),
+            ("monitor.model", self.monitor.model, "set it to hybrid"),
+        ]:
+            if self.search.family != "lstm" and value in ("search", "optimized"):
+                raise ValueError(
+                    f"{key} = {value} takes the search's LSTM, but search.family = "
+                    f"{self.search.family}; {fix}, or search the lstm"
+                )
         if self.prepare.source == "simulated" and self.simulate.test_samples < longest + 1:
             raise ValueError(
                 f"simulate.test_samples = {self.simulate.test_samples} leaves no test window at "

@@ -6,7 +6,8 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from auvid.params import Section, _tracked, load_params
+from auvid.params import load_params
+from auvid.schema import Section, tracked
 
 Channel = Literal["t", "x", "y", "psi", "u", "v", "x_dot", "y_dot", "r", "phi", "delta_r", "n"]
 Unit = Literal["s", "ms", "m", "m/s", "kn", "rad", "deg", "rad/s", "deg/s", "rps", "rpm"]
@@ -17,7 +18,7 @@ class Run(Section):
     path: str  # under data/external/, which the vessel's dvc.yaml tracks
     role: Literal["ident", "val", "test"]
 
-    _tracked = field_validator("path")(_tracked)
+    _check = field_validator("path")(tracked)
 
 
 class Read(Section):

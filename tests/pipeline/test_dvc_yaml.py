@@ -84,10 +84,16 @@ def pipeline(tmp_path_factory, mlflow_template: Path) -> tuple[Path, dict[str, s
     return folder, seen_by
 
 
+# Keys a stage reads only under other params than the tiny ones: the search reads the gray-box's
+# settings when it searches the gray-box (search.family: graybox; its own test covers that).
+READ_UNDER_OTHER_PARAMS = {"search": {"graybox.terms", "common.ridge_alpha"}}
+
+
 def test_every_stage_lists_exactly_the_params_it_reads(pipeline):
     stages = yaml.safe_load((REPO / "dvc.yaml").read_text())["stages"]
     assert list(stages) == list(STAGE_ARGS)
     for name, seen in pipeline[1].items():
+        seen = seen | READ_UNDER_OTHER_PARAMS.get(name, set())
         listed = set(stages[name]["params"])
         unlisted = {key for key in seen if not any(covers(p, key) for p in listed)}
         assert not unlisted, f"{name} reads {sorted(unlisted)}: add them to its params"

@@ -101,3 +101,15 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     second = sh("dvc", "repro", cwd=project)
     assert "Running stage" not in second
     assert "up to date" in second
+
+    # the search over the gray-box's grid, its best the `optimized` method downstream
+    family = {"search.family": "graybox", "search.objective": "position"}
+    write_params(project / "params.yaml", **family, **{"hybrid.config": [16, 16, 32, 10]})
+    third = sh("dvc", "repro", cwd=project)
+    for stage in ["search", "evaluate", "report"]:
+        assert f"Running stage '{stage}'" in third
+    best = json.loads((project / "reports/search/best.json").read_text())
+    assert best["family"] == "graybox" and "sum_steps" in best["configuration"]
+    details = json.loads((project / "reports/evaluate/details.json").read_text())
+    assert "terms, lags" in details["optimized"]["configuration"]  # the gray-box's label
+    assert "## Table 5." in (project / "reports/REPORT.md").read_text()

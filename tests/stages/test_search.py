@@ -10,14 +10,20 @@ from helpers import snapshot, write_params
 from mlflow import MlflowClient
 from stage_scripts import search
 
-import auvid.hpo.search
 import auvid.hpo.trialcache
+import auvid.hpo.trials
 import auvid.models.training
 from auvid.errors import run_stage
 from auvid.models.checkpoint import load_checkpoint
 from auvid.tracking import EXPERIMENT
 
-ARGS = ("data/windows", "data/windows/scaler.json", "models/best.pt", "reports/search")
+ARGS = (
+    "data/windows",
+    "data/windows/scaler.json",
+    "data/prepared",
+    "models/best.pt",
+    "reports/search",
+)
 
 
 def runs(uri: str) -> list:
@@ -41,7 +47,7 @@ def test_search_writes_every_output_and_a_run_per_training(built, mlflow_store):
         "search_seconds"
     }
     assert table["configuration"].nunique() == 5 and len(table) == metrics["steps"] + 1
-    assert table["best_mse"].is_monotonic_decreasing
+    assert table["best_score"].is_monotonic_decreasing
     assert best["val_mse"] == table["val_mse"].min() == metrics["best_val_mse"]
     model, _ = load_checkpoint(built / "models/best.pt")
     assert model.config.as_dict() == best["configuration"]
@@ -63,7 +69,7 @@ def test_search_writes_every_output_and_a_run_per_training(built, mlflow_store):
     assert {"episode", "step"} <= set(child.data.tags) and child.data.params["epochs"] == "2"
     assert len(MlflowClient(mlflow_store).get_metric_history(child.info.run_id, "val_loss")) == 2
     assert parent.info.status == "FINISHED"
-    history = MlflowClient(mlflow_store).get_metric_history(parent.info.run_id, "best_mse")
+    history = MlflowClient(mlflow_store).get_metric_history(parent.info.run_id, "best_score")
     assert [m.step for m in history] == list(range(len(table)))
     artifacts = {a.path for a in MlflowClient(mlflow_store).list_artifacts(parent.info.run_id)}
     assert {"trials.csv", "q_table.csv", "best.pt"} <= artifacts
@@ -112,7 +118,7 @@ def test_an_interrupted_search_resumes_to_the_uninterrupted_result(
 
     monkeypatch.setenv("MLFLOW_TRACKING_URI", mlflow_store)
     monkeypatch.setenv("AUVID_STATE", str(tmp_path / "state"))
-    train_model, calls = auvid.hpo.search.train_model, []
+    train_model, calls = auvid.hpo.trials.train_model, []
 
     def interrupted_on_the_third(*args, **kwargs):
         calls.append(1)
@@ -120,7 +126,7 @@ def test_an_interrupted_search_resumes_to_the_uninterrupted_result(
             raise KeyboardInterrupt  # as Ctrl-C in the middle of a training
         return train_model(*args, **kwargs)
 
-    monkeypatch.setattr(auvid.hpo.search, "train_model", interrupted_on_the_third)
+    monkeypatch.setattr(auvid.hpo.trials, "train_model", interrupted_on_the_third)
     assert run_stage(search.main, *ARGS) == 130
     assert not (built / "reports/search").exists()
     assert len(list((tmp_path / "state/searches").glob("*.json"))) == 1
@@ -137,7 +143,7 @@ def test_an_edited_grid_trains_only_new_configurations(built, mlflow_store):
     assert run_stage(search.main, *ARGS) == 0
     before = set(trials(built)["configuration"])
     write_params(
-        built / "params.yaml", **{"search.space.n_n1": [8, 16, 24], "search.max_trainings": 9}
+        built / "params.yaml", **{"search.space.lstm.n_n1": [8, 16, 24], "search.max_trainings": 9}
     )
     assert run_stage(search.main, *ARGS) == 0
     after = trials(built)
@@ -150,11 +156,35 @@ def test_an_edited_grid_trains_only_new_configurations(built, mlflow_store):
 def test_invalid_grid_fails_cleanly_and_keeps_outputs(built, mlflow_store, capsys):
     assert run_stage(search.main, *ARGS) == 0
     before = snapshot(built / "models", built / "reports/search")
-    write_params(built / "params.yaml", **{"search.space.batch_size": [32, 32]})
+    write_params(built / "params.yaml", **{"search.space.lstm.batch_size": [32, 32]})
     assert run_stage(search.main, *ARGS) == 1
     err = capsys.readouterr().err
-    assert "search.space.batch_size" in err and "twice" in err
+    assert "search.space.lstm.batch_size" in err and "twice" in err
     assert snapshot(built / "models", built / "reports/search") == before
+
+
+def test_the_search_fits_the_graybox_grid_on_its_position_objective(built, mlflow_store):
+    changes = {"search.family": "graybox", "search.objective": "position"}
+    write_params(built / "params.yaml", **changes, **{"hybrid.config": [16, 16, 32, 10]})
+    assert run_stage(search.main, *ARGS) == 0
+    table, best = trials(built), json.loads((built / "reports/search/best.json").read_text())
+    assert best["family"] == "graybox" and set(best["configuration"]) == {
+        "propeller_lag_s",
+        "fin_lag_s",
+        "sum_steps",
+    }
+    assert table["configuration"].nunique() == 4  # the tiny grid: 2 x 1 x 2
+    assert best["score"] == table["score"].min() and table["best_score"].is_monotonic_decreasing
+    assert (table["score"] != table["val_mse"]).all()  # position in m, not the one-step MSE
+    model, family = load_checkpoint(built / "models/best.pt", "graybox")
+    assert model is None and family.lags_s[:2] == [
+        best["configuration"]["propeller_lag_s"],
+        best["configuration"]["fin_lag_s"],
+    ]
+    assert pd.read_csv(built / "reports/search/losses.csv").empty  # fitted, not trained
+    assert len([r for r in runs(mlflow_store) if r.info.run_name != "search"]) == 4
+    assert run_stage(search.main, *ARGS) == 0  # again: every fit from the cache
+    assert set(trials(built)["source"]) <= {"cached", "revisit"}
 
 
 @pytest.mark.parametrize("bad", [{"search.actions": "jump"}, {"search.epsilon": {"start": 1}}])
@@ -175,7 +205,7 @@ def test_a_failing_training_marks_the_parent_run_failed(built, mlflow_store, mon
     def broken(*args, **kwargs):
         raise RuntimeError("out of memory")
 
-    monkeypatch.setattr(auvid.hpo.search, "train_model", broken)
+    monkeypatch.setattr(auvid.hpo.trials, "train_model", broken)
     with pytest.raises(RuntimeError):
         run_stage(search.main, *ARGS)
     (parent,) = runs(mlflow_store)

@@ -76,7 +76,7 @@ def test_a_5000_row_field_log_runs_through_with_the_default_split(built):
     write_params(  # the default split and windows; the tiny params elsewhere
         built / "params.yaml",
         **{"prepare.source": "data/external/trial.csv", "window.n_train": "paper"},
-        **{"search.space.time_step": params.search.space.time_step, "window.length": 20},
+        **{"search.space.lstm.time_step": params.search.space.lstm.time_step, "window.length": 20},
     )
     assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 0
     assert run_stage(window.main, "data/prepared", "data/windows") == 0

@@ -20,10 +20,10 @@ from auvid.tracking import EXPERIMENT
 sys.path.insert(0, str(REPO / "benchmarks/hpo"))
 table = importlib.import_module("table")
 GRID = {
-    "search.space.n_n1": [8],
-    "search.space.n_n2": [8],
-    "search.space.batch_size": [64],
-    "search.space.time_step": [5, 10],
+    "search.space.lstm.n_n1": [8],
+    "search.space.lstm.n_n2": [8],
+    "search.space.lstm.batch_size": [64],
+    "search.space.lstm.time_step": [5, 10],
 }
 ARGS = ("data/windows", "data/windows/scaler.json", "benchmarks/hpo/table.csv")
 
@@ -94,7 +94,7 @@ def test_the_search_reuses_the_tables_trainings(built, mlflow_store, monkeypatch
     write_params(built / "params.yaml", **changes)
     assert run_stage(table.main, *ARGS) == 0
     monkeypatch.setenv("OMP_NUM_THREADS", "1")  # the table's threads: part of the trial key
-    out = ("data/windows", "data/windows/scaler.json", "models/best.pt", "reports/search")
-    assert run_stage(search.main, *out) == 0
+    out = ("data/windows", "data/windows/scaler.json", "data/prepared", "models/best.pt")
+    assert run_stage(search.main, *out, "reports/search") == 0
     trials = pd.read_csv(built / "reports/search/trials.csv")
     assert set(trials["source"]) <= {"cached", "revisit"}

@@ -15,9 +15,9 @@ from auvid.models.graybox import DOFS, GROUPS, VELOCITIES, GrayboxFamily, lagged
 from auvid.models.hybrid import HybridFamily
 from auvid.models.network import LSTMConfig
 from auvid.models.training import predict_windows
-from auvid.params import TermGroup
 from auvid.physics.implied import implied_coefficients
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
+from auvid.schema import TermGroup
 
 DT = 0.1
 LO = np.array([-1, -1, -1, -1, -1, -1, 0.5, -0.3, -0.3, -0.2, -0.2, -0.3, 600, -0.26, -0.17])

@@ -75,7 +75,7 @@ def test_summary_reads_the_curves():
 
 # -- the table, its check against the grid, and the scripts that read it ----------------------
 SPACE = {"n_n1": [8, 16], "n_n2": [8, 16], "batch_size": [32, 64], "time_step": [5, 10]}
-SEEDS = [2022, 1, 2]  # the tiny params' search.space and table.seeds (helpers.TINY)
+SEEDS = [2022, 1, 2]  # the tiny params' search.space.lstm and table.seeds (helpers.TINY)
 
 
 def long_table(space: dict, seeds: list[int], seed: int = 0) -> pd.DataFrame:
@@ -98,7 +98,7 @@ def test_load_table_names_every_way_the_table_differs_from_the_grid(tmp_path):
     with pytest.raises(AuvidError) as error:
         load_table(path, SPACE, SEEDS)
     message = str(error.value)
-    assert str(path) in message and "search.space" in message and "\n" not in message
+    assert str(path) in message and "search.space.lstm" in message and "\n" not in message
     assert "1 configurations not in the grid: (200, 8, 64, 5)" in message
     assert "1 of the grid's configurations missing: (8, 8, 32, 5)" in message
     assert "seed 2 lacks 1 configurations: (8, 8, 32, 10)" in message
@@ -152,7 +152,8 @@ def test_a_replay_over_a_table_of_another_grid_stops_with_a_clear_error(
     args = ["--table", "table.csv", "--out", "out", "--repeats", "2"]
     assert run_stage(script(name).main, args) == 1
     err = capsys.readouterr().err
-    assert err.startswith("error: table.csv is not the table of search.space") and "(8, 32" in err
+    assert err.startswith("error: table.csv is not the table of search.space.lstm")
+    assert "(8, 32" in err
     assert not (tmp_path / "out").exists()
 
 
@@ -208,3 +209,28 @@ def test_median_differences_compares_with_optimizers_and_a_fixed_regret():
     fixed = out[out["versus"] == "fixed"].set_index("trainings")["difference"]
     at_ten = np.median(results["random search"][0][:, 9])
     assert fixed[10] == pytest.approx(at_ten - 0.5) and fixed[24] == pytest.approx(-0.5)
+
+
+def test_the_graybox_candidates_become_the_replayed_table():
+    from auvid.hpo.grayboxgrid import candidate_matrix, replay_candidates
+    from auvid.hpo.search import agent_settings
+    from auvid.hpo.trials import DIVERGED_M
+    from auvid.params import load_params
+
+    grid = Grid({"propeller_lag_s": [0.8, 1.0], "fin_lag_s": [0.1], "sum_steps": [1, 5]})
+    rows = [
+        (0.8, 0.1, "1 1 1 1 1 1", 0.3),
+        (0.8, 0.1, "5 5 5 5 5 5", 0.1),
+        (0.8, 0.1, "5 5 5 5 5 5", 9.0),  # the per-degree-of-freedom candidate, all at K = 5
+        (0.8, 0.1, "1 5 5 1 5 5", 0.05),  # not a point of the grid
+        (1.0, 0.1, "1 1 1 1 1 1", float("nan")),  # diverged
+        (1.0, 0.1, "5 5 5 5 5 5", 0.2),
+    ]
+    names = ["propeller_lag_s", "fin_lag_s", "sum_steps", "val_position_error_m"]
+    candidates = pd.DataFrame(rows, columns=names)
+    scores = candidate_matrix(candidates, grid)[:, 0]
+    assert list(scores) == [0.3, 0.1, DIVERGED_M, 0.2]  # grid order, the first of equals
+    summary = replay_candidates(candidates, grid, agent_settings(load_params().search), 0, 5)
+    assert (summary["median regret @4"] == 0).all()  # 4 configurations: every one tried
+    with pytest.raises(AuvidError, match="lack 1 configurations of search.space.graybox"):
+        candidate_matrix(candidates.iloc[:-1], grid)

@@ -16,7 +16,7 @@ def load_with(tmp_path, **changes):
 
 def test_the_repository_params_are_valid():
     params = load_params(REPO / "params.yaml")
-    assert max(params.search.space.time_step) == params.window.length == 20
+    assert max(params.search.space.lstm.time_step) == params.window.length == 20
     assert params.simulate.ident_samples - params.window.length == 4990
 
 
@@ -31,9 +31,12 @@ def test_the_repository_params_are_valid():
         ({"window.n_train": "all"}, "window.n_train: must be a number of windows"),
         ({"prepare.angle_unit": "grad"}, "prepare.angle_unit: Input should be 'rad' or 'deg'"),
         ({"simulate.excitation.rpm": [1500, 600]}, "simulate.excitation.rpm: must be [low, high]"),
-        ({"search.space.time_step": []}, "search.space.time_step: List should have at least 1"),
-        ({"search.space.time_step": [5, 25]}, "time_step reaches 25, longer than the windows"),
+        ({"search.space.lstm.time_step": []}, "space.lstm.time_step: List should have at least 1"),
+        ({"search.space.lstm.time_step": [5, 25]}, "time_step reaches 25, longer than the windows"),
         ({"train_baseline.config": [8, 8, 8, 30]}, "train_baseline.config has time step 30"),
+        ({"search.space.graybox.fin_lag_s": [0.1, 0.1]}, "fin_lag_s: lists a value twice"),
+        ({"search.family": "hybrid"}, "search.family: Input should be 'lstm' or 'graybox'"),
+        ({"search.family": "graybox"}, "hybrid.config = search takes the search's LSTM"),
         ({"common.horizons": [10, 5]}, "common.horizons: must be distinct and increasing"),
         ({"train.epochs": True}, "train.epochs: Input should be a valid integer"),
         ({"prepare.spike_treshold": 3}, "prepare.spike_treshold: unknown key"),

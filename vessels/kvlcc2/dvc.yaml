@@ -27,6 +27,7 @@ stages:
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
+      - src/auvid/schema.py
       - src/auvid/vesselparams.py
       - data/external/kvlcc2_hsva
     params:
@@ -71,6 +72,7 @@ stages:
       - src/auvid/report/figures.py
       - src/auvid/report/tables.py
       - src/auvid/report/vessel.py
+      - src/auvid/schema.py
       - src/auvid/vesselparams.py
       - reports/kvlcc2/identify
       - data/external/kvlcc2_hsva

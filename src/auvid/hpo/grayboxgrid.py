@@ -1,6 +1,7 @@
 """The gray-box family's settings searched exhaustively on validation: a fit takes a fraction
 of a second, so every candidate of the grid is fitted and scored by its open-loop rollouts, and
-the table of all of them is written (reports/train_graybox/candidates.csv)."""
+the table of all of them is written (reports/train_graybox/candidates.csv); the optimizers are
+replayed on that table as on the LSTM's (`replay_candidates`)."""
 
 import itertools
 import time
@@ -11,8 +12,14 @@ import pandas as pd
 from tqdm import tqdm
 
 from auvid.data.scaling import MinMaxScaler
+from auvid.errors import AuvidError
 from auvid.evaluation.score import open_loop_errors
+from auvid.hpo.hpobench import optimizers, replay, summary
+from auvid.hpo.qlearning import AgentSettings, Grid
+from auvid.hpo.trials import DIVERGED_M
 from auvid.models.graybox import DOFS, Design, GrayboxFamily
+
+REPLAY_AT = (5, 10, 20, 40)  # budgets (fits) of the replay's summary
 
 
 class Identified(NamedTuple):
@@ -77,3 +84,41 @@ def identify(
             )
     candidates = pd.DataFrame(rows)
     return Identified(kept, candidates.loc[best], candidates, slowest)
+
+
+def candidate_matrix(candidates: pd.DataFrame, grid: Grid) -> np.ndarray:
+    """The val position error of the grid's configurations (one K for every degree of freedom)
+    as (configurations in grid order, 1): the table the optimizers are replayed on. A diverged
+    candidate scores DIVERGED_M, as in the search."""
+    scores = np.full((grid.size, 1), np.nan)
+    for row in candidates.to_dict("records"):
+        steps = {int(k) for k in str(row["sum_steps"]).split()}
+        if len(steps) > 1:
+            continue  # a candidate with a K per degree of freedom: not a point of the grid
+        config = {"propeller_lag_s": row["propeller_lag_s"], "fin_lag_s": row["fin_lag_s"]}
+        config["sum_steps"] = steps.pop()
+        inside = all(config[n] in v for n, v in zip(grid.names, grid.values, strict=True))
+        if inside and np.isnan(scores[grid.state(config), 0]):  # the first of one listed twice
+            error = row["val_position_error_m"]
+            scores[grid.state(config), 0] = error if np.isfinite(error) else DIVERGED_M
+    if np.isnan(scores).any():
+        raise AuvidError(
+            f"the gray-box's candidates lack {int(np.isnan(scores).sum())} configurations of "
+            "search.space.graybox; rebuild them (dvc repro train_graybox)"
+        )
+    return scores
+
+
+def replay_candidates(
+    candidates: pd.DataFrame, grid: Grid, settings: AgentSettings, seed: int, repeats: int = 100
+) -> pd.DataFrame:
+    """Every optimizer of `hpobench.optimizers` replayed on the gray-box's exhaustive table (a
+    fit is deterministic: one column, the optimizers' own draws make the repeats differ): per
+    optimizer, the median regret and the share of repeats that had fitted a top-1 % candidate
+    after each budget of REPLAY_AT (the grid's size at most)."""
+    scores, at = candidate_matrix(candidates, grid), sorted({min(t, grid.size) for t in REPLAY_AT})
+    results = {
+        name: replay(make, grid, scores, at[-1], repeats, seed)
+        for name, make in optimizers(settings, at[-1]).items()
+    }
+    return summary(results, at)

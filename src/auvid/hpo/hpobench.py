@@ -225,7 +225,7 @@ def load_table(
     path: str | Path, space: dict[str, list[int]], seeds: list[int], provenance: str | None = None
 ) -> tuple[pd.DataFrame, str]:
     """The rows of one provenance (`one_provenance`) of the exhaustive table at `path`, checked
-    to hold one val MSE per configuration of the grid `space` (params.yaml search.space) and
+    to hold one val MSE per configuration of the grid `space` (params.yaml search.space.lstm) and
     seed of `seeds` (table.seeds): the rows the replay uses, and the line that says whose.
     Anything else is an AuvidError that names what differs."""
     table = pd.read_csv(path, dtype={"provenance": str})
@@ -257,7 +257,7 @@ def load_table(
         problems.append(f"{int(twice.sum())} (configuration, seed) pairs have more than one row")
     if problems:
         raise AuvidError(
-            f"{path} is not the table of search.space ({len(grid)} configurations) x "
+            f"{path} is not the table of search.space.lstm ({len(grid)} configurations) x "
             f"table.seeds {seeds}: {'; '.join(problems)}. Restore those params or {REBUILD}"
         )
     return table, line

@@ -1,6 +1,7 @@
 """The hyperparameter search (README, "The hyperparameter search"): the Q-learning agent of
-`qlearning` driven by real trainings, with the trial cache, a checkpoint after every step, and
-MLflow runs (one parent per search, a nested child per training).
+`qlearning` driven by real trainings of the family `search.family` (`trials`), scored by
+`search.objective`, with the trial cache, a checkpoint after every step, and MLflow runs (one
+parent per search, a nested child per training).
 
 A search is identified by its params (search, train, seed) and data fingerprint. Its checkpoint
 `<state>/searches/<key>.json` holds the agent, the rows so far and the parent run; running the
@@ -22,17 +23,8 @@ from tqdm import tqdm
 from auvid.data.scaling import MinMaxScaler
 from auvid.errors import AuvidError
 from auvid.hpo.qlearning import AgentSettings, Grid, QSearch, Step, run
-from auvid.hpo.trialcache import (
-    Trial,
-    TrialCache,
-    digest,
-    state_folder,
-    store_training,
-    trial_cache,
-)
-from auvid.models.lstm import LSTMFamily
-from auvid.models.network import LSTMConfig
-from auvid.models.training import train_model, train_settings
+from auvid.hpo.trialcache import Trial, TrialCache, digest, state_folder
+from auvid.hpo.trials import TRIALS, objective
 from auvid.outputs import write_json
 from auvid.params import Params, Search
 from auvid.tracking import add_artifacts, close_parent, log_step, open_parent
@@ -71,55 +63,49 @@ def run_search(
     params: Params,
     splits: dict[str, dict[str, np.ndarray]],
     scaler: MinMaxScaler,
+    val_log: pd.DataFrame | None = None,
     state_dir: Path | None = None,
 ) -> SearchOutcome:
     """Run (or resume) the search of `params` on the train/val windows until its budget is spent.
-    It tunes the paper's LSTM family; a `test` split, when given, is scored on every training's
-    MLflow run (never by the search)."""
-    train = params.train
-    settings = train_settings(params)
-    family = LSTMFamily.fit(
-        splits["train"], scaler, params.prepare.dt, max(params.search.space.time_step)
-    )
+    `val_log`: the log the val windows were cut from (for `search.objective: position`); a
+    `test` split, when given, is scored on every training's MLflow run (never by the search)."""
+    search = params.search
     state_dir = Path(state_dir or state_folder())
-    cache = trial_cache(train, params.seed, family, splits, state_dir)
-    key = digest({"search": params.search.model_dump(), **cache.context})
+    trainer = TRIALS[search.family](params, splits, scaler, state_dir)
+    cache = trainer.cache
+    key = digest({"search": search.model_dump(), **cache.context})
     checkpoint = state_dir / "searches" / f"{key}.json"
 
-    grid = Grid(params.search.space.model_dump())
-    agent = QSearch(grid, agent_settings(params.search), params.seed)
+    grid = Grid(getattr(search.space, search.family).model_dump())
+    agent = QSearch(grid, agent_settings(search), params.seed)
     saved = json.loads(checkpoint.read_text()) if checkpoint.exists() else None
     rows: list[dict] = saved["rows"] if saved else []
     if saved:
         agent.load_state_dict(saved["agent"])
     trials = {state: _cached(cache, grid, state, checkpoint) for state in agent.mse}
-    run_params = {"seed": params.seed} | _flatten(params.search.model_dump())
+    run_params = {"seed": params.seed} | _flatten(search.model_dump())
     parent = open_parent("search", run_params, saved and saved["parent_run_id"])
-    budget = min(params.search.max_trainings, grid.size)
+    budget = min(search.max_trainings, grid.size)
     bar = tqdm(total=budget, initial=agent.evaluations, desc="search", unit="training")
     trained_now, start, earlier = 0, time.perf_counter(), saved["seconds"] if saved else 0.0
+    horizon = max(params.common.horizons)
 
-    def objective(state: int) -> float:
-        """The validation MSE of a configuration: from the cache, or trained (and logged)."""
+    def score(state: int) -> float:
+        """The objective of a configuration: from the cache, or trained (and logged)."""
         nonlocal trained_now
-        config = LSTMConfig(**grid.config(state))
+        config = grid.config(state)
         trial = cache.get(config)
         if trial is None:
-
-            def progress(epoch: int, train_loss: float, val_loss: float) -> None:
-                bar.set_postfix_str(f"{config.label} epoch {epoch}/{train.epochs}")
-
-            result = train_model(family, config, splits["train"], splits["val"], settings, progress)
             tags = {"episode": str(agent.episode), "step": str(agent.step), "stage": "search"}
-            trial = store_training(cache, family, config, result, splits, tags, parent)
+            trial = trainer.train(config, tags, parent, bar.set_postfix_str)
             trained_now += 1
         trials[state] = trial
-        return trial.metrics["val_mse"]
+        return objective(search.objective, cache, config, trial, splits["val"], val_log, horizon)
 
     def record(step: Step) -> None:
         """A row of trials.csv, the parent's step metrics, and the checkpoint."""
         rows.append(trial_row(agent, step, trials[step.next_state], parent))
-        log_step(parent, len(rows) - 1, {"reward": step.reward, "best_mse": step.best_mse})
+        log_step(parent, len(rows) - 1, {"reward": step.reward, "best_score": step.best_mse})
         seconds = earlier + time.perf_counter() - start
         saved = {"parent_run_id": parent, "agent": agent.state_dict(), "rows": rows}
         write_json(checkpoint, saved | {"seconds": seconds})
@@ -127,7 +113,7 @@ def run_search(
         bar.set_postfix_str(f"episode {step.episode} step {step.step} best {step.best_mse:.3g}")
 
     try:
-        run(agent, objective, record)  # ask and tell; revisited configurations cost nothing
+        run(agent, score, record)  # ask and tell; revisited configurations cost nothing
     except BaseException as exc:  # Ctrl-C, a kill signal Python sees, or an error
         bar.close()
         with contextlib.suppress(AuvidError):  # keep the first error, not the store's
@@ -152,7 +138,7 @@ def finish(outcome: SearchOutcome, artifacts: list[Path], model: Path) -> None:
 
 
 def _cached(cache: TrialCache, grid: Grid, state: int, checkpoint: Path) -> Trial:
-    trial = cache.get(LSTMConfig(**grid.config(state)))
+    trial = cache.get(grid.config(state))
     if trial is None:
         raise AuvidError(
             f"{checkpoint}: resumes a search whose trained configuration {grid.label(state)} is "
@@ -185,11 +171,12 @@ def trial_row(agent: QSearch, step: Step, trial: Trial, parent_run_id: str) -> d
         "action": agent.describe(step.action),
         "configuration": grid.label(step.next_state),
         **grid.config(step.next_state),
-        "val_mse": step.mse,
+        "val_mse": trial.metrics["val_mse"],
+        "score": step.mse,  # the search.objective's value
         "reward": step.reward,
         "epsilon": step.epsilon,
         "best_configuration": grid.label(step.best_state),
-        "best_mse": step.best_mse,
+        "best_score": step.best_mse,
         "source": source,
         "run_id": trial.run_id,
     }
@@ -215,6 +202,7 @@ def episodes_table(outcome: SearchOutcome) -> pd.DataFrame:
                 "val_mae": best.metrics["val_mae"],
                 "val_mse": best.metrics["val_mse"],
                 "val_rmse": best.metrics["val_rmse"],
+                "score": last["best_score"],
                 "run_id": best.run_id,
             }
         )

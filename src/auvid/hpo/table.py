@@ -1,6 +1,6 @@
-"""The exhaustive table of the search grid: every configuration of `search.space` trained with the
-`train` settings once per seed of `table.seeds`, so that optimizers can be replayed against it
-(the tabular benchmarks of NAS-Bench and HPOBench) instead of training again.
+"""The exhaustive table of the LSTM's search grid: every configuration of `search.space.lstm`
+trained with the `train` settings once per seed of `table.seeds`, so that optimizers can be
+replayed against it (the tabular benchmarks of NAS-Bench and HPOBench) instead of training again.
 
 Trainings are Ray tasks, one CPU and one torch thread each: a local Ray instance with a worker per
 core by default, or the cluster that RAY_ADDRESS (or `table.address`) names. They go through the
@@ -83,9 +83,9 @@ def build_table(
     import ray
 
     family = LSTMFamily.fit(
-        splits["train"], scaler, params.prepare.dt, max(params.search.space.time_step)
+        splits["train"], scaler, params.prepare.dt, max(params.search.space.lstm.time_step)
     )
-    grid = Grid(params.search.space.model_dump())
+    grid = Grid(params.search.space.lstm.model_dump())
     done = read_table(out)
     rows = dict(zip(done["key"], done.to_dict("records"), strict=True))  # every row, kept
     todo = []  # (config, seed, cache) of the trainings this provenance lacks

@@ -62,7 +62,7 @@ def code_fingerprint(family: str) -> str:
 
 @dataclass(frozen=True)
 class Trial:
-    config: dict[str, int]
+    config: dict[str, int | float]
     train_loss: list[float]
     val_loss: list[float]
     metrics: dict[str, float]  # val_mae, val_mse, val_rmse
@@ -81,8 +81,10 @@ class TrialCache:
         family, code, the test split it is scored on)."""
         self.folder, self.context = Path(folder), {"data": fingerprint, **settings}
 
-    def entry(self, config: LSTMConfig) -> Path:
-        return self.folder / digest({"config": config.as_dict(), **self.context})
+    def entry(self, config: LSTMConfig | dict) -> Path:
+        """A configuration's folder: an LSTMConfig, or any family's configuration as a dict."""
+        config = config.as_dict() if isinstance(config, LSTMConfig) else config
+        return self.folder / digest({"config": config, **self.context})
 
     def provenance(self) -> dict[str, str | int | None]:
         """What a table row records of where its training came from: the digest of the whole
@@ -92,7 +94,7 @@ class TrialCache:
         parts = {k: self.context.get(k) for k in ("device", "threads", "code", "data", "test")}
         return {"provenance": digest(context), "torch": torch.__version__, **parts}
 
-    def get(self, config: LSTMConfig) -> Trial | None:
+    def get(self, config: LSTMConfig | dict) -> Trial | None:
         path = self.entry(config) / "trial.json"
         if not path.exists():
             return None
@@ -100,13 +102,13 @@ class TrialCache:
         data.pop("context")  # written for a reader of the cache
         return Trial(**data)
 
-    def model_path(self, config: LSTMConfig) -> Path:
+    def model_path(self, config: LSTMConfig | dict) -> Path:
         """Where the checkpoint of `config` goes (write it before `put`)."""
         folder = self.entry(config)
         folder.mkdir(parents=True, exist_ok=True)
         return folder / "model.pt"
 
-    def put(self, config: LSTMConfig, trial: Trial) -> None:
+    def put(self, config: LSTMConfig | dict, trial: Trial) -> None:
         write_json(self.entry(config) / "trial.json", asdict(trial) | {"context": self.context})
 
 

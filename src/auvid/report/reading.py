@@ -76,11 +76,14 @@ def split_name(params: Params, prepare_metrics: dict, path: str) -> SplitName:
     )
 
 
-def table4_note(search: dict) -> str:
+def table4_note(search: dict, best: dict) -> str:
+    objective = best.get("objective", "mse")
+    by = "" if objective == "mse" else f" by `search.objective: {objective}` (its errors beside)"
     return (
         f"Episodes are this run's ({search['episodes']} in all, {search['configurations']} "
         f"configurations of {search['grid_size']}, {search['steps']} agent steps); each row is "
-        "the best configuration found by the end of that episode. The paper ran 100 episodes."
+        f"the best configuration{by} found by the end of that episode. The paper ran 100 "
+        "episodes."
     )
 
 
@@ -176,10 +179,18 @@ class SearchRun:
     baseline_mse: float
     search_mse: float
     field: bool  # its data is not the simulated AUV's, on which the table was built
+    family: str = "lstm"  # search.family: the table is the LSTM's
+    objective: str = "mse"
+    score: float = float("nan")  # the winner's value of the objective
 
     @property
     def gain(self) -> float:
         return 1 - self.search_mse / self.baseline_mse
+
+    @property
+    def in_table(self) -> bool:
+        """Whether this run's winner and baseline can be looked up in the LSTM's table."""
+        return not self.field and self.family == "lstm"
 
 
 def search_run(details: dict, best: dict, baseline: dict, search: dict, field: bool) -> SearchRun:
@@ -187,8 +198,10 @@ def search_run(details: dict, best: dict, baseline: dict, search: dict, field: b
     details and search/summary.json."""
     label = details["unoptimized"]["configuration"]  # "(50, 50, 8, 10)"
     base = tuple(int(v) for v in label.strip("()").split(","))
-    winner = tuple(best["configuration"][k] for k in HPO_KEYS)
-    return SearchRun(winner, base, baseline["val_mse"], search["best_val_mse"], field)
+    family, config = best.get("family", "lstm"), best["configuration"]
+    winner = tuple(config[k] for k in HPO_KEYS) if family == "lstm" else tuple(config.values())
+    scored = (family, best.get("objective", "mse"), best.get("score", best["val_mse"]))
+    return SearchRun(winner, base, baseline["val_mse"], search["best_val_mse"], field, *scored)
 
 
 def change(gain: float) -> str:
@@ -251,7 +264,7 @@ def baseline_claim(spread: pd.DataFrame, run: SearchRun) -> str:
     """Whether the search beat the unoptimised baseline: in this run and, where the run's data
     is the table's, on the seed means of the two configurations."""
     holds, words = run.gain > 0, f"val MSE {change(run.gain)} in this run"
-    both = not run.field and run.winner in spread.index and run.baseline in spread.index
+    both = run.in_table and run.winner in spread.index and run.baseline in spread.index
     if not both:
         return f"{'holds' if holds else 'does not hold'} against the unoptimised baseline ({words})"
     seed_gain = 1 - spread.loc[run.winner, "mean"] / spread.loc[run.baseline, "mean"]
@@ -313,8 +326,8 @@ def search_reading(spread: pd.DataFrame, differences: pd.DataFrame, run: SearchR
         for phrase, names in phrases.items()
     ]
     table = "the simulated AUV's table" if run.field else "the table"
-    return (
-        f"Reading: {first} {' '.join(compared)} So the paper's claim that its Q-learning finds "
-        f"better hyperparameters {baseline_claim(spread, run)}; on {table} it "
-        f"{rivals_claim(differences)}."
-    )
+    reading = f"Reading: {first} {' '.join(compared)} So the paper's claim that its Q-learning"
+    claim = f"finds better hyperparameters {baseline_claim(spread, run)}; on {table} it"
+    if run.family != "lstm":  # this run searched another family: only the table speaks
+        claim = f"finds better hyperparameters, on {table},"
+    return f"{reading} {claim} {rivals_claim(differences)}."

@@ -64,6 +64,7 @@ def document(
     hybrid: dict,
     graybox: dict,
     coefficients: pd.DataFrame,
+    graybox_replay: pd.DataFrame,
     monitor: dict,
     hpo: dict[str, pd.DataFrame] | None,
 ) -> list[str]:
@@ -71,13 +72,14 @@ def document(
     multi-step errors, the monitor, "Is the search worth it?", the figures and the settings."""
     field = params.prepare.source != "simulated"
     lines = ["# auvid report", "", intro(params, field), ""]
-    lines += ["## Table 4. Results of LSTM hyperparameter optimization (validation)", ""]
-    lines += [table4(stages), "", table4_note(search), ""]
+    family = {"lstm": "LSTM", "graybox": "gray-box"}[best.get("family", "lstm")]
+    lines += [f"## Table 4. Results of {family} hyperparameter optimization (validation)", ""]
+    lines += [table4(stages), "", table4_note(search, best), ""]
     lines += table5_sections(details, split, baseline.get("noise_floor_mse"))
     if field:
         lines += table6_section(details, params.prepare.source)
     lines += accuracy_sections(details, multistep, split.short)
-    lines += graybox_section(graybox, coefficients)
+    lines += graybox_section(graybox, coefficients, graybox_replay)
     lines += monitor_section(params.monitor, monitor)
     lines += search_worth_section(hpo, search_run(details, best, baseline, search, field))
     lines += ["## Figures", "", *figure_links(field), ""]
@@ -109,9 +111,10 @@ def table5_sections(details: dict, split: SplitName, floor: float | None) -> lis
     return lines
 
 
-def graybox_section(graybox: dict, coefficients: pd.DataFrame) -> list[str]:
+def graybox_section(graybox: dict, coefficients: pd.DataFrame, replayed: pd.DataFrame) -> list[str]:
     """The identified gray-box model: its actuator lags, its K, every coefficient, and beside
-    the simulator's own values where a term maps one to one."""
+    the simulator's own values where a term maps one to one; then the optimizers replayed on its
+    exhaustive table of candidates (`replayed`: grayboxgrid.replay_candidates)."""
     sums = ", ".join(f"{d} {k}" for d, k in zip("uvwpqr", graybox["sum_steps"], strict=True))
     lines = ["## The gray-box model's coefficients", ""]
     lines += [
@@ -133,6 +136,18 @@ def graybox_section(graybox: dict, coefficients: pd.DataFrame) -> list[str]:
             implied_table(coefficients),
             "",
         ]
+    lines += ["### Optimizers replayed on the gray-box's candidates", ""]
+    lines += [
+        "Every configuration of `search.space.graybox` is fitted and scored in this run "
+        '(reports/train_graybox/candidates.csv), so the optimizers of "Is the search worth '
+        'it?" can be replayed on it: each is told the val position error of the configurations '
+        "it asks for; regret is 0 for the best configuration and 1 for the grid's median, and "
+        "top-1 % is the best configuration itself. A fit is deterministic, so the repeats differ "
+        "only in the optimizers' own draws.",
+        "",
+        markdown(replayed.round(3)),
+        "",
+    ]
     return lines
 
 
@@ -203,13 +218,23 @@ def search_worth_section(hpo: dict[str, pd.DataFrame] | None, run: SearchRun) ->
     bootstrapped differences. Without the replay's files, how to make them."""
     data = "the field log" if run.field else "the simulated AUV"
     lines = ["## Is the search worth it?", ""]
-    lines += [
-        f"In this run ({data}) the search's winner {run.winner} has "
-        f"{f'a val MSE {change(run.gain)} than' if run.gain else 'the same val MSE as'} the "
-        f"unoptimised baseline {run.baseline}'s "
-        f"({fmt(run.baseline_mse)} to {fmt(run.search_mse)}).",
-        "",
-    ]
+    if run.family == "lstm":
+        lines += [
+            f"In this run ({data}) the search's winner {run.winner} has "
+            f"{f'a val MSE {change(run.gain)} than' if run.gain else 'the same val MSE as'} the "
+            f"unoptimised baseline {run.baseline}'s "
+            f"({fmt(run.baseline_mse)} to {fmt(run.search_mse)}).",
+            "",
+        ]
+    else:
+        lines += [
+            f"In this run ({data}) the search was over the {run.family}'s grid "
+            f"(`search.family: {run.family}`); its winner {run.winner} scores "
+            f"{fmt(run.score)} on `search.objective: {run.objective}`. The gray-box's own "
+            "replay is in its section; the LSTM's table below is the paper's family, and this "
+            "run's configurations are not looked up in it.",
+            "",
+        ]
     if hpo is None:
         return lines + [
             f"The exhaustive table's replay is not there ({', '.join(HPO_FILES)} in "
@@ -241,7 +266,7 @@ def search_worth_section(hpo: dict[str, pd.DataFrame] | None, run: SearchRun) ->
         f"- Seed-to-seed spread of the val MSE (std / mean), median over configurations: "
         f"{(spread['std'] / spread['mean']).median():.1%}.",
     ]
-    if not run.field:
+    if run.in_table:
         lines += rank_lines(spread, run)
     differences = hpo_differences(hpo["repeats"], spread, run)
     lines += ["", differences_note(hpo["repeats"]), "", differences_table(differences), ""]
@@ -258,7 +283,7 @@ def hpo_differences(repeats: pd.DataFrame, spread: pd.DataFrame, run: SearchRun)
             "rerun `python benchmarks/hpo/replay.py`"
         )
     others: dict[str, str | float] = dict(RIVALS)
-    if not run.field and run.baseline in spread.index:
+    if run.in_table and run.baseline in spread.index:
         regret = regrets(spread["mean"].to_numpy())[spread.index.get_loc(run.baseline)]
         others[f"the baseline {run.baseline}"] = float(regret)
     return median_differences(repeats, AGENT, others)

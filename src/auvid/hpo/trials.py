@@ -1,0 +1,131 @@
+"""What a search trains, per family (`search.family`), and the score it minimises
+(`search.objective`). Both families go through the trial cache, so a configuration is trained
+(or fitted) once per data, settings, seed and code: the paper's LSTM by Adam, the gray-box in
+closed form in a fraction of a second."""
+
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from auvid.data.scaling import MinMaxScaler
+from auvid.errors import AuvidError
+from auvid.evaluation.onestep import split_scores
+from auvid.evaluation.score import open_loop_errors
+from auvid.hpo.trialcache import (
+    Trial,
+    TrialCache,
+    code_fingerprint,
+    data_fingerprint,
+    store_training,
+    trial_cache,
+)
+from auvid.models.checkpoint import load_checkpoint, save_checkpoint
+from auvid.models.graybox import Design, GrayboxFamily
+from auvid.models.lstm import LSTMFamily
+from auvid.models.network import LSTMConfig
+from auvid.models.training import predictor, train_model, train_settings
+from auvid.params import Params
+from auvid.tracking import log_training
+
+Progress = Callable[[str], None]  # a line for the progress bar
+DIVERGED_M = 1e6  # the position score of a diverged rollout: the worst, and still a number
+
+
+def label(config: dict) -> str:
+    return "(" + ", ".join(str(v) for v in config.values()) + ")"
+
+
+class LstmTrials:
+    """The paper's LSTM: (n_n1, n_n2, batch_size, time_step) trained with the `train` settings."""
+
+    def __init__(self, params: Params, splits: dict, scaler: MinMaxScaler, state_dir: Path):
+        longest = max(params.search.space.lstm.time_step)
+        self.family = LSTMFamily.fit(splits["train"], scaler, params.prepare.dt, longest)
+        self.cache = trial_cache(params.train, params.seed, self.family, splits, state_dir)
+        self.settings, self.splits = train_settings(params), splits
+
+    def train(self, config: dict, tags: dict, parent: str, progress: Progress) -> Trial:
+        config = LSTMConfig(**config)
+        epochs = self.settings.epochs
+
+        def epoch(done: int, train_loss: float, val_loss: float) -> None:
+            progress(f"{config.label} epoch {done}/{epochs}")
+
+        train, val = self.splits["train"], self.splits["val"]
+        result = train_model(self.family, config, train, val, self.settings, epoch)
+        return store_training(self.cache, self.family, config, result, self.splits, tags, parent)
+
+
+class GrayboxTrials:
+    """The gray-box: (propeller_lag_s, fin_lag_s, sum_steps) fitted with `graybox.terms` and
+    `common.ridge_alpha`; the design is built once per pair of lags."""
+
+    def __init__(self, params: Params, splits: dict, scaler: MinMaxScaler, state_dir: Path):
+        options = GrayboxFamily.options(params)
+        self.groups, self.alpha = options["groups"], options["alpha"]
+        self.splits, self.scaler, self.dt = splits, scaler, params.prepare.dt
+        self.designs: dict[tuple[float, float], Design] = {}
+        context = {
+            "seed": params.seed,  # a fit draws nothing; kept so that the key reads as the LSTM's
+            "family": {"kind": "graybox", "groups": list(self.groups), "alpha": self.alpha},
+            "code": code_fingerprint("models/graybox"),
+            "test": data_fingerprint(splits["test"]) if "test" in splits else None,
+        }
+        fingerprint = data_fingerprint(splits["train"], splits["val"])
+        self.cache = TrialCache(Path(state_dir) / "trials", fingerprint, context)
+
+    def train(self, config: dict, tags: dict, parent: str, progress: Progress) -> Trial:
+        started, start = time.time(), time.perf_counter()
+        lags = (config["propeller_lag_s"], config["fin_lag_s"])
+        if lags not in self.designs:
+            train = self.splits["train"]
+            length = train["inputs"].shape[1]
+            design = Design.of(train, self.scaler, self.dt, length, self.groups, lags)
+            self.designs[lags] = design
+        family = self.designs[lags].fit(self.alpha, config["sum_steps"])
+        seconds = time.perf_counter() - start
+        save_checkpoint(self.cache.model_path(config), None, family)
+        scores = split_scores(None, family, self.splits)
+        run_id = log_training(
+            label(config),
+            config | self.cache.context,
+            {},
+            scores | {"fit_seconds": seconds},
+            [],
+            (started, time.time()),
+            tags=tags,
+            parent_run_id=parent,
+        )
+        metrics = {k: scores[k] for k in ("val_mae", "val_mse", "val_rmse")}
+        trial = Trial(config, [], [], metrics, 0, seconds, run_id, parent, scores)
+        self.cache.put(config, trial)
+        return trial
+
+
+TRIALS = {"lstm": LstmTrials, "graybox": GrayboxTrials}
+
+
+def objective(
+    name: str,
+    cache: TrialCache,
+    config: dict,
+    trial: Trial,
+    val: dict[str, np.ndarray],
+    val_log: pd.DataFrame | None,
+    horizon: int,
+) -> float:
+    """What the search minimises: the one-step val MSE (`mse`, the paper's) or the mean open-loop
+    position error after `horizon` steps from the val windows' ends (`position`, m)."""
+    if name == "mse":
+        return trial.metrics["val_mse"]
+    if val_log is None:
+        raise AuvidError("search.objective = position needs the log the val windows come from")
+    model, family = load_checkpoint(cache.model_path(config))
+    time_step = val["inputs"].shape[1] if model is None else model.config.time_step
+    position, _ = open_loop_errors(
+        predictor(model, family), time_step, val, val_log, family.scaler, horizon
+    )
+    return position if np.isfinite(position) else DIVERGED_M

@@ -1,0 +1,48 @@
+"""The building blocks of the params models (params.py, vesselparams.py): the strict section
+every model derives from, the constrained types its keys take, and the checks they share."""
+
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field
+
+TRACKED_LOGS = (("data", "external"), ("data", "raw"))  # where dvc.yaml tracks a field log
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+Rate = Annotated[float, Field(ge=0, lt=0.2)]
+Range = Annotated[list[float], Field(min_length=2, max_length=2)]
+
+
+def distinct(value: list) -> list:
+    if len(set(value)) != len(value):
+        raise ValueError(f"lists a value twice; give each candidate once: {sorted(set(value))}")
+    return value
+
+
+Grid = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=1), AfterValidator(distinct)]
+Candidates = Annotated[list[NonNegative], Field(min_length=1), AfterValidator(distinct)]
+TermGroup = Literal["linear", "coriolis", "quadratic", "crossflow", "restoring", "thrust", "fins"]
+Hyperparameters = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=4, max_length=4)]
+
+
+class Section(BaseModel):
+    """Every key is required (params.yaml is the one place defaults live); unknown keys fail."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
+
+
+def ascending(value: list[float]) -> list[float]:
+    if value[0] > value[1]:
+        raise ValueError(f"must be [low, high] with low <= high, got {value}")
+    return value
+
+
+def tracked(value: str | None) -> str | None:
+    """A log DVC tracks: under data/external/ (or the simulator's data/raw/)."""
+    if value in (None, "simulated") or Path(value).parts[:2] in TRACKED_LOGS:
+        return value
+    raise ValueError(
+        f"{value} is outside data/external/, which dvc.yaml tracks, so editing it later "
+        "would not re-run the pipeline; move the log under data/external/ and name it "
+        "relative to the project, e.g. data/external/trial.csv"
+    )
