@@ -409,7 +409,7 @@ stages:
   monitor:
     cmd: >-
       python stages/monitor.py data/raw data/windows data/prepared models/hybrid.pt
-      models/best.pt models/reidentified.pt reports/monitor
+      models/best.pt models/graybox.pt models/reidentified.pt reports/monitor
     deps:
       - stages/monitor.py
       - data/raw
@@ -418,6 +418,7 @@ stages:
       - data/prepared
       - models/hybrid.pt
       - models/best.pt
+      - models/graybox.pt
       - src/auvid/data/cleaning.py
       - src/auvid/data/consistency.py
       - src/auvid/data/logformat.py
@@ -437,6 +438,7 @@ stages:
       - src/auvid/models/rollout.py
       - src/auvid/models/training.py
       - src/auvid/monitor/online.py
+      - src/auvid/monitor/receiver.py
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py

@@ -128,7 +128,7 @@ graybox:                   # the gray-box family from the equations of motion (d
 
 monitor:                   # online check and re-identification (README "Monitoring")
   source: simulated        # simulated: data/raw/changed_recorded.csv | a log under data/external/
-  model: hybrid            # hybrid | optimized: the model it checks and re-identifies
+  model: hybrid            # hybrid | optimized | graybox: the model it checks and re-identifies
   check_every_s: 5.0       # s of log time between checks (a multiple of prepare.dt)
   window_s: 20.0           # each check scores the last this many seconds
   drift_s: 5.0             # length of the open-loop rollouts of the drift score
@@ -136,7 +136,8 @@ monitor:                   # online check and re-identification (README "Monitor
                            # on changed logs of seeds 1-3, not 2022: benchmarks/monitor_tuning.json
   min_data_s: 40.0         # a re-identification trains on at least this many seconds
   holdout_s: 10.0          # the newest seconds, held back: the new model is kept if better there
-  ridge_alpha: 0.1         # hybrid: penalty of the ridge refit of its linear part (null: none)
+  ridge_alpha: 0.1         # penalty of the closed-form refit (the hybrid's linear part, the
+                           # gray-box's factors; null: none)
   epochs: 0                # then this many epochs of the network, from its current weights
                            # (ridge_alpha and epochs: seeds 1-3 too, monitor_tuning.json)
   learning_rate: 0.001

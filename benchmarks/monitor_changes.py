@@ -14,12 +14,14 @@ second of data. benchmarks/monitor_tuning.py picks the monitor's defaults with t
 """
 
 import argparse
+import os
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import torch
 import yaml
 
 from auvid.data.cleaning import read_source
@@ -46,11 +48,16 @@ def changed_log(params: Params, change: str, seed: int) -> pd.DataFrame:
 
 
 def pipeline_model(params: Params, cfg: Monitor) -> tuple[Model, tuple[np.ndarray, np.ndarray]]:
-    """The model of `monitor.model`, calibrated on its validation split as the stage does."""
+    """The model of `monitor.model`, calibrated on its validation split as the stage does, on
+    one torch thread (OMP_NUM_THREADS overrides): with two each on a busy 2-core machine, one
+    replay took over 17 minutes, with one 42 s."""
     pick_device("cpu")
-    path, kind = (
-        ("models/hybrid.pt", "hybrid") if cfg.model == "hybrid" else ("models/best.pt", "lstm")
-    )
+    torch.set_num_threads(int(os.environ.get("OMP_NUM_THREADS") or 1))
+    path, kind = {
+        "hybrid": ("models/hybrid.pt", "hybrid"),
+        "optimized": ("models/best.pt", "lstm"),
+        "graybox": ("models/graybox.pt", "graybox"),
+    }[cfg.model]
     return load_model(path, kind, "data/windows", "data/prepared/ident.csv", cfg.drift_s)
 
 

@@ -5,15 +5,14 @@ Reads params.yaml (seed, prepare for reading and cleaning the log, monitor), the
 (monitor.source: `simulated` is RAW_DIR/changed_recorded.csv, the vehicle that changes part-way,
 with RAW_DIR/changed.json saying when), WINDOWS_DIR/{train,val}.npz and PREPARED_DIR/ident.csv
 (the validation errors that scale the score, the original data mixed into a fine-tuning), and
-the model (monitor.model: HYBRID or BEST). Writes OUT_DIR (reports/monitor/): checks.csv (one row
-per check), events.csv (alarms, re-identifications: swap or keep), details.json (every figure
-of the replay) and metrics.json (a few of them); MODEL
-(models/reidentified.pt: the model in use at the end of the log); MLflow: a run `monitor` with a
-nested run per re-identification. A field log without `monitor.source`: nothing to check.
+the model (monitor.model: HYBRID, BEST or GRAYBOX). Writes OUT_DIR (reports/monitor/):
+checks.csv (one row per check), events.csv (alarms, re-identifications: swap or keep),
+details.json (every figure of the replay) and metrics.json (a few of them); MODEL
+(models/reidentified.pt: the model in use at the end of the log); MLflow: a run `monitor` with
+a nested run per re-identification. A field log without `monitor.source`: nothing to check.
 """
 
 import json
-import time
 from pathlib import Path
 
 import pandas as pd
@@ -23,10 +22,17 @@ from auvid.errors import AuvidError, stage_cli
 from auvid.evaluation.metrics import headline
 from auvid.models.checkpoint import save_checkpoint
 from auvid.models.device import pick_device
-from auvid.monitor.online import EVENTS, load_model, replay, summary, write_nothing_checked
+from auvid.monitor.online import (
+    EVENTS,
+    load_model,
+    reidentification_logger,
+    replay,
+    summary,
+    write_nothing_checked,
+)
 from auvid.outputs import staged_files
 from auvid.params import load_params
-from auvid.tracking import close_parent, log_training, open_parent
+from auvid.tracking import close_parent, open_parent
 
 HEADLINE = [  # metrics.json; details.json has every figure of `monitor.summary`
     "false_alarms",
@@ -36,6 +42,7 @@ HEADLINE = [  # metrics.json; details.json has every figure of `monitor.summary`
     "reidentify_seconds_max",
     "reidentify_seconds_per_data_second_max",
 ]
+PATHS = ("raw_dir", "windows_dir", "prepared_dir", "hybrid", "best", "graybox", "model", "out_dir")
 
 
 def main(
@@ -44,6 +51,7 @@ def main(
     prepared_dir: str,
     hybrid_path: str,
     best_path: str,
+    graybox_path: str,
     model_path: str,
     out_dir: str,
     params_path: str = "params.yaml",
@@ -51,7 +59,11 @@ def main(
     params = load_params(params_path)
     cfg, prep = params.monitor, params.prepare
     field, change_at = cfg.source != "simulated", None
-    kind, path = ("hybrid", hybrid_path) if cfg.model == "hybrid" else ("lstm", best_path)
+    kind, path = {
+        "hybrid": ("hybrid", hybrid_path),
+        "optimized": ("lstm", best_path),
+        "graybox": ("graybox", graybox_path),
+    }[cfg.model]
     if not field and prep.source != "simulated":  # the simulated log is another vehicle's
         reason = write_nothing_checked(prep.source, path, model_path, out_dir)
         print(f"monitor: nothing to check: {reason}")
@@ -74,21 +86,10 @@ def main(
 
     parent = open_parent("monitor", {"source": str(source)} | cfg.model_dump())
 
-    def log_run(r) -> None:
-        end = time.time()
-        metrics = {"score_before": r.before, "score_after": r.after, "seconds": r.seconds}
-        metrics |= {"swapped": float(r.swapped), "data_s": r.t - r.since - cfg.holdout_s}
-        run_params = {"t_s": r.t, "since_s": r.since, "epochs": cfg.epochs, "windows": r.windows}
-        run_params["original_windows"] = r.original_windows
-        name = f"reidentify t={r.t:.0f}s"
-        span = (end - r.seconds, end)
-        log_training(
-            name, run_params, {"train_loss": r.train_loss}, metrics, [], span, None, parent
-        )
-
     try:
+        logged = reidentification_logger(cfg, parent)
         checks, events, final = replay(
-            log, model, original, cfg, prep, params.seed, str(source), log_run
+            log, model, original, cfg, prep, params.seed, str(source), logged
         )
     except BaseException:
         close_parent(parent, [], "FAILED")
@@ -110,14 +111,4 @@ def main(
 
 
 if __name__ == "__main__":
-    stage_cli(
-        main,
-        __doc__,
-        "raw_dir",
-        "windows_dir",
-        "prepared_dir",
-        "hybrid",
-        "best",
-        "model",
-        "out_dir",
-    )
+    stage_cli(main, __doc__, *PATHS)

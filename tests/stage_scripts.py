@@ -65,6 +65,7 @@ STAGE_ARGS = {  # each stage's paths, in pipeline order, as in dvc.yaml
         "data/prepared",
         "models/hybrid.pt",
         "models/best.pt",
+        "models/graybox.pt",
         "models/reidentified.pt",
         "reports/monitor",
     ],

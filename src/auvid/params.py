@@ -219,7 +219,7 @@ class Table(Section):
 
 class Monitor(Section):
     source: str
-    model: Literal["hybrid", "optimized"]
+    model: Literal["hybrid", "optimized", "graybox"]
     check_every_s: Positive
     window_s: Positive
     drift_s: Positive
@@ -246,6 +246,8 @@ class Monitor(Section):
                 "epochs = 0 would leave the paper's LSTM unchanged (only the hybrid has a linear "
                 "part that re-identification refits); set epochs, e.g. 10"
             )
+        if self.model == "graybox" and self.ridge_alpha is None:
+            raise ValueError("model = graybox is re-identified by its refit; set ridge_alpha")
         if self.holdout_s >= self.min_data_s:
             raise ValueError(
                 f"holdout_s = {self.holdout_s} must be shorter than min_data_s = "

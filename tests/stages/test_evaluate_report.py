@@ -200,6 +200,19 @@ def test_monitor_writes_its_checks_and_a_nested_run_per_reidentification(reporte
     assert "## Monitoring" in (reported / "reports/REPORT.md").read_text()
 
 
+def test_the_monitor_checks_and_refits_the_graybox(reported):
+    from auvid.models.checkpoint import load_checkpoint
+
+    write_params(reported / "params.yaml", **{"monitor.model": "graybox", "monitor.sigma": 1.1})
+    assert run_stage(monitor.main, *STAGE_ARGS["monitor"]) == 0
+    metrics = json.loads((reported / "reports/monitor/details.json").read_text())
+    assert metrics["checks"] > 0 and metrics["reidentifications"] > 0
+    network, family = load_checkpoint(reported / "models/reidentified.pt", "graybox")
+    _, identified = load_checkpoint(reported / "models/graybox.pt", "graybox")
+    assert network is None
+    assert metrics["swaps"] == 0 or not np.array_equal(family.coefficients, identified.coefficients)
+
+
 def test_a_bad_monitor_log_is_the_error_prepare_gives(reported, capsys):
     bad = reported / "data/external/bad.csv"
     bad.parent.mkdir(parents=True, exist_ok=True)

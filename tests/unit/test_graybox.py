@@ -63,6 +63,25 @@ def test_the_fit_recovers_coefficients_that_generated_the_changes(sum_steps):
     assert (fitted.standard_errors < 1e-6).all()  # noise-free data: nothing left unexplained
 
 
+def test_the_refit_scales_the_terms_a_change_acts_through():
+    rng = np.random.default_rng(1)
+    train, changed, groups = windows(3000, rng), windows(600, rng), ["linear", "thrust"]
+    family = GrayboxFamily(SCALER, DT, groups, [0.5, 0.1, 0.1])
+    theta = rng.normal(size=(len(term_names(groups)), 6)) * 1e-3
+    lost = theta.copy()
+    propeller = [term_names(groups).index(name) for name in ("n|n|", "n*u")]
+    lost[propeller] *= 0.7  # a fouled propeller: 30 % less thrust, the drag u|u| as it was
+    span = SCALER.select(STATE_NAMES).span[VELOCITIES]
+    for data, truth in [(train, theta), (changed, lost)]:
+        data["targets"][:, VELOCITIES] = family.inputs(data["inputs"])[:, -1] @ truth / span
+    fitted = GrayboxFamily.fit(train, SCALER, DT, 8, groups, (0.5, 0.1), 0.0)
+    refitted = fitted.refit(None, changed, 8, 0.0)
+    np.testing.assert_allclose(refitted.coefficients, lost, atol=1e-6)
+    np.testing.assert_allclose(fitted.coefficients, theta, atol=1e-6)  # a copy; the old unmoved
+    shrunk = fitted.refit(None, changed, 8, 1e3).coefficients  # a strong penalty: a small move
+    assert np.abs(shrunk - theta).max() < 0.5 * np.abs(refitted.coefficients - theta).max()
+
+
 def test_every_term_group_gives_its_named_terms():
     rng = np.random.default_rng(1)
     states, actuators = rng.normal(size=(5, 8)), rng.normal(size=(5, 3))

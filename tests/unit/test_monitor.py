@@ -13,6 +13,7 @@ from auvid.data.windowing import make_windows, split
 from auvid.models.hybrid import HybridFamily
 from auvid.models.network import LSTMConfig
 from auvid.monitor.online import calibrate, replay, score
+from auvid.monitor.receiver import Receiver
 from auvid.params import Params
 from auvid.physics.simulation import add_sensor_noise, changed_vehicle, simulate_trial
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
@@ -97,3 +98,27 @@ def test_no_decision_reads_the_future(model):
 
     assert decisions(events) and decisions(events) == decisions(events_c)
     assert not checks[~past].equals(checks_c[~past])  # the corruption is seen once it arrives
+
+
+def test_the_fixed_lag_cleaning_takes_the_whole_logs_decisions(model):
+    log = recorded(1500, 6, thrust=0.6)
+    network, original = model
+    lagged = replay(log, network, original, CFG, PARAMS.prepare, 0)
+    whole = replay(log, network, original, CFG, PARAMS.prepare, 0, fixed_lag=False)
+    assert lagged[0]["alarm"].any() and [e["event"] for e in lagged[1]].count("swap")
+    pd.testing.assert_frame_equal(lagged[0], whole[0], rtol=1e-9)
+    events = [pd.DataFrame(r[1]).drop(columns="seconds") for r in (lagged, whole)]  # wall clock
+    pd.testing.assert_frame_equal(*events, rtol=1e-9)
+
+
+def test_the_receiver_carries_the_headings_unwrapping_over():
+    log = recorded(1200, 5)
+    log["psi"] = np.angle(np.exp(1j * (log["psi"] + np.linspace(0, 40, len(log)))))  # wraps
+    whole, _ = clean_log(log, PARAMS.prepare)
+    receiver = Receiver(log, PARAMS.prepare, "the log")
+    for t in np.arange(40.0, 115.0, 5.0):
+        part = receiver.cleaned(t - 35.0, t)
+        assert part["t"].iloc[0] > 1.0  # a part, not the whole
+        same = whole.set_index("t").loc[part["t"]]
+        np.testing.assert_allclose(part["psi"], same["psi"], atol=1e-9)
+        np.testing.assert_array_equal(part["u"], same["u"])  # the same grid, bit for bit

@@ -45,6 +45,7 @@ def test_the_repository_params_are_valid():
         ({"monitor.drift_s": 30.0}, "monitor: drift_s = 30.0 must be shorter than window_s"),
         ({"monitor.holdout_s": 50.0}, "monitor: holdout_s = 50.0 must be shorter than min_data"),
         ({"monitor.model": "optimized"}, "monitor: epochs = 0 would leave the paper's LSTM"),
+        ({"monitor.model": "graybox", "monitor.ridge_alpha": None}, "graybox is re-identified"),
         ({"monitor.source": "/tmp/log.csv"}, "monitor.source: /tmp/log.csv is outside data/ext"),
         ({"simulate.change.at_s": 900.0}, "change.at_s = 900.0 s is not inside the changed log"),
     ],

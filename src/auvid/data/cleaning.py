@@ -44,15 +44,19 @@ def read_source(path: str | Path, cfg: Prepare, field: bool = True) -> pd.DataFr
 
 
 def clean_log(
-    log: pd.DataFrame, cfg: Prepare, source: str = "the log"
+    log: pd.DataFrame, cfg: Prepare, source: str = "the log", origin: float | None = None
 ) -> tuple[pd.DataFrame, dict[str, int]]:
-    """Return (cleaned table with LOG_COLUMNS and a `segment` column, counts per reason)."""
+    """Return (cleaned table with LOG_COLUMNS and a `segment` column, counts per reason). The
+    grid is t0 + k dt from the first reading, or from `origin` (the first reading of the whole
+    log, when `log` is a part of it: its grid times are then the whole log's, bit for bit)."""
     dt = cfg.dt
     counts = {"rows_in": len(log)}
     log = order_rows(log, dt, counts)
     sensors = blank_bad_readings(log, cfg, counts, source)
     t = log["t"].to_numpy()
-    grid = t[0] + dt * np.arange(int(round((t[-1] - t[0]) / dt)) + 1)
+    origin = t[0] if origin is None else origin
+    first = int(np.ceil((t[0] - origin) / dt - ON_GRID))
+    grid = origin + dt * np.arange(first, int(round((t[-1] - origin) / dt)) + 1)
     columns, filled, bridged = {"t": grid}, [], []
     for name in LOG_COLUMNS[1:]:
         hold = name in CONTROL_NAMES

@@ -10,6 +10,7 @@ propeller, a fin servo): their positions are estimated by first-order lags of th
 the window, with time constants picked on the validation windows.
 """
 
+import copy
 import math
 from typing import NamedTuple
 
@@ -238,6 +239,34 @@ class GrayboxFamily(Family):
                 torch.as_tensor(a, **like) for a in (coefficients, intercept)
             )
         return terms(states, actuators, self.groups) @ coefficients + intercept
+
+    def refit(
+        self, model: None, windows: dict[str, np.ndarray], time_step: int, alpha: float
+    ) -> "GrayboxFamily":
+        """The monitor's re-identification: a copy with, per degree of freedom, the propeller's
+        terms (n|n|, n u), the fins' terms and then every term scaled by the factors (1 + s)
+        whose s the standardised ridge (penalty `alpha`) fits to the model's residual on
+        `windows`, over its K-step sums as it was fitted. These are the ways a vehicle changes
+        in service (a fouled propeller, a damaged fin, a payload: 1/m on every force), and
+        three numbers per degree of freedom are what the 20-40 s of a check can pin down,
+        where a refit of every term follows the window's collinear terms anywhere."""
+        lags = (self.lags_s[0], self.lags_s[1])
+        design = Design.of(windows, self.scaler, self.dt, time_step, self.groups, lags)
+        residual = design.y - (design.x @ self.coefficients + self.intercept)
+        names = term_names(self.groups)
+        scaled = [
+            [i for i, name in enumerate(names) if name in chosen]
+            for chosen in (("n|n|", "n*u"), GROUPS["fins"], names)
+        ]
+        scaled = [rows for rows in scaled if rows]  # a group switched off scales nothing
+        family = copy.copy(self)
+        family.coefficients = self.coefficients.copy()
+        for d, k in enumerate(self.sum_steps):
+            parts = np.stack([design.x[:, r] @ self.coefficients[r, d] for r in scaled], axis=1)
+            sums = [step_sums(a, design.t, self.dt, k) for a in (parts, residual[:, [d]])]
+            for rows, factor in zip(scaled, standardised_ridge(*sums, alpha)[0][:, 0], strict=True):
+                family.coefficients[rows, d] *= 1 + factor
+        return family
 
     def regress(self, inputs: np.ndarray) -> np.ndarray:
         """The identified model: physical velocity changes (n, 6) from the terms (n, 1, terms)."""

@@ -15,8 +15,12 @@ vehicle: the larger of
   - the mean position error of `drift_s`-second open-loop rollouts from the window's rows,
     divided by the same on the validation data: a small persistent bias in the dynamics, lost
     in one step's noise, adds up along a rollout.
-At time t the monitor reads only the rows with time <= t: each check cleans the log received so
-far, as `prepare` would, and every window, rollout and training set ends at or before t.
+At time t the monitor reads only the rows with time <= t, and every window, rollout and training
+set ends at or before t. Each check cleans, as `prepare` would, only the received rows it reads
+(its window, and the data since the last re-identification) and CLEAN_MARGIN_S before them, on
+the whole log's time grid and with the heading's unwrapping carried over from the last check
+(`monitor.receiver`): a check costs what its span costs, not what the elapsed log costs, and
+takes the decisions that cleaning the whole received log would (tests/unit/test_monitor.py).
 """
 
 import copy
@@ -30,8 +34,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import torch
+from tqdm import tqdm
 
-from auvid.data.cleaning import clean_log
 from auvid.data.windowing import TARGET_NAMES, load_windows, make_windows
 from auvid.models.base import Family
 from auvid.models.checkpoint import load_checkpoint
@@ -43,8 +47,10 @@ from auvid.models.training import (
     predictor,
     train_epoch,
 )
+from auvid.monitor.receiver import CLEAN_MARGIN_S, Receiver
 from auvid.outputs import staged_files
 from auvid.params import Monitor, Prepare
+from auvid.tracking import log_training
 
 EVENTS = ["t", "event", "score", "score_before", "since", "seconds"]  # events.csv
 DRIFT_START_EVERY = 5  # rows between rollout starts: neighbouring rollouts are nearly the same
@@ -54,14 +60,11 @@ DRIFT_START_EVERY = 5  # rows between rollout starts: neighbouring rollouts are 
 class Model:
     """A model as the monitor uses it, with its validation errors: the scale of every score."""
 
-    network: IdentificationLSTM
+    network: IdentificationLSTM | None  # None: a family identified in closed form (gray-box)
     family: Family
     channel_mse: np.ndarray  # (12,) one-step validation MSE per normalised change
     drift_m: float  # mean position error of a drift_s rollout on the validation data
-
-    @property
-    def time_step(self) -> int:
-        return self.network.config.time_step
+    time_step: int  # rows a prediction reads: the network's, or the whole window
 
     @property
     def predict(self) -> Predictor:
@@ -78,7 +81,8 @@ def calibrate(
     """The model with its validation errors (the validation windows, and rollouts from them on
     the prepared identification log they come from)."""
     channel_mse = ((predict_windows(network, family, val) - val["targets"]) ** 2).mean(axis=0)
-    model = Model(network, family, channel_mse, 1.0)
+    time_step = val["inputs"].shape[1] if network is None else network.config.time_step
+    model = Model(network, family, channel_mse, 1.0, time_step)
     model.drift_m = drift(model, ident, val["t"][::DRIFT_START_EVERY], drift_s)
     return model
 
@@ -163,14 +167,16 @@ def fine_tune(
     seed: int,
 ) -> tuple[Model, list[float], int]:
     """A re-identified copy of the model: the family first re-identified in closed form
-    (`Family.refit`: the hybrid's structured ridge corrected by a ridge fit of the model's
-    one-step residual on the new windows; nothing for the paper's LSTM); then the network
-    trains on from its weights for `cfg.epochs` on the new windows plus `cfg.original_share` as
-    many of the original training arrays (inputs, targets). Returns it, its epoch losses and
-    the number of original samples mixed in."""
+    (`Family.refit`: the hybrid's structured ridge, or the gray-box's coefficients, corrected by
+    a ridge fit of the model's residual on the new windows; nothing for the paper's LSTM); then
+    a network trains on from its weights for `cfg.epochs` on the new windows plus
+    `cfg.original_share` as many of the original training arrays (inputs, targets). Returns it,
+    its epoch losses and the number of original samples mixed in."""
     family, network = model.family, copy.deepcopy(model.network)
     if cfg.ridge_alpha is not None:
         family = family.refit(network, windows, model.time_step, cfg.ridge_alpha)
+    if network is None:  # the gray-box: its refit is the re-identification
+        return Model(None, family, model.channel_mse, model.drift_m, model.time_step), [], 0
     x_new, y_new = family.training_arrays(windows, model.time_step)
     rng = np.random.default_rng(seed)
     count = min(len(original[0]), round(cfg.original_share * len(x_new)))
@@ -186,7 +192,7 @@ def fine_tune(
         for _ in range(cfg.epochs)
     ]
     network.eval()
-    return Model(network, family, model.channel_mse, model.drift_m), losses, count
+    return Model(network, family, model.channel_mse, model.drift_m, model.time_step), losses, count
 
 
 def replay(
@@ -198,16 +204,21 @@ def replay(
     seed: int,
     source: str = "the log",
     on_reidentify: Callable[[Reidentification], None] | None = None,
+    fixed_lag: bool = True,
 ) -> tuple[pd.DataFrame, list[dict], Model]:
     """Replay a raw log (the log format, before cleaning) check by check. Returns the checks (t,
     the current model's score and its parts, the never-retrained model's, alarm, model version),
-    the events (alarm, reidentify with swap or keep) and the model in use at the end."""
+    the events (alarm, reidentify with swap or keep) and the model in use at the end.
+    `fixed_lag` False cleans the whole received log at every check (the reference)."""
     first = log["t"].min()
     times = first + np.arange(cfg.window_s, log["t"].max() - first + 1e-9, cfg.check_every_s)
     active, version, since, alarmed = model, 0, None, False
-    checks, events = [], []
-    for t in times:
-        table, _ = clean_log(log[log["t"] <= t + 1e-9], prepare, source)  # what has arrived
+    checks, events, receiver = [], [], Receiver(log, prepare, source)
+    history = model.time_step * model.family.dt  # the rows before a window's last one
+    for t in tqdm(times, desc=f"monitor {source}", unit="check", mininterval=5, leave=False):
+        oldest = t - cfg.window_s if since is None else min(t - cfg.window_s, since)
+        start = oldest - history - CLEAN_MARGIN_S if fixed_lag else -np.inf
+        table = receiver.cleaned(start, t)  # what has arrived, from before what is read
         now = score(active, table, t - cfg.window_s, t, cfg.drift_s)
         base = now if version == 0 else score(model, table, t - cfg.window_s, t, cfg.drift_s)
         alarm = bool(now["score"] > cfg.sigma)
@@ -249,6 +260,23 @@ def replay(
             active, version = candidate, version + 1
             since = t - cfg.holdout_s  # the held-back seconds train the next one
     return pd.DataFrame(checks), events, active
+
+
+def reidentification_logger(cfg: Monitor, parent_run_id: str) -> Callable:
+    """What `replay` calls after a re-identification: an MLflow run of it, nested under the
+    monitor's, over its own span."""
+
+    def log(r: Reidentification) -> None:
+        end = time.time()
+        metrics = {"score_before": r.before, "score_after": r.after, "seconds": r.seconds}
+        metrics |= {"swapped": float(r.swapped), "data_s": r.t - r.since - cfg.holdout_s}
+        run_params = {"t_s": r.t, "since_s": r.since, "epochs": cfg.epochs, "windows": r.windows}
+        run_params["original_windows"] = r.original_windows
+        series, span = {"train_loss": r.train_loss}, (end - r.seconds, end)
+        name = f"reidentify t={r.t:.0f}s"
+        log_training(name, run_params, series, metrics, [], span, None, parent_run_id)
+
+    return log
 
 
 def summary(
