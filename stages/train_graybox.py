@@ -1,18 +1,17 @@
 """Identify the gray-box model from the equations of motion (docs/graybox.md).
 
 Reads params.yaml (graybox, search.space.graybox, common.ridge_alpha, common.horizons,
-prepare.dt, prepare.source),
-WINDOWS_DIR ({train,val,test}.npz, scaler.json) and PREPARED_DIR (ident.csv, test.csv: the logs
-the windows were cut from, for the validation rollouts). Fits the terms by ridge least squares
-for every candidate of search.space.graybox: propeller_lag_s x fin_lag_s x sum_steps (and per
-pair of lags, each degree of freedom at its best K) and keeps the one whose validation rollouts
-drift least after the longest of common.horizons (`graybox.identify`; test is never looked at
-to choose). Writes MODEL (models/graybox.pt: the family with its coefficients, no network) and
-OUT_DIR (reports/train_graybox/): coefficients.csv (term, dof, value, standard_error, and for
-the simulated vehicle `implied`, the value its own equations of motion give a term that maps
-one to one), candidates.csv (every candidate and its validation score), details.json (one-step
-val and test scores, the chosen candidate, the slowest fit's seconds) and metrics.json; and
-one MLflow run.
+prepare.dt, prepare.source), WINDOWS_DIR ({train,val,test}.npz, scaler.json) and PREPARED_DIR
+(ident.csv, test.csv: the logs the windows were cut from, for the validation rollouts). Fits
+the terms by ridge least squares for every candidate of search.space.graybox: propeller_lag_s x
+fin_lag_s x sum_steps (and per pair of lags, each degree of freedom at its best K) and keeps the
+one whose validation rollouts drift least after the longest of common.horizons
+(`grayboxgrid.identify`; test is never looked at to choose). Writes MODEL (models/graybox.pt:
+the family with its coefficients, no network) and OUT_DIR (reports/train_graybox/):
+coefficients.csv (term, dof, value, standard_error, and for the simulated vehicle `implied`,
+the value its own equations of motion give a term that maps one to one), candidates.csv (every
+candidate and its validation score), details.json (one-step val and test scores, the chosen
+candidate, the slowest fit's seconds) and metrics.json; and one MLflow run.
 """
 
 import json

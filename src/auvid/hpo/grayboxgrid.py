@@ -97,10 +97,11 @@ def candidate_matrix(candidates: pd.DataFrame, grid: Grid) -> np.ndarray:
             continue  # a candidate with a K per degree of freedom: not a point of the grid
         config = {"propeller_lag_s": row["propeller_lag_s"], "fin_lag_s": row["fin_lag_s"]}
         config["sum_steps"] = steps.pop()
-        inside = all(config[n] in v for n, v in zip(grid.names, grid.values, strict=True))
-        if inside and np.isnan(scores[grid.state(config), 0]):  # the first of one listed twice
-            error = row["val_position_error_m"]
-            scores[grid.state(config), 0] = error if np.isfinite(error) else DIVERGED_M
+        if not all(config[n] in v for n, v in zip(grid.names, grid.values, strict=True)):
+            continue
+        state, error = grid.state(config), row["val_position_error_m"]
+        if np.isnan(scores[state, 0]):  # the first of a configuration listed twice
+            scores[state, 0] = error if np.isfinite(error) else DIVERGED_M
     if np.isnan(scores).any():
         raise AuvidError(
             f"the gray-box's candidates lack {int(np.isnan(scores).sum())} configurations of "

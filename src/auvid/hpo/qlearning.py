@@ -74,7 +74,12 @@ class Grid:
         return out
 
     def label(self, state: int) -> str:
-        return "(" + ", ".join(str(v) for v in self.config(state).values()) + ")"
+        return config_label(self.config(state))
+
+
+def config_label(config: dict) -> str:
+    """A configuration as the tables show it: its values in order, "(50, 50, 8, 10)"."""
+    return "(" + ", ".join(str(v) for v in config.values()) + ")"
 
 
 @dataclass(frozen=True)

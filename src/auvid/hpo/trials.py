@@ -14,6 +14,7 @@ from auvid.data.scaling import MinMaxScaler
 from auvid.errors import AuvidError
 from auvid.evaluation.onestep import split_scores
 from auvid.evaluation.score import open_loop_errors
+from auvid.hpo.qlearning import config_label
 from auvid.hpo.trialcache import (
     Trial,
     TrialCache,
@@ -32,10 +33,6 @@ from auvid.tracking import log_training
 
 Progress = Callable[[str], None]  # a line for the progress bar
 DIVERGED_M = 1e6  # the position score of a diverged rollout: the worst, and still a number
-
-
-def label(config: dict) -> str:
-    return "(" + ", ".join(str(v) for v in config.values()) + ")"
 
 
 class LstmTrials:
@@ -90,7 +87,7 @@ class GrayboxTrials:
         save_checkpoint(self.cache.model_path(config), None, family)
         scores = split_scores(None, family, self.splits)
         run_id = log_training(
-            label(config),
+            config_label(config),
             config | self.cache.context,
             {},
             scores | {"fit_seconds": seconds},
