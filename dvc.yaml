@@ -437,8 +437,10 @@ stages:
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
       - src/auvid/models/training.py
+      - src/auvid/monitor/detection.py
       - src/auvid/monitor/online.py
       - src/auvid/monitor/receiver.py
+      - src/auvid/monitor/scoring.py
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
@@ -467,12 +469,16 @@ stages:
           persist: true
 
   report:
-    cmd: python stages/report.py reports reports/REPORT.md reports/figures benchmarks/hpo
+    cmd: >-
+      python stages/report.py reports reports/REPORT.md reports/figures benchmarks/hpo
+      benchmarks/monitor_detection
     deps:
       - stages/report.py
       - benchmarks/hpo/repeats.csv
       - benchmarks/hpo/spread.csv
       - benchmarks/hpo/summary.csv
+      - benchmarks/monitor_detection/choice.json
+      - benchmarks/monitor_detection/summary.csv
       - reports/prepare/metrics.json
       - reports/search/best.json
       - reports/train_baseline/loss.csv
@@ -523,6 +529,7 @@ stages:
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
       - src/auvid/report/figures.py
+      - src/auvid/report/operating.py
       - src/auvid/report/reading.py
       - src/auvid/report/sections.py
       - src/auvid/report/tables.py

@@ -132,8 +132,12 @@ monitor:                   # online check and re-identification (README "Monitor
   check_every_s: 5.0       # s of log time between checks (a multiple of prepare.dt)
   window_s: 20.0           # each check scores the last this many seconds
   drift_s: 5.0             # length of the open-loop rollouts of the drift score
-  sigma: 4.0               # alarm above this multiple of the model's own validation error; picked
-                           # on changed logs of seeds 1-3, not 2022: benchmarks/monitor_tuning.json
+  test: threshold          # threshold | cusum: the alarm rule; both levels below are set for at
+                           # most 0.05 false alarms per hour on 10 h of unchanged validation
+                           # missions, the rule on validation delays (benchmarks/monitor_detection)
+  sigma: 3.58              # threshold: alarm above this multiple of the model's validation error
+  cusum_reference: 3.0     # cusum: a score above this multiple adds evidence, one below removes it
+  cusum_threshold: 0.35    # cusum: alarm above this much evidence (a sum of log scores)
   min_data_s: 40.0         # a re-identification trains on at least this many seconds
   holdout_s: 10.0          # the newest seconds, held back: the new model is kept if better there
   ridge_alpha: 0.1         # penalty of the closed-form refit (the hybrid's linear part, the

@@ -9,8 +9,10 @@ it with `monitor` params (`--set` overrides some) and the model of `monitor.mode
 data/windows, data/prepared: run `dvc repro train_hybrid` first). Writes OUT, one row per change
 and seed: false alarms before the change and the highest score there, the detection delay, the
 re-identifications and swaps, the mean score over the windows wholly after the change and after
-the first swap, with and without re-identification, and the worst re-identification time per
-second of data. benchmarks/monitor_tuning.py picks the monitor's defaults with the same replays.
+the first swap, with and without re-identification, the worst re-identification time per
+second of data, and the 10 s position error of the re-identified model on the changed vehicle
+beside the never-retrained model's there and on the unchanged vehicle (`position_errors`).
+benchmarks/monitor_tuning.py picks the monitor's defaults with the same replays.
 """
 
 import argparse
@@ -24,10 +26,11 @@ import pandas as pd
 import torch
 import yaml
 
-from auvid.data.cleaning import read_source
+from auvid.data.cleaning import clean_log, read_source
 from auvid.data.logformat import write_log
 from auvid.models.device import pick_device
-from auvid.monitor.online import Model, load_model, replay, summary
+from auvid.monitor.online import load_model, replay, summary
+from auvid.monitor.scoring import DRIFT_START_EVERY, Model, drift
 from auvid.params import Monitor, Params, load_params
 from auvid.physics.simulation import changed_trial
 
@@ -71,7 +74,7 @@ def replay_row(
     """One replay's figures (`monitor.summary`, plus the highest score before the change and
     the replay's seconds) and its checks."""
     at, start = params.simulate.change.at_s, time.perf_counter()
-    checks, events, _ = replay(log, model, original, cfg, params.prepare, params.seed)
+    checks, events, final = replay(log, model, original, cfg, params.prepare, params.seed)
     m = summary(checks, events, at, cfg)
     row = {
         "false_alarms": m["false_alarms"],
@@ -88,7 +91,26 @@ def replay_row(
         "worst_s_per_data_s": m.get("reidentify_seconds_per_data_second_max"),
         "replay_s": round(time.perf_counter() - start, 1),
     }
-    return row, checks
+    return row | position_errors(log, model, final, events, at, params), checks
+
+
+def position_errors(
+    log: pd.DataFrame, model: Model, final: Model, events: list[dict], at: float, params: Params
+) -> dict:
+    """The mean position error after 10 s of open-loop rollout (against the recorded log): of
+    the model in use at the end, from the rows after the last swap (after the change if none),
+    beside the never-retrained model's from the same rows and its own on the unchanged vehicle
+    (from the rows before the change)."""
+    table, _ = clean_log(log, params.prepare)
+    t = table["t"].to_numpy() - log["t"].min()
+    swaps = [e["t"] for e in events if e["event"] == "swap"]
+    after = table["t"].to_numpy()[t > (swaps[-1] if swaps else at)][::DRIFT_START_EVERY]
+    before = table["t"].to_numpy()[t < at - 10.0][::DRIFT_START_EVERY]
+    return {
+        "position_10s_reidentified_m": drift(final, table, after, 10.0),
+        "position_10s_never_retrained_m": drift(model, table, after, 10.0),
+        "position_10s_unchanged_m": drift(model, table, before, 10.0),
+    }
 
 
 def with_overrides(cfg: Monitor, overrides: list[str]) -> Monitor:

@@ -13,6 +13,8 @@ recorded states and, for simulated logs, the truth; the run's settings) and FIGU
 score). HPO_DIR (benchmarks/hpo/): spread.csv, summary.csv and repeats.csv of the exhaustive
 table's replay, for the section "Is the search worth it?", if they are there (for a field log
 headed as the simulated AUV's, without this run's configurations looked up in it).
+DETECTION_DIR (benchmarks/monitor_detection/): summary.csv and choice.json of the monitor's
+operating characteristic, if they are there.
 """
 
 import json
@@ -26,7 +28,7 @@ from auvid.hpo.qlearning import Grid
 from auvid.hpo.search import agent_settings
 from auvid.outputs import staged_dir, staged_file
 from auvid.params import load_params
-from auvid.report import figures, reading, sections, tables
+from auvid.report import figures, operating, reading, sections, tables
 
 
 def main(
@@ -34,6 +36,7 @@ def main(
     report_path: str,
     figures_dir: str,
     hpo_dir: str,
+    detection_dir: str,
     params_path: str = "params.yaml",
 ) -> None:
     params = load_params(params_path)
@@ -56,6 +59,7 @@ def main(
     baseline, monitor = read("train_baseline/details.json"), read("monitor/details.json")
     candidates = pd.read_csv(r / "train_graybox/candidates.csv")
     grid, agent = Grid(params.search.space.graybox.model_dump()), agent_settings(params.search)
+    characteristic = operating.load(detection_dir)  # the monitor's, from a benchmark
     lines = sections.document(
         params,
         split,
@@ -70,6 +74,7 @@ def main(
         coefficients=pd.read_csv(r / "train_graybox/coefficients.csv"),
         graybox_replay=replay_candidates(candidates, grid, agent, params.seed),
         monitor=monitor,
+        operating=characteristic,
         hpo=sections.load_hpo(hpo_dir),
     )
     with staged_dir(figures_dir) as folder, staged_file(report_path) as report:
@@ -86,12 +91,13 @@ def main(
             events=pd.read_csv(r / "monitor/events.csv"),
             change_at=monitor.get("change_at_s"),
             dt=params.prepare.dt,
-            sigma=params.monitor.sigma,
+            monitor=params.monitor,
             split=split.short,
+            operating=None if characteristic is None else characteristic["summary"],
         )
         report.write_text("\n".join(lines))
     print(f"report: {report_path} and {len(list(Path(figures_dir).glob('*.png')))} figures")
 
 
 if __name__ == "__main__":
-    stage_cli(main, __doc__, "reports_dir", "report", "figures_dir", "hpo_dir")
+    stage_cli(main, __doc__, "reports_dir", "report", "figures_dir", "hpo_dir", "detection_dir")

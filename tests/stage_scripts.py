@@ -69,5 +69,11 @@ STAGE_ARGS = {  # each stage's paths, in pipeline order, as in dvc.yaml
         "models/reidentified.pt",
         "reports/monitor",
     ],
-    "report": ["reports", "reports/REPORT.md", "reports/figures", "benchmarks/hpo"],
+    "report": [
+        "reports",
+        "reports/REPORT.md",
+        "reports/figures",
+        "benchmarks/hpo",
+        "benchmarks/monitor_detection",
+    ],
 }

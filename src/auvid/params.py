@@ -223,7 +223,10 @@ class Monitor(Section):
     check_every_s: Positive
     window_s: Positive
     drift_s: Positive
+    test: Literal["threshold", "cusum"]  # the alarm rule (monitor.detection)
     sigma: Annotated[float, Field(gt=1)]  # in units of the model's own validation error
+    cusum_reference: Annotated[float, Field(gt=1)]  # a score above it adds evidence
+    cusum_threshold: Positive  # an alarm above this much evidence (a sum of log scores)
     min_data_s: Positive
     holdout_s: Positive
     ridge_alpha: Positive | None

@@ -39,13 +39,13 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     for name in ["stages", "src", "data/external"]:
         shutil.copytree(REPO / name, project / name, ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copy(REPO / "dvc.yaml", project)
-    (project / "benchmarks/hpo").mkdir(parents=True)
-    for name in [
-        "spread.csv",
-        "summary.csv",
-        "repeats.csv",
-    ]:  # the exhaustive table's replay, for the report
-        shutil.copy(REPO / "benchmarks/hpo" / name, project / "benchmarks/hpo")
+    for folder, names in [  # the exhaustive table's replay and the monitor's, for the report
+        ("benchmarks/hpo", ["spread.csv", "summary.csv", "repeats.csv"]),
+        ("benchmarks/monitor_detection", ["summary.csv", "choice.json"]),
+    ]:
+        (project / folder).mkdir(parents=True)
+        for name in names:
+            shutil.copy(REPO / folder / name, project / folder)
     write_params(project / "params.yaml")
     sh("git", "init", "-q", cwd=project)
     sh("dvc", "init", "-q", cwd=project)

@@ -12,8 +12,9 @@ from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import make_windows, split
 from auvid.models.hybrid import HybridFamily
 from auvid.models.network import LSTMConfig
-from auvid.monitor.online import calibrate, replay, score
+from auvid.monitor.online import calibrate, replay
 from auvid.monitor.receiver import Receiver
+from auvid.monitor.scoring import score, unretrained_scores
 from auvid.params import Params
 from auvid.physics.simulation import add_sensor_noise, changed_vehicle, simulate_trial
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
@@ -122,3 +123,31 @@ def test_the_receiver_carries_the_headings_unwrapping_over():
         same = whole.set_index("t").loc[part["t"]]
         np.testing.assert_allclose(part["psi"], same["psi"], atol=1e-9)
         np.testing.assert_array_equal(part["u"], same["u"])  # the same grid, bit for bit
+
+
+def test_the_scores_of_all_checks_at_once_are_the_replays(model):
+    log = recorded(1500, 6, thrust=0.6)
+    network, original = model
+    checks, _, _ = replay(log, network, original, CFG, PARAMS.prepare, 0)
+    at_once = unretrained_scores(network, log, CFG, PARAMS.prepare)
+    np.testing.assert_allclose(at_once["t"], checks["t"])
+    np.testing.assert_allclose(at_once["score"], checks["score_never_retrained"], rtol=1e-9)
+
+
+def test_the_cusum_alarms_on_the_thrust_loss_and_restarts_after_a_swap(model):
+    network, original = model
+    cusum = CFG.model_copy(update={"test": "cusum", "cusum_reference": 2.0, "cusum_threshold": 2})
+    checks, events, _ = replay(
+        recorded(1500, 6, thrust=0.6), network, original, cusum, PARAMS.prepare, 0
+    )
+    assert not checks.loc[checks["t"] <= CHANGE_AT, "alarm"].any()
+    assert CHANGE_AT < checks.loc[checks["alarm"], "t"].iloc[0] <= CHANGE_AT + 30
+    assert (checks["alarm"] == (checks["statistic"] > 2)).all()
+    s, by_hand = 0.0, []
+    for value, version, previous in zip(
+        checks["score"], checks["version"], checks["version"].shift(fill_value=0), strict=True
+    ):
+        s = 0.0 if version != previous else s
+        by_hand.append(s := max(0.0, s + np.log(value / 2.0)))
+    np.testing.assert_allclose(checks["statistic"], by_hand)
+    assert [e["event"] for e in events].count("swap")

@@ -70,6 +70,7 @@ stages:
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
       - src/auvid/report/figures.py
+      - src/auvid/report/operating.py
       - src/auvid/report/tables.py
       - src/auvid/report/vessel.py
       - src/auvid/schema.py

@@ -1,8 +1,9 @@
 """Online accuracy check and re-identification (the paper's Sec. 3.4, Fig. 6).
 
 A log is replayed as the vehicle would receive it. Every `check_every_s` the current model is
-scored on the last `window_s` seconds that have arrived; when the score exceeds `sigma`, the model
-is re-identified from its current state on the data received since the last re-identification
+scored on the last `window_s` seconds that have arrived (`monitor.scoring`); when its alarm rule
+alarms (`monitor.detection`: the score above `sigma`, or the score's CUSUM), the model is
+re-identified from its current state on the data received since the last re-identification
 (`fine_tune`: the hybrid's linear part refitted to its residual, then optionally epochs of the
 network with some original training windows mixed in) and swapped in only if it scores better
 on the newest `holdout_s` seconds, which it did not train on.
@@ -36,39 +37,19 @@ import pandas as pd
 import torch
 from tqdm import tqdm
 
-from auvid.data.windowing import TARGET_NAMES, load_windows, make_windows
+from auvid.data.windowing import load_windows
 from auvid.models.base import Family
 from auvid.models.checkpoint import load_checkpoint
 from auvid.models.network import IdentificationLSTM
-from auvid.models.rollout import Predictor, multistep_errors, rollout, start_rows
-from auvid.models.training import (
-    make_optimiser,
-    predict_windows,
-    predictor,
-    train_epoch,
-)
+from auvid.models.training import make_optimiser, predict_windows, train_epoch
+from auvid.monitor.detection import Detector
 from auvid.monitor.receiver import CLEAN_MARGIN_S, Receiver
+from auvid.monitor.scoring import DRIFT_START_EVERY, Model, check_times, drift, score, span_windows
 from auvid.outputs import staged_files
 from auvid.params import Monitor, Prepare
 from auvid.tracking import log_training
 
 EVENTS = ["t", "event", "score", "score_before", "since", "seconds"]  # events.csv
-DRIFT_START_EVERY = 5  # rows between rollout starts: neighbouring rollouts are nearly the same
-
-
-@dataclass
-class Model:
-    """A model as the monitor uses it, with its validation errors: the scale of every score."""
-
-    network: IdentificationLSTM | None  # None: a family identified in closed form (gray-box)
-    family: Family
-    channel_mse: np.ndarray  # (12,) one-step validation MSE per normalised change
-    drift_m: float  # mean position error of a drift_s rollout on the validation data
-    time_step: int  # rows a prediction reads: the network's, or the whole window
-
-    @property
-    def predict(self) -> Predictor:
-        return predictor(self.network, self.family)
 
 
 def calibrate(
@@ -96,50 +77,6 @@ def load_model(
     val, train = (load_windows(Path(windows_dir) / f"{s}.npz") for s in ("val", "train"))
     model = calibrate(network, family, val, pd.read_csv(ident_path), drift_s)
     return model, family.training_arrays(train, model.time_step)
-
-
-def drift(model: Model, table: pd.DataFrame, times: np.ndarray, seconds: float) -> float:
-    """Mean position error (m) after `seconds` of open-loop rollout from the rows at `times`."""
-    steps = round(seconds / model.family.dt)
-    starts = start_rows(table, times, steps, model.time_step)
-    if len(starts) == 0:
-        return float("nan")
-    scaler = model.family.scaler
-    states, changes = rollout(model.predict, table, scaler, starts, steps, model.time_step)
-    (row,) = multistep_errors(states, changes, table, scaler, starts, [steps])
-    return row["position_error_m"]
-
-
-def span_windows(
-    table: pd.DataFrame, model: Model, since: float, until: float
-) -> dict[str, np.ndarray]:
-    """The windows of the model's time step whose last row lies after `since` and whose next row
-    (the target) has arrived by `until`."""
-    history = model.time_step * model.family.dt + 1e-9
-    rows = table[(table["t"] > since - history) & (table["t"] <= until)]
-    windows = make_windows(rows.reset_index(drop=True), model.family.scaler, model.time_step)
-    keep = windows["t"] > since
-    return {k: v[keep] for k, v in windows.items()}
-
-
-def score(model: Model, table: pd.DataFrame, since: float, until: float, drift_s: float) -> dict:
-    """The score (see the module's doc) of the rows since < t <= until, its two parts, the worst
-    channel and the plain one-step MSE over all 12 changes."""
-    windows = span_windows(table, model, since, until)
-    if len(windows["t"]) == 0:
-        return {"score": np.nan, "one_step": np.nan, "drift": np.nan, "mse": np.nan}
-    errors = (predict_windows(model.network, model.family, windows) - windows["targets"]) ** 2
-    ratio = errors.mean(axis=0) / model.channel_mse
-    starts = windows["t"][windows["t"] <= until - drift_s + 1e-9][::DRIFT_START_EVERY]
-    drift_ratio = drift(model, table, starts, drift_s) / model.drift_m
-    worst = int(np.argmax(ratio))
-    return {
-        "score": float(np.nanmax([ratio[worst], drift_ratio])),
-        "one_step": float(ratio[worst]),
-        "drift": float(drift_ratio),
-        "mse": float(errors.mean()),
-        "worst_channel": TARGET_NAMES[worst],
-    }
 
 
 @dataclass
@@ -210,9 +147,8 @@ def replay(
     the current model's score and its parts, the never-retrained model's, alarm, model version),
     the events (alarm, reidentify with swap or keep) and the model in use at the end.
     `fixed_lag` False cleans the whole received log at every check (the reference)."""
-    first = log["t"].min()
-    times = first + np.arange(cfg.window_s, log["t"].max() - first + 1e-9, cfg.check_every_s)
-    active, version, since, alarmed = model, 0, None, False
+    first, times = log["t"].min(), check_times(log, cfg)
+    active, version, since, alarmed, detector = model, 0, None, False, Detector(cfg)
     checks, events, receiver = [], [], Receiver(log, prepare, source)
     history = model.time_step * model.family.dt  # the rows before a window's last one
     for t in tqdm(times, desc=f"monitor {source}", unit="check", mininterval=5, leave=False):
@@ -221,9 +157,10 @@ def replay(
         table = receiver.cleaned(start, t)  # what has arrived, from before what is read
         now = score(active, table, t - cfg.window_s, t, cfg.drift_s)
         base = now if version == 0 else score(model, table, t - cfg.window_s, t, cfg.drift_s)
-        alarm = bool(now["score"] > cfg.sigma)
+        alarm = detector.update(now["score"])
         checks.append(
             {"t": t - first, "version": version, "alarm": alarm, **now}
+            | {"statistic": detector.statistic}
             | {f"{k}_never_retrained": v for k, v in base.items() if k != "worst_channel"}
         )
         if alarm and not alarmed:
@@ -258,6 +195,7 @@ def replay(
             on_reidentify(result)
         if result.swapped:
             active, version = candidate, version + 1
+            detector.reset()
             since = t - cfg.holdout_s  # the held-back seconds train the next one
     return pd.DataFrame(checks), events, active
 

@@ -5,9 +5,12 @@ the monitor's score; where each is drawn from and the Markdown that links them."
 from collections.abc import Sequence
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from auvid.errors import AuvidError
+from auvid.params import Monitor
+from auvid.report.operating import KINDS, delays
 
 STATE_FIGURES = {  # figure number: (title, states, unit)
     10: ("position", ("x", "y", "z"), "m"),
@@ -31,7 +34,7 @@ METHOD_STYLE = {
 }
 
 
-def _figure(path: Path, draw, size=(7.0, 4.0)) -> None:
+def save_figure(path: Path, draw, size=(7.0, 4.0)) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -52,7 +55,7 @@ def loss_figure(path: Path, loss: pd.DataFrame, title: str) -> None:
         ax.set(xlabel="epoch", ylabel="MSE loss (normalised)", title=title)
         ax.legend()
 
-    _figure(path, draw)
+    save_figure(path, draw)
 
 
 def stage_loss_figure(path: Path, stages: pd.DataFrame, losses: pd.DataFrame) -> None:
@@ -72,7 +75,7 @@ def stage_loss_figure(path: Path, stages: pd.DataFrame, losses: pd.DataFrame) ->
         )
         ax.legend(fontsize=8)
 
-    _figure(path, draw)
+    save_figure(path, draw)
 
 
 def stage_error_figure(path: Path, stages: pd.DataFrame) -> None:
@@ -85,7 +88,7 @@ def stage_error_figure(path: Path, stages: pd.DataFrame) -> None:
         ax.set(ylabel="validation error (normalised)", title="Errors at the five stages (Fig. 9)")
         ax.legend()
 
-    _figure(path, draw)
+    save_figure(path, draw)
 
 
 def state_figure(
@@ -112,7 +115,7 @@ def state_figure(
         fig.axes[0].set_title(f"One-step predicted {title}, {split} (paper Fig. {number})")
         fig.axes[0].legend(fontsize=8, ncol=4)
 
-    _figure(path, draw, size=(8.0, 6.5))
+    save_figure(path, draw, size=(8.0, 6.5))
 
 
 def open_loop_figure(
@@ -149,7 +152,7 @@ def open_loop_figure(
         error.legend(fontsize=7)
         fig.suptitle(f"Open-loop rollouts on the {split}")
 
-    _figure(path, draw, size=(13.0, 4.5))
+    save_figure(path, draw, size=(13.0, 4.5))
 
 
 def multistep_figure(path: Path, multistep: pd.DataFrame, split: str) -> None:
@@ -166,32 +169,66 @@ def multistep_figure(path: Path, multistep: pd.DataFrame, split: str) -> None:
         fig.axes[0].legend()
         fig.suptitle(f"Multi-step error against horizon ({split})")
 
-    _figure(path, draw, size=(9.0, 4.0))
+    save_figure(path, draw, size=(9.0, 4.0))
 
 
 def monitor_figure(
-    path: Path, checks: pd.DataFrame, events: pd.DataFrame, sigma: float, change_at: float | None
+    path: Path, checks: pd.DataFrame, events: pd.DataFrame, cfg: Monitor, change_at: float | None
 ) -> None:
-    """The monitor's score against log time, sigma, the change and each re-identification."""
+    """The monitor's score against log time, the change and each re-identification; its alarm
+    rule's level (monitor.test): sigma on the score, or the CUSUM's statistic and threshold
+    below it."""
+    cusum = cfg.test == "cusum"
 
     def draw(fig):
-        ax = fig.add_subplot(1, 1, 1)
+        axes = fig.subplots(2, 1, sharex=True) if cusum else [fig.add_subplot(1, 1, 1)]
+        ax = axes[0]
         ax.semilogy(
             checks["t"], checks["score_never_retrained"], color="0.6", label="never retrained"
         )
         ax.semilogy(checks["t"], checks["score"], "b-", lw=1.5, label="model in use")
-        ax.axhline(sigma, color="r", ls="--", label=f"sigma = {sigma:g}")
-        if change_at is not None:
-            ax.axvline(change_at, color="k", ls=":", lw=2, label="the vehicle changes")
-        for kind, color in [("swap", "g"), ("keep", "orange")]:
-            for k, t in enumerate(events.loc[events["event"] == kind, "t"]):
-                label = f"re-identified ({'swapped in' if kind == 'swap' else 'kept the old'})"
-                ax.axvline(t, color=color, alpha=0.7, label=label if k == 0 else None)
-        ax.set(xlabel="log time (s)", ylabel="score (x the model's validation error)")
+        if cusum:
+            axes[1].plot(checks["t"], checks["statistic"], "b-", lw=1.5)
+            axes[1].axhline(cfg.cusum_threshold, color="r", ls="--")
+            axes[1].set(ylabel=f"CUSUM of ln(score / {cfg.cusum_reference:g})")
+        else:
+            ax.axhline(cfg.sigma, color="r", ls="--", label=f"sigma = {cfg.sigma:g}")
+        for a in axes:
+            if change_at is not None:
+                a.axvline(change_at, color="k", ls=":", lw=2, label="the vehicle changes")
+            for kind, color in [("swap", "g"), ("keep", "orange")]:
+                for k, t in enumerate(events.loc[events["event"] == kind, "t"]):
+                    label = f"re-identified ({'swapped in' if kind == 'swap' else 'kept the old'})"
+                    a.axvline(t, color=color, alpha=0.7, label=label if k == 0 else None)
+        axes[-1].set(xlabel="log time (s)")
+        ax.set(ylabel="score (x the model's validation error)")
         ax.set_title("Online accuracy check and re-identification")
         ax.legend(fontsize=8)
 
-    _figure(path, draw, size=(9.0, 4.0))
+    save_figure(path, draw, size=(9.0, 6.0 if cusum else 4.0))
+
+
+def operating_figure(path: Path, summary: pd.DataFrame) -> None:
+    """The median test delay against the change's factor, a panel per kind, a line per rule
+    (benchmarks/monitor_detection/summary.csv)."""
+    medians = delays(summary)
+    kind = medians.index.str.split("=").str[0]
+
+    def draw(fig):
+        for i, (name, title) in enumerate(KINDS.items()):
+            ax = fig.add_subplot(1, len(KINDS), i + 1)
+            rows = medians[kind == name]
+            size = rows.index.str.split("=").str[1].astype(float)
+            for k, rule in enumerate(rows.columns):  # markers apart: equal delays overlap
+                style = {"marker": "os^v"[k % 4], "ms": 9 - 2 * (k % 4), "alpha": 0.8}
+                ax.plot(size, rows[rule].replace(np.inf, np.nan), "-", label=rule, **style)
+            ax.set_ylim(bottom=0)
+            ax.set(xlabel=f"{title} factor", ylabel="median detection delay (s)" if i == 0 else "")
+            ax.set_title(title)
+        fig.axes[0].legend(fontsize=8)
+        fig.suptitle("Detection delay against change size (test seeds; missing: not seen)")
+
+    save_figure(path, draw, size=(11.0, 3.8))
 
 
 def state_figure_name(number: int) -> str:
@@ -238,8 +275,9 @@ def draw_all(
     events: pd.DataFrame,
     change_at: float | None,
     dt: float,
-    sigma: float,
+    monitor: Monitor,
     split: str,
+    operating: pd.DataFrame | None = None,
 ) -> None:
     """Every figure of the report into `folder`, under the names figure_links and the
     monitor section link to; `split` names the test split (SplitName.short)."""
@@ -252,4 +290,6 @@ def draw_all(
         state_figure(folder / state_figure_name(number), number, stretch, methods, split)
     multistep_figure(folder / "multistep.png", multistep, "test")
     open_loop_figure(folder / "open_loop.png", paths, multistep, dt, split)
-    monitor_figure(folder / "monitor.png", checks, events, sigma, change_at)
+    monitor_figure(folder / "monitor.png", checks, events, monitor, change_at)
+    if operating is not None:  # benchmarks/monitor_detection/summary.csv
+        operating_figure(folder / "operating.png", operating)

@@ -159,12 +159,18 @@ def settings(
 def monitor_intro(cfg: Monitor) -> str:
     simulated = "the simulated log of a vehicle that changes part-way"
     source = simulated if cfg.source == "simulated" else cfg.source
+    rule = f"Above sigma = {cfg.sigma:g}"
+    if cfg.test == "cusum":
+        rule = (
+            f"When the CUSUM of ln(score / {cfg.cusum_reference:g}) over the checks exceeds "
+            f"{cfg.cusum_threshold:g} (`monitor.test: cusum`; it restarts at a swap)"
+        )
     return (
         f"The {cfg.model} model is checked every {cfg.check_every_s:g} s on the last "
         f"{cfg.window_s:g} s of {source}, received as a vehicle receives it. Its score is in "
         "units of its own validation error: the larger of the worst channel's one-step MSE "
         f"ratio and the ratio of the position error of {cfg.drift_s:g} s open-loop rollouts. "
-        f"Above sigma = {cfg.sigma:g} it is re-identified on the data received since the last "
+        f"{rule} it is re-identified on the data received since the last "
         f"time (at least {cfg.min_data_s:g} s), and swapped in only if it scores better on "
         f"the newest {cfg.holdout_s:g} s, which it did not train on."
     )

@@ -12,6 +12,7 @@ from auvid.errors import AuvidError
 from auvid.hpo.hpobench import median_differences, regrets
 from auvid.params import Monitor, Params
 from auvid.report.figures import figure_links
+from auvid.report.operating import section as operating_section
 from auvid.report.reading import (
     AGENT,
     GROUPS_NOTE,
@@ -66,6 +67,7 @@ def document(
     coefficients: pd.DataFrame,
     graybox_replay: pd.DataFrame,
     monitor: dict,
+    operating: dict | None,
     hpo: dict[str, pd.DataFrame] | None,
 ) -> list[str]:
     """REPORT.md's lines, section by section: Tables 4, 5 and (a field log) 6, the per-group and
@@ -81,6 +83,7 @@ def document(
     lines += accuracy_sections(details, multistep, split.short)
     lines += graybox_section(graybox, coefficients, graybox_replay)
     lines += monitor_section(params.monitor, monitor)
+    lines += operating_section(operating)
     lines += search_worth_section(hpo, search_run(details, best, baseline, search, field))
     lines += ["## Figures", "", *figure_links(field), ""]
     lines += ["## Settings of this run", ""]

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvid.report.figures import _figure
+from auvid.report.figures import save_figure
 from auvid.report.tables import markdown
 
 FAMILY_STYLE = {  # family: (label, colour, line)
@@ -41,7 +41,7 @@ def trial_figure(path: Path, name: str, traces: dict[str, dict[str, pd.DataFrame
         replay.legend(fontsize=7)
         fig.suptitle(name)
 
-    _figure(path, draw, size=(13.0, 4.2))
+    save_figure(path, draw, size=(13.0, 4.2))
 
 
 def heading_limits(measured: pd.DataFrame) -> tuple[float, float]:
