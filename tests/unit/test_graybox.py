@@ -82,6 +82,29 @@ def test_the_refit_scales_the_terms_a_change_acts_through():
     assert np.abs(shrunk - theta).max() < 0.5 * np.abs(refitted.coefficients - theta).max()
 
 
+def test_a_hybrid_on_the_graybox_refits_the_graybox_first():
+    rng = np.random.default_rng(1)
+    train, changed, groups = windows(3000, rng), windows(600, rng), ["linear", "thrust"]
+    family = GrayboxFamily(SCALER, DT, groups, [0.5, 0.1, 0.1])
+    theta = rng.normal(size=(len(term_names(groups)), 6)) * 1e-3
+    lost = theta.copy()
+    lost[[term_names(groups).index(name) for name in ("n|n|", "n*u")]] *= 0.7
+    span = SCALER.select(STATE_NAMES).span[VELOCITIES]
+    for data, truth in [(train, theta), (changed, lost)]:
+        data["targets"][:, VELOCITIES] = family.inputs(data["inputs"])[:, -1] @ truth / span
+    graybox = GrayboxFamily.fit(train, SCALER, DT, 8, groups, (0.5, 0.1), 0.0)
+    hybrid = HybridFamily.fit(train, SCALER, DT, 8, graybox=graybox)
+    model = hybrid.build(LSTMConfig(4, 4, 8, 8))
+    with torch.no_grad():  # the network adds nothing: the gray-box is the model
+        model.head.weight.zero_()
+        model.head.bias.zero_()
+    refitted = hybrid.refit(model, changed, 8, 0.0)
+    np.testing.assert_allclose(refitted.graybox.coefficients, lost, atol=1e-6)
+    np.testing.assert_allclose(hybrid.graybox.coefficients, theta, atol=1e-6)  # unmoved
+    predicted = predict_windows(model, refitted, changed)[:, VELOCITIES]
+    np.testing.assert_allclose(predicted, changed["targets"][:, VELOCITIES], atol=1e-5)
+
+
 def test_every_term_group_gives_its_named_terms():
     rng = np.random.default_rng(1)
     states, actuators = rng.normal(size=(5, 8)), rng.normal(size=(5, 3))
