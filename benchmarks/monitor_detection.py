@@ -79,7 +79,8 @@ def measure(scores: pd.DataFrame, rule: Monitor, rate: float, at: float) -> tupl
     delays = []
     for k, s in stats.items():
         if k[1] != "none":
-            t, before = logs[k]["t"].to_numpy(), s[logs[k]["t"].to_numpy() <= at]
+            t = logs[k]["t"].to_numpy()
+            before = s[t <= at]
             delay = first_alarm_after(t, s, level, at)
             row = {"split": k[0], "change": k[1], "seed": k[2], "delay_s": delay}
             delays.append(name | row | {"false_alarms": alarm_count(before, level)})

@@ -63,18 +63,27 @@ def test_the_fit_recovers_coefficients_that_generated_the_changes(sum_steps):
     assert (fitted.standard_errors < 1e-6).all()  # noise-free data: nothing left unexplained
 
 
-def test_the_refit_scales_the_terms_a_change_acts_through():
+GROUPS_REFIT = ["linear", "thrust"]
+
+
+def propeller_loss() -> tuple[dict, dict, np.ndarray, np.ndarray]:
+    """Noise-free training windows of a gray-box with coefficients theta, and windows of the
+    same vehicle after a fouled propeller (30 % less thrust, the drag u|u| as it was): lost."""
     rng = np.random.default_rng(1)
-    train, changed, groups = windows(3000, rng), windows(600, rng), ["linear", "thrust"]
-    family = GrayboxFamily(SCALER, DT, groups, [0.5, 0.1, 0.1])
-    theta = rng.normal(size=(len(term_names(groups)), 6)) * 1e-3
+    train, changed = windows(3000, rng), windows(600, rng)
+    family = GrayboxFamily(SCALER, DT, GROUPS_REFIT, [0.5, 0.1, 0.1])
+    theta = rng.normal(size=(len(term_names(GROUPS_REFIT)), 6)) * 1e-3
     lost = theta.copy()
-    propeller = [term_names(groups).index(name) for name in ("n|n|", "n*u")]
-    lost[propeller] *= 0.7  # a fouled propeller: 30 % less thrust, the drag u|u| as it was
+    lost[[term_names(GROUPS_REFIT).index(name) for name in ("n|n|", "n*u")]] *= 0.7
     span = SCALER.select(STATE_NAMES).span[VELOCITIES]
     for data, truth in [(train, theta), (changed, lost)]:
         data["targets"][:, VELOCITIES] = family.inputs(data["inputs"])[:, -1] @ truth / span
-    fitted = GrayboxFamily.fit(train, SCALER, DT, 8, groups, (0.5, 0.1), 0.0)
+    return train, changed, theta, lost
+
+
+def test_the_refit_scales_the_terms_a_change_acts_through():
+    train, changed, theta, lost = propeller_loss()
+    fitted = GrayboxFamily.fit(train, SCALER, DT, 8, GROUPS_REFIT, (0.5, 0.1), 0.0)
     refitted = fitted.refit(None, changed, 8, 0.0)
     np.testing.assert_allclose(refitted.coefficients, lost, atol=1e-6)
     np.testing.assert_allclose(fitted.coefficients, theta, atol=1e-6)  # a copy; the old unmoved
@@ -83,16 +92,8 @@ def test_the_refit_scales_the_terms_a_change_acts_through():
 
 
 def test_a_hybrid_on_the_graybox_refits_the_graybox_first():
-    rng = np.random.default_rng(1)
-    train, changed, groups = windows(3000, rng), windows(600, rng), ["linear", "thrust"]
-    family = GrayboxFamily(SCALER, DT, groups, [0.5, 0.1, 0.1])
-    theta = rng.normal(size=(len(term_names(groups)), 6)) * 1e-3
-    lost = theta.copy()
-    lost[[term_names(groups).index(name) for name in ("n|n|", "n*u")]] *= 0.7
-    span = SCALER.select(STATE_NAMES).span[VELOCITIES]
-    for data, truth in [(train, theta), (changed, lost)]:
-        data["targets"][:, VELOCITIES] = family.inputs(data["inputs"])[:, -1] @ truth / span
-    graybox = GrayboxFamily.fit(train, SCALER, DT, 8, groups, (0.5, 0.1), 0.0)
+    train, changed, theta, lost = propeller_loss()
+    graybox = GrayboxFamily.fit(train, SCALER, DT, 8, GROUPS_REFIT, (0.5, 0.1), 0.0)
     hybrid = HybridFamily.fit(train, SCALER, DT, 8, graybox=graybox)
     model = hybrid.build(LSTMConfig(4, 4, 8, 8))
     with torch.no_grad():  # the network adds nothing: the gray-box is the model

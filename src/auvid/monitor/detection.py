@@ -29,10 +29,10 @@ class Detector:
 
     def update(self, score: float) -> bool:
         """The statistic after this check's score (nan: unchanged), and whether it alarms."""
-        if self.cusum and not np.isnan(score):
-            self.statistic = max(0.0, self.statistic + np.log(score / self.reference))
-        elif not self.cusum:
+        if not self.cusum:
             self.statistic = score
+        elif not np.isnan(score):
+            self.statistic = max(0.0, self.statistic + np.log(score / self.reference))
         return bool(self.statistic > self.level)
 
     def reset(self) -> None:
