@@ -86,6 +86,7 @@ stages:
       - src/auvid/models/families.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
+      - src/auvid/models/library.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
       - src/auvid/models/ridge.py
@@ -143,6 +144,7 @@ stages:
       - src/auvid/models/families.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
+      - src/auvid/models/library.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
       - src/auvid/models/ridge.py
@@ -214,6 +216,7 @@ stages:
       - src/auvid/models/families.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
+      - src/auvid/models/library.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
       - src/auvid/models/ridge.py
@@ -270,6 +273,7 @@ stages:
       - src/auvid/models/families.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
+      - src/auvid/models/library.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
       - src/auvid/models/ridge.py
@@ -325,6 +329,7 @@ stages:
       - src/auvid/models/families.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
+      - src/auvid/models/library.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
       - src/auvid/models/ridge.py
@@ -432,6 +437,7 @@ stages:
       - src/auvid/models/families.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
+      - src/auvid/models/library.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
       - src/auvid/models/ridge.py
@@ -519,6 +525,7 @@ stages:
       - src/auvid/models/families.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
+      - src/auvid/models/library.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
       - src/auvid/models/ridge.py

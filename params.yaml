@@ -125,6 +125,8 @@ hybrid:                    # the physics-structured family (README "Model famili
 graybox:                   # the gray-box family from the equations of motion (docs/graybox.md)
   terms: [linear, coriolis, quadratic, crossflow, restoring, thrust, fins]  # term groups;
                            # its candidates: search.space.graybox
+  integration: trapezoidal  # euler | trapezoidal: the step's terms at its start, or the mean of
+                           # those at its start and end (README "Model families")
 
 monitor:                   # online check and re-identification (README "Monitoring")
   source: simulated        # simulated: data/raw/changed_recorded.csv | a log under data/external/
@@ -135,9 +137,9 @@ monitor:                   # online check and re-identification (README "Monitor
   test: threshold          # threshold | cusum: the alarm rule; both levels below are set for at
                            # most 0.05 false alarms per hour on 10 h of unchanged validation
                            # missions, the rule on validation delays (benchmarks/monitor_detection)
-  sigma: 3.58              # threshold: alarm above this multiple of the model's validation error
+  sigma: 3.39              # threshold: alarm above this multiple of the model's validation error
   cusum_reference: 3.0     # cusum: a score above this multiple adds evidence, one below removes it
-  cusum_threshold: 0.35    # cusum: alarm above this much evidence (a sum of log scores)
+  cusum_threshold: 0.26    # cusum: alarm above this much evidence (a sum of log scores)
   min_data_s: 40.0         # a re-identification trains on at least this many seconds
   holdout_s: 10.0          # the newest seconds, held back: the new model is kept if better there
   ridge_alpha: 0.1         # penalty of the closed-form refit (the hybrid's linear part, the

@@ -16,7 +16,8 @@ import pandas as pd
 from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import load_windows
 from auvid.evaluation.score import load_inputs, score
-from auvid.models.graybox import GROUPS, GrayboxFamily
+from auvid.models.graybox import GrayboxFamily
+from auvid.models.library import GROUPS
 from auvid.params import load_params
 
 
@@ -43,6 +44,7 @@ def main() -> None:
             lags,
             params.common.ridge_alpha,
             chosen["sum_steps"],
+            params.graybox.integration,
         )
         with warnings.catch_warnings():  # a rollout without thrust or fins diverges: inf, not noise
             warnings.simplefilter("ignore", RuntimeWarning)

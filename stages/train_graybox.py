@@ -66,6 +66,7 @@ def main(
         "propeller_lag_s": float(best["propeller_lag_s"]),
         "fin_lag_s": float(best["fin_lag_s"]),
         "sum_steps": family.sum_steps,
+        "integration": family.integration,
         f"val_position_error_m_at_{horizon}": float(best["val_position_error_m"]),
         "fit_seconds": fit_seconds,  # the slowest fit
         "candidates": len(candidates),
@@ -93,7 +94,8 @@ def main(
         metrics_file.write_text(json.dumps(headline(metrics, headline_keys), indent=2) + "\n")
         chosen = {"family": "graybox", "chosen_sum_steps": family.sum_steps}
         run_params = params.graybox.model_dump() | grid | options | chosen
-        scores = {k: v for k, v in metrics.items() if k != "sum_steps"}  # MLflow: numbers
+        words = ("sum_steps", "integration")  # MLflow: numbers only
+        scores = {k: v for k, v in metrics.items() if k not in words}
         span, tags = (started, time.time()), {"stage": "train_graybox"}
         log_training("train_graybox", run_params, {}, scores, [model_file], span, tags=tags)
     print(

@@ -170,6 +170,7 @@ class Hybrid(Section):
 
 class Graybox(Section):
     terms: Annotated[list[TermGroup], Field(min_length=1)]  # docs/graybox.md
+    integration: Literal["euler", "trapezoidal"]  # the form of the step (docs/graybox.md)
 
 
 class LstmSpace(Section):

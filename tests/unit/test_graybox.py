@@ -11,8 +11,9 @@ from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import FEATURE_NAMES
 from auvid.models.base import current_states
 from auvid.models.checkpoint import load_checkpoint, save_checkpoint
-from auvid.models.graybox import DOFS, GROUPS, VELOCITIES, GrayboxFamily, lagged, term_names, terms
+from auvid.models.graybox import VELOCITIES, GrayboxFamily
 from auvid.models.hybrid import HybridFamily
+from auvid.models.library import DOFS, GROUPS, advanced, lagged, term_names, terms
 from auvid.models.network import LSTMConfig
 from auvid.models.training import predict_windows
 from auvid.physics.implied import implied_coefficients
@@ -47,20 +48,51 @@ def windows(n: int, rng: np.random.Generator, length: int = 8) -> dict[str, np.n
     return {"inputs": inputs, "targets": np.zeros((n, 12), dtype=np.float32), "t": t}
 
 
+def library(family: GrayboxFamily, train: dict, ends: bool = False) -> np.ndarray:
+    """The terms at each window's last row; `ends`: with the next window's states (its last row
+    is the row after) and this window's actuators, the terms at the end of the step."""
+    inputs = family.inputs(train["inputs"])[:, -1]
+    states = np.roll(inputs[:, :8], -1, axis=0) if ends else inputs[:, :8]
+    return terms(states, inputs[:, 8:], family.groups)
+
+
 @pytest.mark.parametrize("sum_steps", [1, 5])
-def test_the_fit_recovers_coefficients_that_generated_the_changes(sum_steps):
+@pytest.mark.parametrize("integration", ["euler", "trapezoidal"])
+def test_the_fit_recovers_coefficients_that_generated_the_changes(sum_steps, integration):
     rng = np.random.default_rng(0)
     train, groups = windows(3000, rng), ["linear", "thrust", "fins", "restoring"]
     family = GrayboxFamily(SCALER, DT, groups, [0.5, 0.1, 0.1])
-    x = family.inputs(train["inputs"])[:, -1]
+    x = library(family, train)
+    if integration == "trapezoidal":  # the rows before the gap and the last: dropped
+        x = 0.5 * (x + library(family, train, ends=True))
     theta = rng.normal(size=(x.shape[1], 6)) * 1e-3
     span = SCALER.select(STATE_NAMES).span
     train["targets"][:, VELOCITIES] = (x @ theta + 2e-3) / span[VELOCITIES]
-    fitted = GrayboxFamily.fit(train, SCALER, DT, 8, groups, (0.5, 0.1), 0.0, sum_steps)
+    fitted = GrayboxFamily.fit(
+        train, SCALER, DT, 8, groups, (0.5, 0.1), 0.0, sum_steps, integration
+    )
     np.testing.assert_allclose(fitted.coefficients, theta, atol=1e-6)
     np.testing.assert_allclose(fitted.intercept, 2e-3, atol=1e-6)
     assert len(fitted.coefficient_table()) == 6 * (len(term_names(groups)) + 1)
     assert (fitted.standard_errors < 1e-6).all()  # noise-free data: nothing left unexplained
+
+
+def test_the_trapezoidal_step_solves_its_own_equation_in_numpy_and_torch():
+    rng = np.random.default_rng(3)
+    train, groups = windows(200, rng), list(GROUPS)
+    train["targets"] = rng.normal(scale=1e-3, size=(200, 12)).astype(np.float32)
+    family = GrayboxFamily.fit(train, SCALER, DT, 8, groups, integration="trapezoidal")
+    inputs = family.inputs(train["inputs"])[:, -1]
+    states, actuators = inputs[:, :8], inputs[:, 8:]
+    change = family.step(states, actuators)
+    end = terms(advanced(states, change, DT), actuators, groups)
+    mean = 0.5 * (terms(states, actuators, groups) + end)
+    implied = mean @ family.coefficients + family.intercept
+    start = terms(states, actuators, groups) @ family.coefficients + family.intercept
+    # the fixed point's iterations leave a small part of the step from its explicit start
+    assert np.abs(change - implied).max() < 0.02 * np.abs(change - start).max()
+    in_torch = family.step(torch.from_numpy(states), torch.from_numpy(actuators)).numpy()
+    np.testing.assert_allclose(in_torch, change, rtol=1e-12)
 
 
 GROUPS_REFIT = ["linear", "thrust"]
@@ -77,7 +109,7 @@ def propeller_loss() -> tuple[dict, dict, np.ndarray, np.ndarray]:
     lost[[term_names(GROUPS_REFIT).index(name) for name in ("n|n|", "n*u")]] *= 0.7
     span = SCALER.select(STATE_NAMES).span[VELOCITIES]
     for data, truth in [(train, theta), (changed, lost)]:
-        data["targets"][:, VELOCITIES] = family.inputs(data["inputs"])[:, -1] @ truth / span
+        data["targets"][:, VELOCITIES] = library(family, data) @ truth / span
     return train, changed, theta, lost
 
 

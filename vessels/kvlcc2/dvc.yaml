@@ -18,6 +18,7 @@ stages:
       - src/auvid/models/device.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
+      - src/auvid/models/library.py
       - src/auvid/models/network.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
@@ -60,6 +61,7 @@ stages:
       - src/auvid/models/device.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
+      - src/auvid/models/library.py
       - src/auvid/models/network.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py

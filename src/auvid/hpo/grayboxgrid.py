@@ -17,7 +17,8 @@ from auvid.evaluation.score import open_loop_errors
 from auvid.hpo.hpobench import optimizers, replay, summary
 from auvid.hpo.qlearning import AgentSettings, Grid
 from auvid.hpo.trials import DIVERGED_M
-from auvid.models.graybox import DOFS, Design, GrayboxFamily
+from auvid.models.graybox import Design, GrayboxFamily
+from auvid.models.library import DOFS
 
 REPLAY_AT = (5, 10, 20, 40)  # budgets (fits) of the replay's summary
 
@@ -38,15 +39,17 @@ def identify(
     grid: dict[str, list],
     groups: tuple[str, ...],
     alpha: float,
+    integration: str = "euler",
 ) -> Identified:
     """The gray-box kept on validation, beside every candidate's score.
 
     For each pair of lags of `grid` (propeller_lag_s x fin_lag_s) the terms are fitted at every
     K of grid["sum_steps"], and once more with each degree of freedom at the K whose val
     rollouts end with the smallest error in it (fast modes such as roll want few steps, slow
-    ones such as surge many). The candidate whose val rollouts (from `splits["val"]`, cut from
-    `val_log`) end nearest in position after `horizon` steps is kept (the first of equals; a
-    diverged rollout counts as the worst); test is never looked at."""
+    ones such as surge many), each in the step's form `integration`. The candidate whose val
+    rollouts (from `splits["val"]`, cut from `val_log`) end nearest in position after `horizon`
+    steps is kept (the first of equals; a diverged rollout counts as the worst); test is never
+    looked at."""
     train, val = splits["train"], splits["val"]
     time_step, rows, slowest = train["inputs"].shape[1], [], 0.0
     kept, kept_error = None, np.inf
@@ -57,7 +60,10 @@ def identify(
         mininterval=5,
     ):
         start = time.perf_counter()
-        design, velocity_errors = Design.of(train, scaler, dt, time_step, groups, lags), {}
+        design, velocity_errors = (
+            Design.of(train, scaler, dt, time_step, groups, lags, integration),
+            {},
+        )
         built = time.perf_counter() - start  # a fit is the design and its solve
         for steps in [*grid["sum_steps"], *per_dof]:
             if steps == "per dof":

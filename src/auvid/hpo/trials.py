@@ -57,17 +57,19 @@ class LstmTrials:
 
 
 class GrayboxTrials:
-    """The gray-box: (propeller_lag_s, fin_lag_s, sum_steps) fitted with `graybox.terms` and
-    `common.ridge_alpha`; the design is built once per pair of lags."""
+    """The gray-box: (propeller_lag_s, fin_lag_s, sum_steps) fitted with `graybox.terms`,
+    `graybox.integration` and `common.ridge_alpha`; the design is built once per pair of lags."""
 
     def __init__(self, params: Params, splits: dict, scaler: MinMaxScaler, state_dir: Path):
         options = GrayboxFamily.options(params)
         self.groups, self.alpha = options["groups"], options["alpha"]
+        self.integration = options["integration"]
         self.splits, self.scaler, self.dt = splits, scaler, params.prepare.dt
         self.designs: dict[tuple[float, float], Design] = {}
         context = {
             "seed": params.seed,  # a fit draws nothing; kept so that the key reads as the LSTM's
-            "family": {"kind": "graybox", "groups": list(self.groups), "alpha": self.alpha},
+            "family": {"kind": "graybox", "groups": list(self.groups), "alpha": self.alpha}
+            | {"integration": self.integration},
             "code": code_fingerprint("models/graybox"),
             "test": data_fingerprint(splits["test"]) if "test" in splits else None,
         }
@@ -80,7 +82,9 @@ class GrayboxTrials:
         if lags not in self.designs:
             train = self.splits["train"]
             length = train["inputs"].shape[1]
-            design = Design.of(train, self.scaler, self.dt, length, self.groups, lags)
+            design = Design.of(
+                train, self.scaler, self.dt, length, self.groups, lags, self.integration
+            )
             self.designs[lags] = design
         family = self.designs[lags].fit(self.alpha, config["sum_steps"])
         seconds = time.perf_counter() - start

@@ -7,7 +7,10 @@ M nu_dot + C(nu) nu + D(nu) nu + g(eta) = tau(actuators) is linear in its coeffi
 terms are known, and M^-1 mixes every term into every degree of freedom, so each of the six
 velocity changes regresses on the whole library. The actuators lag their commands (a spinning-up
 propeller, a fin servo): their positions are estimated by first-order lags of the commands over
-the window, with time constants picked on the validation windows.
+the window, with time constants picked on the validation windows. `integration` is the form of
+the step: `euler`, the terms at its start; `trapezoidal`, the mean of the terms at its start and
+at its end (the implicit step is solved by fixed-point iteration), which a fast mode such as roll
+(period 1.2 s, 12 steps) needs.
 """
 
 import copy
@@ -22,63 +25,10 @@ from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES
 from auvid.errors import AuvidError
 from auvid.models.base import Family
 from auvid.models.hybrid import VELOCITIES, body_changes
+from auvid.models.library import DOFS, GROUPS, advanced, lagged, term_names, terms
 
-DOFS = ("u", "v", "w", "p", "q", "r")
-PAIRS = [(a, b) for i, a in enumerate(DOFS) for b in DOFS[i:]]
-# term group -> the terms' names; every name is a product of the variables `terms` computes
-GROUPS = {
-    "linear": list(DOFS),  # linear damping, and the linear part of every force
-    "coriolis": [f"{a}*{b}" for a, b in PAIRS],  # rigid-body and added-mass Coriolis products
-    "quadratic": [f"|{a}|{a}" for a in DOFS],  # quadratic damping
-    "crossflow": ["|v|r", "|r|v", "|w|q", "|q|w"],  # cross-flow drag along the hull
-    "restoring": ["sin(theta)", "cos(theta)sin(phi)", "cos(theta)cos(phi)"],  # weight, buoyancy
-    "thrust": ["n|n|", "n*u", "u|u|"],  # K_T(J) rho n^2 D^4 with J = u (1 - w) / (n D)
-    "fins": ["u^2*delta_r", "u^2*delta_s", "u^2*delta_r^2", "u^2*delta_s^2", "v*u*delta_r"],
-}
-
-
-def lagged(commands: np.ndarray, dt: float, tau: np.ndarray) -> np.ndarray:
-    """Actuator positions (n, 3) over the step after command windows (n, T, 3) under first-order
-    lags of time constants `tau` (3,) s: the lag's state at the last row (started at the window's
-    first command, each row's command held over the step after it), then its mean over the next
-    step, when it moves towards the last command (the force acts over the whole step); tau 0:
-    the command. Numpy arrays or torch tensors (the hybrid trains on the gray-box through it)."""
-    tau = np.maximum(tau, 1e-9)
-    keep = np.exp(-dt / tau)
-    if isinstance(commands, torch.Tensor):
-        like = {"dtype": commands.dtype, "device": commands.device}
-        tau, keep = (torch.as_tensor(a, **like) for a in (tau, keep))
-    position = commands[:, 0]
-    for k in range(1, commands.shape[1]):
-        position = keep * position + (1 - keep) * commands[:, k - 1]
-    command = commands[:, -1]
-    return command + (position - command) * tau / dt * (1 - keep)
-
-
-def terms(states: np.ndarray, actuators: np.ndarray, groups: list[str]) -> np.ndarray:
-    """The library's regressors (n, terms) from physical states phi, theta, u..r (n, 8) and
-    actuator positions n (rev/s), delta_r, delta_s (n, 3), in the order of `term_names`; numpy
-    arrays or torch tensors."""
-    xp = torch if isinstance(states, torch.Tensor) else np
-    phi, theta = states[:, 0], states[:, 1]
-    nu = dict(zip(DOFS, states[:, 2:8].T, strict=True))
-    n, dr, ds = actuators.T
-    u = nu["u"]
-    columns = {
-        "linear": [nu[a] for a in DOFS],
-        "coriolis": [nu[a] * nu[b] for a, b in PAIRS],
-        "quadratic": [xp.abs(nu[a]) * nu[a] for a in DOFS],
-        "crossflow": [
-            xp.abs(nu["v"]) * nu["r"],
-            xp.abs(nu["r"]) * nu["v"],
-            xp.abs(nu["w"]) * nu["q"],
-            xp.abs(nu["q"]) * nu["w"],
-        ],
-        "restoring": [xp.sin(theta), xp.cos(theta) * xp.sin(phi), xp.cos(theta) * xp.cos(phi)],
-        "thrust": [n * xp.abs(n), n * u, u * xp.abs(u)],
-        "fins": [u * u * dr, u * u * ds, u * u * dr * dr, u * u * ds * ds, nu["v"] * u * dr],
-    }
-    return xp.stack([c for g in groups for c in columns[g]], 1)
+INTEGRATIONS = ("euler", "trapezoidal")
+ITERATIONS = 3  # of the trapezoidal step's fixed point: each shrinks its error about 4-fold
 
 
 def step_sums(values: np.ndarray, t: np.ndarray, dt: float, steps: int) -> np.ndarray:
@@ -115,15 +65,12 @@ def standardised_ridge(
     return coefficients, np.mean(offsets, axis=0), spread / scale[:, None]
 
 
-def term_names(groups: list[str]) -> list[str]:
-    return [name for g in groups for name in GROUPS[g]]
-
-
 class Design(NamedTuple):
-    """What a fit regresses, whatever K: the terms x (n, p) at the training windows' last rows,
-    the velocity changes y (n, 6), the windows' times, and the terms kept (a term equal to a
-    later one on every sample, u*u and |u|u while the vehicle only goes ahead, is left out, so
-    that its coefficient is not split between the two)."""
+    """What a fit regresses, whatever K: the terms x (n, p) of the training windows' steps (at
+    their last rows; trapezoidal: the mean of those and of the next rows, where a window's next
+    row is the next window's last), the velocity changes y (n, 6), the windows' times, and the
+    terms kept (a term equal to a later one on every sample, u*u and |u|u while the vehicle only
+    goes ahead, is left out, so that its coefficient is not split between the two)."""
 
     family: "GrayboxFamily"  # without coefficients: the settings the design was built with
     x: np.ndarray
@@ -132,18 +79,26 @@ class Design(NamedTuple):
     kept: list[int]
 
     @classmethod
-    def of(cls, train, scaler, dt, time_step, groups, lags_s) -> "Design":
-        family = GrayboxFamily(scaler, dt, list(groups), [lags_s[0], lags_s[1], lags_s[1]])
-        x = family.inputs(train["inputs"][:, -time_step:])[:, -1].astype(np.float64)
+    def of(cls, train, scaler, dt, time_step, groups, lags_s, integration="euler") -> "Design":
+        lags = [lags_s[0], lags_s[1], lags_s[1]]
+        family = GrayboxFamily(scaler, dt, list(groups), lags, integration=integration)
+        inputs = family.inputs(train["inputs"][:, -time_step:])[:, -1]
+        states, actuators = inputs[:, :8], inputs[:, 8:]
+        x, y, t = terms(states, actuators, family.groups), family.targets(train), train["t"]
+        if integration == "trapezoidal":
+            now = np.flatnonzero(np.isclose(np.diff(t), dt))
+            x = 0.5 * (x[now] + terms(states[now + 1], actuators[now], family.groups))
+            y, t = y[now], t[now]
         later = range(x.shape[1])
         kept = [i for i in later if not any(np.allclose(x[:, i], x[:, j]) for j in later[i + 1 :])]
-        return cls(family, x, family.targets(train), train["t"], kept)
+        return cls(family, x, y, t, kept)
 
     def fit(self, alpha: float, sum_steps: int | list[int]) -> "GrayboxFamily":
         """The family fitted on this design (see `GrayboxFamily.fit`)."""
         steps = [sum_steps] * len(DOFS) if isinstance(sum_steps, int) else list(sum_steps)
         base = self.family
-        family = GrayboxFamily(base.scaler, base.dt, base.groups, base.lags_s, sum_steps=steps)
+        family = copy.copy(base)
+        family.sum_steps = steps
         family.coefficients = np.zeros((self.x.shape[1], len(DOFS)))
         family.standard_errors = np.full_like(family.coefficients, np.nan)
         family.intercept, kept, dt = np.zeros(len(DOFS)), self.kept, base.dt
@@ -173,12 +128,15 @@ class GrayboxFamily(Family):
         intercept: np.ndarray | None = None,
         standard_errors: np.ndarray | None = None,
         sum_steps: list[int] | None = None,
+        integration: str = "euler",
     ):
         """`coefficients` (terms, 6): physical velocity change per step per unit of each term;
         `lags_s`: the time constants of the propeller and of both fins; `sum_steps`: the K each
-        degree of freedom was fitted with (a record)."""
+        degree of freedom was fitted with (a record); `integration`: one of INTEGRATIONS."""
         super().__init__(scaler, dt)
-        self.groups, self.lags_s = list(groups), list(lags_s)
+        if integration not in INTEGRATIONS:
+            raise AuvidError(f"graybox.integration: {integration!r}; choose one of {INTEGRATIONS}")
+        self.groups, self.lags_s, self.integration = list(groups), list(lags_s), integration
         self.sum_steps = list(sum_steps or [1] * len(DOFS))
         self.coefficients, self.intercept = coefficients, intercept
         self.standard_errors = standard_errors
@@ -196,19 +154,21 @@ class GrayboxFamily(Family):
         lags_s: tuple[float, float] = (1.0, 0.1),
         alpha: float = 1e-6,
         sum_steps: int | list[int] = 1,
+        integration: str = "euler",
     ) -> "GrayboxFamily":
         """Ridge least squares of the velocity changes on the terms (standardised, penalty
         `alpha` per sample), with the coefficients' standard errors; `lags_s`: (propeller, fins).
         `sum_steps` K > 1 (one for all, or one per degree of freedom): the change over K
         consecutive steps on the sum of the terms along them (still linear in the coefficients;
         the signal grows K-fold, the noise of the two end readings does not)."""
-        design = Design.of(train, scaler, dt, time_step, groups, lags_s)
+        design = Design.of(train, scaler, dt, time_step, groups, lags_s, integration)
         return design.fit(alpha, sum_steps)
 
     @classmethod
     def options(cls, params) -> dict:
         cfg = params.graybox
-        return {"groups": tuple(cfg.terms), "alpha": params.common.ridge_alpha}
+        alpha = params.common.ridge_alpha
+        return {"groups": tuple(cfg.terms), "alpha": alpha, "integration": cfg.integration}
 
     def build(self, config):
         raise AuvidError(
@@ -217,13 +177,13 @@ class GrayboxFamily(Family):
         )
 
     def inputs(self, windows: np.ndarray) -> np.ndarray:
-        """Normalised windows (n, T, 12) -> the terms at their last row (n, 1, terms)."""
+        """Normalised windows (n, T, 12) -> phi, theta, u..r at their last row and the actuator
+        positions over the step after it (n, 1, 11)."""
         physical = self.features.inverse(windows.astype(np.float64))
         commands = physical[..., 9:12] * np.array([1 / 60, 1.0, 1.0])  # n in rev/s
         actuators = lagged(commands, self.dt, np.asarray(self.lags_s))
-        return terms(physical[:, -1, :9][:, [0, 1, 3, 4, 5, 6, 7, 8]], actuators, self.groups)[
-            :, None
-        ]
+        states = physical[:, -1, [0, 1, 3, 4, 5, 6, 7, 8]]
+        return np.concatenate([states, actuators], axis=1)[:, None]
 
     def targets(self, windows: dict[str, np.ndarray]) -> np.ndarray:
         return windows["targets"][:, VELOCITIES].astype(np.float64) * self.span[VELOCITIES]
@@ -231,14 +191,30 @@ class GrayboxFamily(Family):
     def velocity_change(self, states, commands):
         """Physical velocity changes (n, 6) from phi, theta, u..r (n, 8) and the window's
         commands (n, T, 3), n in rev/s: numpy arrays or torch tensors (the hybrid's residual)."""
-        actuators = lagged(commands, self.dt, np.asarray(self.lags_s))
+        return self.step(states, lagged(commands, self.dt, np.asarray(self.lags_s)))
+
+    def step(self, states, actuators):
+        """Physical velocity changes (n, 6) over the step from phi, theta, u..r (n, 8) and the
+        actuator positions (n, 3): numpy arrays or torch tensors."""
         coefficients, intercept = self.coefficients, self.intercept
         if isinstance(states, torch.Tensor):
             like = {"dtype": states.dtype, "device": states.device}
             coefficients, intercept = (
                 torch.as_tensor(a, **like) for a in (coefficients, intercept)
             )
-        return terms(states, actuators, self.groups) @ coefficients + intercept
+        start = terms(states, actuators, self.groups)
+        change = start @ coefficients + intercept
+        if self.integration == "euler":
+            return change
+
+        def iterate(change):
+            end = terms(advanced(states, change, self.dt), actuators, self.groups)
+            return 0.5 * (start + end) @ coefficients + intercept
+
+        with torch.no_grad():  # a gradient through the last iteration only: the hybrid's is
+            for _ in range(ITERATIONS - 1):  # within the fixed point's contraction of exact
+                change = iterate(change)
+        return iterate(change)
 
     def refit(
         self, model: None, windows: dict[str, np.ndarray], time_step: int, alpha: float
@@ -251,7 +227,9 @@ class GrayboxFamily(Family):
         three numbers per degree of freedom are what the 20-40 s of a check can pin down,
         where a refit of every term follows the window's collinear terms anywhere."""
         lags = (self.lags_s[0], self.lags_s[1])
-        design = Design.of(windows, self.scaler, self.dt, time_step, self.groups, lags)
+        design = Design.of(
+            windows, self.scaler, self.dt, time_step, self.groups, lags, self.integration
+        )
         residual = design.y - (design.x @ self.coefficients + self.intercept)
         names = term_names(self.groups)
         scaled = [
@@ -269,8 +247,8 @@ class GrayboxFamily(Family):
         return family
 
     def regress(self, inputs: np.ndarray) -> np.ndarray:
-        """The identified model: physical velocity changes (n, 6) from the terms (n, 1, terms)."""
-        return inputs[:, -1] @ self.coefficients + self.intercept
+        """The identified model: physical velocity changes (n, 6) from `inputs` (n, 1, 11)."""
+        return self.step(inputs[:, -1, :8], inputs[:, -1, 8:])
 
     def changes(self, outputs: np.ndarray, states: np.ndarray) -> np.ndarray:
         return body_changes(np.asarray(outputs, dtype=np.float64), states, self.dt, self.span)
@@ -279,7 +257,7 @@ class GrayboxFamily(Family):
     def label(self) -> str:
         lags = f"lags {self.lags_s[0]:g} s (propeller), {self.lags_s[1]:g} s (fins)"
         sums = ", ".join(f"{d} {k}" for d, k in zip(DOFS, self.sum_steps, strict=True))
-        return f"{len(self.coefficients)} terms, {lags}, sums of K steps ({sums})"
+        return f"{len(self.coefficients)} terms, {self.integration}, {lags}, sums of K ({sums})"
 
     def coefficient_table(self) -> list[dict]:
         """One row per term and degree of freedom: value and standard error (physical units: the
@@ -304,16 +282,27 @@ class GrayboxFamily(Family):
             "intercept": self.intercept.tolist(),
             "standard_errors": self.standard_errors.tolist(),
             "sum_steps": self.sum_steps,
+            "integration": self.integration,
         }
 
     @classmethod
     def from_dict(cls, data: dict, scaler: MinMaxScaler) -> "GrayboxFamily":
         arrays = [np.asarray(data[k]) for k in ("coefficients", "intercept", "standard_errors")]
-        return cls(scaler, data["dt"], data["groups"], data["lags_s"], *arrays, data["sum_steps"])
+        integration = data.get("integration", "euler")  # checkpoints from before the choice
+        return cls(
+            scaler,
+            data["dt"],
+            data["groups"],
+            data["lags_s"],
+            *arrays,
+            data["sum_steps"],
+            integration,
+        )
 
     def settings(self) -> dict:
         return super().settings() | {
             "groups": self.groups,
             "lags_s": self.lags_s,
             "sum_steps": self.sum_steps,
+            "integration": self.integration,
         }

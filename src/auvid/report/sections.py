@@ -122,7 +122,8 @@ def graybox_section(graybox: dict, coefficients: pd.DataFrame, replayed: pd.Data
     lines = ["## The gray-box model's coefficients", ""]
     lines += [
         f"{graybox['terms']} terms of the equations of motion (docs/graybox.md), fitted by ridge "
-        f"least squares ({graybox['fit_seconds']:.2f} s a fit) for {graybox['candidates']} "
+        f"least squares ({graybox['fit_seconds']:.2f} s a fit), each step "
+        f"{graybox.get('integration', 'euler')}, for {graybox['candidates']} "
         "candidates of actuator lags and steps summed over; kept on the validation rollouts: "
         f"propeller {graybox['propeller_lag_s']:g} s, fins {graybox['fin_lag_s']:g} s, "
         f"K = {sums}. Each value is the change of the degree of freedom over one step per unit "

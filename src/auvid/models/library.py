@@ -1,0 +1,77 @@
+"""The gray-box family's library: the terms of a Fossen-type model of the vehicle by group
+(docs/graybox.md), the actuator positions from lagged commands, and roll and pitch over a step;
+numpy arrays or torch tensors alike (the hybrid trains on the gray-box through them)."""
+
+import numpy as np
+import torch
+
+DOFS = ("u", "v", "w", "p", "q", "r")
+PAIRS = [(a, b) for i, a in enumerate(DOFS) for b in DOFS[i:]]
+PAIR_ROWS, PAIR_COLUMNS = ([DOFS.index(pair[k]) for pair in PAIRS] for k in (0, 1))
+# term group -> the terms' names; every name is a product of the variables `terms` computes
+GROUPS = {
+    "linear": list(DOFS),  # linear damping, and the linear part of every force
+    "coriolis": [f"{a}*{b}" for a, b in PAIRS],  # rigid-body and added-mass Coriolis products
+    "quadratic": [f"|{a}|{a}" for a in DOFS],  # quadratic damping
+    "crossflow": ["|v|r", "|r|v", "|w|q", "|q|w"],  # cross-flow drag along the hull
+    "restoring": ["sin(theta)", "cos(theta)sin(phi)", "cos(theta)cos(phi)"],  # weight, buoyancy
+    "thrust": ["n|n|", "n*u", "u|u|"],  # K_T(J) rho n^2 D^4 with J = u (1 - w) / (n D)
+    "fins": ["u^2*delta_r", "u^2*delta_s", "u^2*delta_r^2", "u^2*delta_s^2", "v*u*delta_r"],
+}
+
+
+def lagged(commands: np.ndarray, dt: float, tau: np.ndarray) -> np.ndarray:
+    """Actuator positions (n, 3) over the step after command windows (n, T, 3) under first-order
+    lags of time constants `tau` (3,) s: the lag's state at the last row (started at the window's
+    first command, each row's command held over the step after it), then its mean over the next
+    step, when it moves towards the last command (the force acts over the whole step); tau 0:
+    the command. Numpy arrays or torch tensors (the hybrid trains on the gray-box through it)."""
+    tau = np.maximum(tau, 1e-9)
+    keep = np.exp(-dt / tau)
+    if isinstance(commands, torch.Tensor):
+        like = {"dtype": commands.dtype, "device": commands.device}
+        tau, keep = (torch.as_tensor(a, **like) for a in (tau, keep))
+    position = commands[:, 0]
+    for k in range(1, commands.shape[1]):
+        position = keep * position + (1 - keep) * commands[:, k - 1]
+    command = commands[:, -1]
+    return command + (position - command) * tau / dt * (1 - keep)
+
+
+def terms(states: np.ndarray, actuators: np.ndarray, groups: list[str]) -> np.ndarray:
+    """The library's regressors (n, terms) from physical states phi, theta, u..r (n, 8) and
+    actuator positions n (rev/s), delta_r, delta_s (n, 3), in the order of `term_names`; numpy
+    arrays or torch tensors. Whole groups at once: the hybrid's training evaluates them at every
+    step of its rollouts."""
+    xp = torch if isinstance(states, torch.Tensor) else np
+    phi, theta, nu = states[:, 0], states[:, 1], states[:, 2:8]
+    n, dr, ds = actuators[:, 0], actuators[:, 1], actuators[:, 2]
+    u, v, u2 = nu[:, 0], nu[:, 1], nu[:, 0] * nu[:, 0]
+    columns = {
+        "linear": lambda: nu,
+        "coriolis": lambda: nu[:, PAIR_ROWS] * nu[:, PAIR_COLUMNS],
+        "quadratic": lambda: xp.abs(nu) * nu,
+        "crossflow": lambda: xp.abs(nu[:, [1, 5, 2, 4]]) * nu[:, [5, 1, 4, 2]],  # |v|r |r|v ...
+        "restoring": lambda: xp.stack(
+            [xp.sin(theta), xp.cos(theta) * xp.sin(phi), xp.cos(theta) * xp.cos(phi)], 1
+        ),
+        "thrust": lambda: xp.stack([n * xp.abs(n), n * u, u * xp.abs(u)], 1),
+        "fins": lambda: xp.stack([u2 * dr, u2 * ds, u2 * dr * dr, u2 * ds * ds, v * u * dr], 1),
+    }
+    return xp.concatenate([columns[g]() for g in groups], 1)
+
+
+def advanced(states: np.ndarray, change: np.ndarray, dt: float) -> np.ndarray:
+    """phi, theta, u..r (n, 8) after one step of velocity change `change` (n, 6): roll and pitch
+    by their Euler rates at the step's mean rates; numpy arrays or torch tensors."""
+    xp = torch if isinstance(states, torch.Tensor) else np
+    phi, theta = states[:, 0], states[:, 1]
+    velocities = states[:, 2:] + change
+    p, q, r = (states[:, 5:] + 0.5 * change[:, 3:]).T
+    roll = phi + (p + (q * xp.sin(phi) + r * xp.cos(phi)) * xp.tan(theta)) * dt
+    pitch = theta + (q * xp.cos(phi) - r * xp.sin(phi)) * dt
+    return xp.concatenate([xp.stack([roll, pitch], 1), velocities], 1)
+
+
+def term_names(groups: list[str]) -> list[str]:
+    return [name for g in groups for name in GROUPS[g]]
