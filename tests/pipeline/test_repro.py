@@ -111,5 +111,5 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     best = json.loads((project / "reports/search/best.json").read_text())
     assert best["family"] == "graybox" and "sum_steps" in best["configuration"]
     details = json.loads((project / "reports/evaluate/details.json").read_text())
-    assert "terms, lags" in details["optimized"]["configuration"]  # the gray-box's label
+    assert "terms, trapezoidal, lags" in details["optimized"]["configuration"]  # gray-box label
     assert "## Table 5." in (project / "reports/REPORT.md").read_text()
