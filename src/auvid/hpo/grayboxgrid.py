@@ -39,7 +39,7 @@ def identify(
     grid: dict[str, list],
     groups: tuple[str, ...],
     alpha: float,
-    integration: str = "euler",
+    integration: str,
 ) -> Identified:
     """The gray-box kept on validation, beside every candidate's score.
 
@@ -60,10 +60,8 @@ def identify(
         mininterval=5,
     ):
         start = time.perf_counter()
-        design, velocity_errors = (
-            Design.of(train, scaler, dt, time_step, groups, lags, integration),
-            {},
-        )
+        design = Design.of(train, scaler, dt, time_step, groups, lags, integration)
+        velocity_errors = {}
         built = time.perf_counter() - start  # a fit is the design and its solve
         for steps in [*grid["sum_steps"], *per_dof]:
             if steps == "per dof":
