@@ -186,6 +186,9 @@ stages:
       - reports/search/episodes.csv:
           cache: false
           persist: true
+      - reports/search/records.json:
+          cache: false
+          persist: true
     metrics:
       - reports/search/metrics.json:
           cache: false

@@ -114,7 +114,7 @@ search:
 hybrid:                    # the physics-structured family (README "Model families")
   config: search           # search: the configuration the search found | [N_n1, N_n2, N_b, N_ts]
   epochs: 20               # its own (learning rate and device from `train`)
-  patience: 5              # stop after this many epochs without a better val loss, keep the best
+  patience: 3              # stop after this many epochs without a better val loss, keep the best
   rollout_steps: 10        # K of the multi-step training loss (1: the one-step loss); 10 of
                            # {1, 5, 10} on the val split: benchmarks/hybrid_rollout_steps.json
   residual: graybox        # the base the network corrects: graybox (models/graybox.pt) |

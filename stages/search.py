@@ -31,6 +31,7 @@ from auvid.params import load_params
 
 TABLES = ["trials.csv", "episodes.csv", "losses.csv", "q_table.csv", "best.json", "summary.json"]
 HEADLINE = ["best_val_mse", "configurations", "trained", "cached", "search_seconds"]
+RECORDS = "records.json"
 
 
 def interrupt(signum: int, frame: object) -> None:
@@ -49,7 +50,8 @@ def main(
     signal.signal(signal.SIGTERM, interrupt)
     splits = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in ("train", "val", "test")}
     val_log = pd.read_csv(Path(prepared_dir) / "ident.csv")
-    outcome = run_search(params, splits, MinMaxScaler.load(scaler_path), val_log)
+    records = Path(out_dir) / RECORDS
+    outcome = run_search(params, splits, MinMaxScaler.load(scaler_path), val_log, None, records)
 
     agent = outcome.agent
     best = outcome.trials[agent.best]
@@ -71,6 +73,7 @@ def main(
         "configurations": agent.evaluations,
         "trained": sources.count("trained"),
         "cached": sources.count("cached"),
+        "restored": sources.count("restored"),
         "revisits": sources.count("revisit"),
         "steps": agent.steps,
         "episodes": agent.episode,
@@ -78,7 +81,7 @@ def main(
         "search_seconds": outcome.seconds,
     }
 
-    names = [*TABLES, "metrics.json"]
+    names = [*TABLES, "metrics.json", RECORDS]
     with staged_files(model_path, *(Path(out_dir) / name for name in names)) as staged:
         model_file, files = staged[0], dict(zip(names, staged[1:], strict=True))
         shutil.copyfile(outcome.cache.model_path(best.config), model_file)
@@ -89,11 +92,15 @@ def main(
         files["best.json"].write_text(json.dumps(summary, indent=2) + "\n")
         files["summary.json"].write_text(json.dumps(metrics, indent=2) + "\n")
         files["metrics.json"].write_text(json.dumps(headline(metrics, HEADLINE), indent=2) + "\n")
+        kept = [outcome.cache.record(t) for t in outcome.trials.values()]
+        kept.sort(key=lambda record: record["key"])
+        files[RECORDS].write_text(json.dumps(kept, indent=1) + "\n")
     finish(outcome, [Path(out_dir) / name for name in TABLES], Path(model_path))
     print(
         f"search: {agent.evaluations} configurations in {agent.episode} episodes and "
         f"{agent.steps} steps ({outcome.trained_now} trained now, {metrics['cached']} from the "
-        f"cache, {metrics['revisits']} revisits), {outcome.seconds:.0f} s; best "
+        f"cache, {metrics['restored']} from {RECORDS}, {metrics['revisits']} revisits), "
+        f"{outcome.seconds:.0f} s; best "
         f"{params.search.family} {summary['label']} {params.search.objective} "
         f"{summary['score']:.3g} (val MSE {best.metrics['val_mse']:.3g}) -> {model_path}"
     )

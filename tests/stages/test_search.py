@@ -238,3 +238,39 @@ def test_the_trial_key_covers_test_split_threads_and_family(built, monkeypatch):
     assert key(family=penalties[0]) != key(family=penalties[1])
     monkeypatch.setenv("OMP_NUM_THREADS", "3")
     assert key() == key(threads=3) and torch.get_num_threads() != 3  # no side effect
+
+
+def test_committed_records_stand_in_for_the_trainings_of_a_fresh_clone(
+    built, mlflow_store, monkeypatch, tmp_path
+):
+    assert run_stage(search.main, *ARGS) == 0
+    first, weights = trials(built), torch.load(built / "models/best.pt")["state_dict"]
+    records = json.loads((built / "reports/search/records.json").read_text())
+    assert len(records) == 5 and all(len(r["key"]) == 20 for r in records)
+    # A fresh clone: the committed reports (records.json among them), no cache, no model.
+    monkeypatch.setenv("AUVID_STATE", str(tmp_path / "fresh_state"))
+    (built / "models/best.pt").unlink()
+    train_model, calls = auvid.hpo.trials.train_model, []
+    monkeypatch.setattr(
+        auvid.hpo.trials, "train_model", lambda *a, **k: calls.append(1) or train_model(*a, **k)
+    )
+    assert run_stage(search.main, *ARGS) == 0
+    again = trials(built)
+    assert len(calls) == 1  # only the best configuration, for its model
+    assert set(again["source"]) == {"restored", "revisit"}
+    assert again.drop(columns=["source", "run_id"]).equals(first.drop(columns=["source", "run_id"]))
+    rebuilt = torch.load(built / "models/best.pt")["state_dict"]
+    assert all(torch.equal(rebuilt[k], weights[k]) for k in weights)
+    restored = [r for r in runs(mlflow_store) if r.data.tags.get("source") == "restored"]
+    assert len(restored) == 5 and all("val_mse" in r.data.metrics for r in restored)
+
+    (built / "reports/search/records.json").write_text('[{"config": 1}]')
+    assert run_stage(search.main, *ARGS) == 1  # a broken file is named, with the fix
+
+
+def test_records_of_other_settings_are_not_used(built, mlflow_store, monkeypatch, tmp_path):
+    assert run_stage(search.main, *ARGS) == 0
+    monkeypatch.setenv("AUVID_STATE", str(tmp_path / "fresh_state"))
+    write_params(built / "params.yaml", **{"seed": 7})
+    assert run_stage(search.main, *ARGS) == 0
+    assert set(trials(built)["source"]) == {"trained", "revisit"}

@@ -13,7 +13,7 @@ import contextlib
 import json
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -22,12 +22,12 @@ from tqdm import tqdm
 
 from auvid.data.scaling import MinMaxScaler
 from auvid.errors import AuvidError
-from auvid.hpo.qlearning import AgentSettings, Grid, QSearch, Step, run
+from auvid.hpo.qlearning import AgentSettings, Grid, QSearch, Step, config_label, run
 from auvid.hpo.trialcache import Trial, TrialCache, digest, state_folder
 from auvid.hpo.trials import TRIALS, objective
 from auvid.outputs import write_json
 from auvid.params import Params, Search
-from auvid.tracking import add_artifacts, close_parent, log_step, open_parent
+from auvid.tracking import add_artifacts, close_parent, log_step, log_training, open_parent
 
 
 @dataclass
@@ -65,14 +65,17 @@ def run_search(
     scaler: MinMaxScaler,
     val_log: pd.DataFrame | None = None,
     state_dir: Path | None = None,
+    records: Path | None = None,
 ) -> SearchOutcome:
     """Run (or resume) the search of `params` on the train/val windows until its budget is spent.
     `val_log`: the log the val windows were cut from (for `search.objective: position`); a
-    `test` split, when given, is scored on every training's MLflow run (never by the search)."""
+    `test` split, when given, is scored on every training's MLflow run (never by the search).
+    `records`: a file of committed trial records standing in for trainings (`TrialCache.adopt`)."""
     search = params.search
     state_dir = Path(state_dir or state_folder())
     trainer = TRIALS[search.family](params, splits, scaler, state_dir)
     cache = trainer.cache
+    cache.adopt(records)
     key = digest({"search": search.model_dump(), **cache.context})
     checkpoint = state_dir / "searches" / f"{key}.json"
 
@@ -83,6 +86,7 @@ def run_search(
     if saved:
         agent.load_state_dict(saved["agent"])
     trials = {state: _cached(cache, grid, state, checkpoint) for state in agent.mse}
+    restored: set[int] = set()  # configurations this execution took from the records
     run_params = {"seed": params.seed} | _flatten(search.model_dump())
     parent = open_parent("search", run_params, saved and saved["parent_run_id"])
     budget = min(search.max_trainings, grid.size)
@@ -91,12 +95,15 @@ def run_search(
     horizon = max(params.common.horizons)
 
     def score(state: int) -> float:
-        """The objective of a configuration: from the cache, or trained (and logged)."""
+        """The objective of a configuration: cached, restored from a record, or trained."""
         nonlocal trained_now
-        config = grid.config(state)
-        trial = cache.get(config)
-        if trial is None:
-            tags = {"episode": str(agent.episode), "step": str(agent.step), "stage": "search"}
+        config, needs_model = grid.config(state), search.objective != "mse"
+        tags = {"episode": str(agent.episode), "step": str(agent.step), "stage": "search"}
+        trial, record = cache.get(config), cache.records.get(cache.entry(config).name)
+        if trial is None and record is not None and not needs_model:
+            trial = restore(cache, record, tags, parent)
+            restored.add(state)
+        if trial is None or (needs_model and not cache.has_model(config)):
             trial = trainer.train(config, tags, parent, bar.set_postfix_str)
             trained_now += 1
         trials[state] = trial
@@ -105,6 +112,8 @@ def run_search(
     def record(step: Step) -> None:
         """A row of trials.csv, the parent's step metrics, and the checkpoint."""
         rows.append(trial_row(agent, step, trials[step.next_state], parent))
+        if step.new and step.next_state in restored:
+            rows[-1]["source"] = "restored"
         log_step(parent, len(rows) - 1, {"reward": step.reward, "best_score": step.best_mse})
         seconds = earlier + time.perf_counter() - start
         saved = {"parent_run_id": parent, "agent": agent.state_dict(), "rows": rows}
@@ -114,6 +123,9 @@ def run_search(
 
     try:
         run(agent, score, record)  # ask and tell; revisited configurations cost nothing
+        if not cache.has_model(grid.config(agent.best)):  # a record's: trained again, checked
+            trials[agent.best] = train_again(trainer, trials[agent.best], parent, bar)
+            trained_now += 1
     except BaseException as exc:  # Ctrl-C, a kill signal Python sees, or an error
         bar.close()
         with contextlib.suppress(AuvidError):  # keep the first error, not the store's
@@ -135,6 +147,41 @@ def finish(outcome: SearchOutcome, artifacts: list[Path], model: Path) -> None:
     add_artifacts(outcome.trials[outcome.agent.best].run_id, [model])
     close_parent(outcome.parent_run_id, artifacts + [model])
     outcome.checkpoint.unlink(missing_ok=True)
+
+
+def restore(cache: TrialCache, record: Trial, tags: dict[str, str], parent: str) -> Trial:
+    """A committed record into the cache (without a model) and into MLflow: a run under this
+    search that holds its losses and scores, tagged `source: restored`."""
+    now = time.time()
+    series = {"train_loss": record.train_loss, "val_loss": record.val_loss}
+    run_id = log_training(
+        config_label(record.config),
+        record.config | cache.context,
+        {k: v for k, v in series.items() if v},
+        record.scores | {"train_seconds": record.seconds, "best_epoch": record.best_epoch},
+        [],
+        (now - record.seconds, now),
+        tags=tags | {"source": "restored"},
+        parent_run_id=parent,
+    )
+    trial = replace(record, run_id=run_id)
+    cache.put(record.config, trial)
+    return trial
+
+
+def train_again(trainer, record: Trial, parent: str, bar: tqdm) -> Trial:
+    """The configuration of a committed record trained here (for its model); a line says so
+    when it scores otherwise than its record (another machine's arithmetic)."""
+    trial = trainer.train(record.config, {"stage": "search"}, parent, bar.set_postfix_str)
+    old, new = record.metrics["val_mse"], trial.metrics["val_mse"]
+    if not np.isclose(old, new, rtol=1e-9, atol=0):
+        print(
+            f"search: {config_label(record.config)}'s committed record has val MSE {old:.6g}, "
+            f"its training here {new:.6g}: the records come from another machine; delete "
+            "reports/search/records.json to train every configuration here",
+            file=sys.stderr,
+        )
+    return trial
 
 
 def _cached(cache: TrialCache, grid: Grid, state: int, checkpoint: Path) -> Trial:

@@ -5,6 +5,11 @@ it.
 
 An entry is `<folder>/<key>/`: `model.pt` (the checkpoint) and `trial.json` (losses, metrics and
 the MLflow run that trained it), written last, so that an entry cut short by a kill is retrained.
+
+Committed records (`TrialCache.records`, the search's `records.json`): the trials of an earlier
+search, each with its key. One whose key is this cache's for its configuration stands in for a
+training the cache lacks (a fresh clone): its scores are used, its model is trained again when
+one is needed (the best configuration's, an objective that rolls the model out).
 """
 
 import hashlib
@@ -16,6 +21,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from auvid.errors import AuvidError
 from auvid.evaluation.metrics import error_metrics
 from auvid.evaluation.onestep import split_scores
 from auvid.models import device
@@ -80,6 +86,7 @@ class TrialCache:
         result or what it stores (epochs, learning rate, patience, seed, device type, threads,
         family, code, the test split it is scored on)."""
         self.folder, self.context = Path(folder), {"data": fingerprint, **settings}
+        self.records: dict[str, Trial] = {}  # committed records by key (`adopt`)
 
     def entry(self, config: LSTMConfig | dict) -> Path:
         """A configuration's folder: an LSTMConfig, or any family's configuration as a dict."""
@@ -101,6 +108,31 @@ class TrialCache:
         data = json.loads(path.read_text())
         data.pop("context")  # written for a reader of the cache
         return Trial(**data)
+
+    def has_model(self, config: LSTMConfig | dict) -> bool:
+        return (self.entry(config) / "model.pt").exists()
+
+    def adopt(self, path: Path | None) -> int:
+        """Keep the committed records at `path` (a list of `record`s; none if it is None or does
+        not exist) whose key is this cache's for their configuration: those of the same data,
+        settings, seed and code. Returns how many."""
+        try:
+            records = json.loads(path.read_text()) if path and path.exists() else []
+            for data in records:
+                data = dict(data)
+                key = data.pop("key")
+                if self.entry(data["config"]).name == key:
+                    self.records[key] = Trial(**data)
+        except (ValueError, TypeError, KeyError) as exc:
+            raise AuvidError(
+                f"{path}: not a list of trial records ({exc!r}); delete it (the search then "
+                "trains what its trial cache lacks)"
+            ) from None
+        return len(self.records)
+
+    def record(self, trial: Trial) -> dict:
+        """A trial as a committed record: the trial and its key."""
+        return asdict(trial) | {"key": self.entry(trial.config).name}
 
     def model_path(self, config: LSTMConfig | dict) -> Path:
         """Where the checkpoint of `config` goes (write it before `put`)."""

@@ -133,7 +133,8 @@ def settings(
         f"search: actions `{params.search.actions}`, start `{params.search.start}`, "
         f"{params.search.steps_per_episode} steps per episode, budget "
         f"{params.search.max_trainings} trainings; {search['trained']} trained, "
-        f"{search['cached']} from the trial cache, {search['revisits']} revisits; "
+        f"{search['cached']} from the trial cache, {search.get('restored', 0)} from its "
+        f"committed records, {search['revisits']} revisits; "
         f"{search['search_seconds']:.0f} s",
         f"optimised network {details['optimized']['configuration']}",
         f"hybrid {details['hybrid']['configuration']}: {params.hybrid.epochs} epochs at most "
