@@ -241,7 +241,7 @@ def test_the_trial_key_covers_test_split_threads_and_family(built, monkeypatch):
 
 
 def test_committed_records_stand_in_for_the_trainings_of_a_fresh_clone(
-    built, mlflow_store, monkeypatch, tmp_path
+    built, mlflow_store, monkeypatch, tmp_path, capsys
 ):
     assert run_stage(search.main, *ARGS) == 0
     first, weights = trials(built), torch.load(built / "models/best.pt")["state_dict"]
@@ -264,8 +264,18 @@ def test_committed_records_stand_in_for_the_trainings_of_a_fresh_clone(
     restored = [r for r in runs(mlflow_store) if r.data.tags.get("source") == "restored"]
     assert len(restored) == 5 and all("val_mse" in r.data.metrics for r in restored)
 
+    # Records of another machine's arithmetic: the best trained again here says so.
+    for record in records:
+        record["metrics"]["val_mse"] *= 1.001
+    (built / "reports/search/records.json").write_text(json.dumps(records))
+    monkeypatch.setenv("AUVID_STATE", str(tmp_path / "another_state"))
+    capsys.readouterr()
+    assert run_stage(search.main, *ARGS) == 0
+    assert "committed record has val MSE" in capsys.readouterr().err
+
     (built / "reports/search/records.json").write_text('[{"config": 1}]')
     assert run_stage(search.main, *ARGS) == 1  # a broken file is named, with the fix
+    assert "records.json: not a list of trial records" in capsys.readouterr().err
 
 
 def test_records_of_other_settings_are_not_used(built, mlflow_store, monkeypatch, tmp_path):

@@ -24,7 +24,7 @@ from auvid.data.scaling import MinMaxScaler
 from auvid.errors import AuvidError
 from auvid.hpo.qlearning import AgentSettings, Grid, QSearch, Step, config_label, run
 from auvid.hpo.trialcache import Trial, TrialCache, digest, state_folder
-from auvid.hpo.trials import TRIALS, objective
+from auvid.hpo.trials import TRIALS, GrayboxTrials, LstmTrials, objective
 from auvid.outputs import write_json
 from auvid.params import Params, Search
 from auvid.tracking import add_artifacts, close_parent, log_step, log_training, open_parent
@@ -169,7 +169,9 @@ def restore(cache: TrialCache, record: Trial, tags: dict[str, str], parent: str)
     return trial
 
 
-def train_again(trainer, record: Trial, parent: str, bar: tqdm) -> Trial:
+def train_again(
+    trainer: LstmTrials | GrayboxTrials, record: Trial, parent: str, bar: tqdm
+) -> Trial:
     """The configuration of a committed record trained here (for its model); a line says so
     when it scores otherwise than its record (another machine's arithmetic)."""
     trial = trainer.train(record.config, {"stage": "search"}, parent, bar.set_postfix_str)
@@ -178,7 +180,7 @@ def train_again(trainer, record: Trial, parent: str, bar: tqdm) -> Trial:
         print(
             f"search: {config_label(record.config)}'s committed record has val MSE {old:.6g}, "
             f"its training here {new:.6g}: the records come from another machine; delete "
-            "reports/search/records.json to train every configuration here",
+            f"{trainer.cache.records_path} to train every configuration here",
             file=sys.stderr,
         )
     return trial

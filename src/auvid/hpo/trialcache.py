@@ -87,6 +87,7 @@ class TrialCache:
         family, code, the test split it is scored on)."""
         self.folder, self.context = Path(folder), {"data": fingerprint, **settings}
         self.records: dict[str, Trial] = {}  # committed records by key (`adopt`)
+        self.records_path: Path | None = None  # the file they came from
 
     def entry(self, config: LSTMConfig | dict) -> Path:
         """A configuration's folder: an LSTMConfig, or any family's configuration as a dict."""
@@ -116,6 +117,7 @@ class TrialCache:
         """Keep the committed records at `path` (a list of `record`s; none if it is None or does
         not exist) whose key is this cache's for their configuration: those of the same data,
         settings, seed and code. Returns how many."""
+        self.records_path = path
         try:
             records = json.loads(path.read_text()) if path and path.exists() else []
             for data in records:
