@@ -35,13 +35,15 @@ def main(params_path: str, out_dir: str) -> None:
         libraries.insert(0, ["linear"])
     rows, fitted = [], []
     grid = params.graybox
-    for groups, alpha, offsets in product(libraries, grid.ridge_alpha, grid.trial_offsets):
+    candidates = product(libraries, grid.ridge_alpha, grid.trial_offsets, grid.sum_steps)
+    for groups, alpha, offsets, sum_steps in candidates:
         started = time.perf_counter()
-        model = Graybox.fit(ident, groups, alpha, offsets)
+        model = Graybox.fit(ident, groups, alpha, offsets, sum_steps)
         seconds = time.perf_counter() - started
         scores = pd.DataFrame([trial_scores(t.table, simulate(model, t)) for t in val])
         rows.append(
             {"terms": "+".join(groups), "ridge_alpha": alpha, "trial_offsets": offsets}
+            | {"sum_steps": sum_steps}
             | {"fit_seconds": seconds}
             | scores[["heading_rmse_deg", "track_rmse_m"]].mean().to_dict()
         )

@@ -31,6 +31,7 @@ class Graybox(Section):
     terms: Annotated[list[Library], Field(min_length=1)]  # candidate libraries
     ridge_alpha: Annotated[list[Annotated[float, Field(ge=0)]], Field(min_length=1)]
     trial_offsets: Annotated[list[bool], Field(min_length=1)]  # an intercept per ident trial
+    sum_steps: Annotated[list[Annotated[int, Field(ge=1)]], Field(min_length=1)]  # K rows
 
 
 class Lstm(Section):

@@ -41,7 +41,7 @@ def vessel(tmp_path, monkeypatch):
     raw = yaml.safe_load((REPO / "vessels/kvlcc2/params.yaml").read_text())
     raw["runs"] = [{"path": short_copy(n, folder), "role": r} for n, r in TRIALS.items()]
     raw["graybox"] = {"terms": [["linear", "second"]], "ridge_alpha": [1e-6]}
-    raw["graybox"]["trial_offsets"] = [False, True]
+    raw["graybox"] |= {"trial_offsets": [False, True], "sum_steps": [1, 20]}
     raw["lstm"] = {"config": [8, 8, 64, 5], "epochs": 1, "learning_rate": 0.001}
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(raw))
     return tmp_path

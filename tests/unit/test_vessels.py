@@ -30,7 +30,8 @@ def zigzag_trial(seconds: float = 120.0, dt: float = 0.05) -> pd.DataFrame:
     )
 
 
-def test_the_graybox_recovers_a_model_inside_its_library_from_noise_free_trials():
+@pytest.mark.parametrize("sum_steps", [1, 5])
+def test_the_graybox_recovers_a_model_inside_its_library_from_noise_free_trials(sum_steps):
     groups = list(GROUPS)
     rng = np.random.default_rng(0)
     n_terms = sum(len(GROUPS[g]) for g in groups)
@@ -44,7 +45,8 @@ def test_the_graybox_recovers_a_model_inside_its_library_from_noise_free_trials(
         table = zigzag_trial(seconds)
         simulated = simulate(truth, Trial("z", "ident", table))
         trials.append(Trial("z", "ident", table.assign(**{c: simulated[c] for c in simulated})))
-    fitted = Graybox.fit(trials, groups, alpha=0.0)
+    fitted = Graybox.fit(trials, groups, alpha=0.0, sum_steps=sum_steps)
+    assert fitted.sum_steps == Graybox.from_dict(fitted.to_dict()).sum_steps == sum_steps
     # each coefficient times its term's spread: the cubic terms of small v, r are tiny, so their
     # coefficients are only as well determined as the rates they add
     spread = terms(one_step_pairs(trials)[0][:, -1], groups).std(axis=0)[:, None]

@@ -28,6 +28,8 @@ graybox:                   # the manoeuvring model from the equations of motion 
   trial_offsets: [false, true]  # true: every ident trial its own intercept (its own asymmetry:
                            # the neutral rudder angle differs from trial to trial); a held-out
                            # trial gets their mean
+  sum_steps: [1, 5, 20, 40, 80]  # K: each rate fitted as its mean over K rows (20 Hz) on the
+                           # mean terms over them; 1 is the one-step change
 lstm:                      # the paper's network on the ship's channels
   config: [50, 50, 64, 10] # (N_n1, N_n2, N_b, N_ts)
   epochs: 10

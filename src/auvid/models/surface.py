@@ -3,8 +3,9 @@ surge u, sway v and yaw r from (u, v, r, rudder delta, propeller n), simulated o
 whole trial from its first state with the measured rudder and propeller.
 
 `graybox`: an MMG / Abkowitz-type polynomial, each rate a linear combination of a library of
-terms, identified in closed form by ridge least squares on the one-step changes of the `ident`
-trials (M^-1 mixes every force into every rate, so each rate regresses on the whole library).
+terms, identified in closed form by ridge least squares on the changes over K steps of the
+`ident` trials (M^-1 mixes every force into every rate, so each rate regresses on the whole
+library).
 `linear` is the same with the linear terms only. `lstm`: the paper's network on the ship's
 channels, reading a window of them. `dead_reckoning`: the first state's body velocities and yaw
 rate, held.
@@ -58,6 +59,18 @@ def one_step_pairs(trials: list[Trial], history: int = 1) -> tuple[np.ndarray, n
     return np.concatenate(windows), np.concatenate(rates)
 
 
+def sum_pairs(trial: Trial, groups: list[str], sum_steps: int) -> tuple[np.ndarray, np.ndarray]:
+    """The mean terms over every K = `sum_steps` consecutive rows of a trial and the mean rates
+    over them, (s[k+K] - s[k]) / (K dt): Euler steps summed, so K = 1 is the one-step change. A
+    longer K averages out the noise that differencing 20 Hz readings amplifies."""
+    values = trial.table[list(INPUTS)].to_numpy(float)
+    library = terms(values, groups)
+    cumulative = np.vstack([np.zeros((1, library.shape[1])), np.cumsum(library, axis=0)])
+    k = np.arange(len(values) - sum_steps)
+    change = values[k + sum_steps, :3] - values[k, :3]
+    return (cumulative[k + sum_steps] - cumulative[k]) / sum_steps, change / (sum_steps * trial.dt)
+
+
 @dataclass
 class Graybox:
     groups: list[str]
@@ -66,24 +79,31 @@ class Graybox:
     intercept: np.ndarray  # (3,)
     standard_errors: np.ndarray  # (terms, 3)
     trial_offsets: bool = False
+    sum_steps: int = 1
     history: int = 1
 
     @classmethod
     def fit(
-        cls, trials: list[Trial], groups: list[str], alpha: float, trial_offsets: bool = False
+        cls,
+        trials: list[Trial],
+        groups: list[str],
+        alpha: float,
+        trial_offsets: bool = False,
+        sum_steps: int = 1,
     ) -> "Graybox":
-        """Ridge least squares on standardised terms (penalty `alpha` per sample), with the
-        coefficients' standard errors. `trial_offsets`: every trial its own (unpenalised)
-        intercept, so that a trial's own asymmetry (its neutral rudder angle, how it was set up)
-        does not bias the shared coefficients; the model keeps the trials' mean intercept."""
-        pairs = [one_step_pairs([trial]) for trial in trials]
-        xs = [terms(windows[:, -1], groups) for windows, _ in pairs]
+        """Ridge least squares of the mean rates over K = `sum_steps` rows on the mean terms
+        (`sum_pairs`), standardised (penalty `alpha` per sample), with the coefficients'
+        standard errors. `trial_offsets`: every trial its own (unpenalised) intercept, so that a
+        trial's own asymmetry (its neutral rudder angle, how it was set up) does not bias the
+        shared coefficients; the model keeps the trials' mean intercept."""
+        pairs = [sum_pairs(trial, groups, sum_steps) for trial in trials]
+        xs = [x for x, _ in pairs]
         x, y = np.vstack(xs), np.vstack([rates for _, rates in pairs])
         # centring within each trial is fitting an unpenalised intercept per trial
         ends = np.cumsum([0] + [len(part) for part in xs])
         parts = list(zip(ends[:-1], ends[1:], strict=True)) if trial_offsets else None
         coefficients, intercept, errors = standardised_ridge(x, y, alpha, parts)
-        return cls(list(groups), alpha, coefficients, intercept, errors, trial_offsets)
+        return cls(list(groups), alpha, coefficients, intercept, errors, trial_offsets, sum_steps)
 
     def rates(self, window: np.ndarray) -> np.ndarray:
         return terms(window[-1:], self.groups)[0] @ self.coefficients + self.intercept
@@ -91,7 +111,7 @@ class Graybox:
     @property
     def label(self) -> str:
         offsets = ", an offset per trial" if self.trial_offsets else ""
-        size = f"{len(self.coefficients)} terms, alpha {self.alpha:g}{offsets}"
+        size = f"{len(self.coefficients)} terms, alpha {self.alpha:g}, K {self.sum_steps}{offsets}"
         return f"{'+'.join(self.groups)} ({size})"
 
     def coefficient_table(self) -> pd.DataFrame:
@@ -114,12 +134,15 @@ class Graybox:
             "intercept": self.intercept.tolist(),
             "standard_errors": self.standard_errors.tolist(),
             "trial_offsets": self.trial_offsets,
+            "sum_steps": self.sum_steps,
         }
 
     @classmethod
     def from_dict(cls, data: dict) -> "Graybox":
         arrays = [np.asarray(data[k]) for k in ("coefficients", "intercept", "standard_errors")]
-        return cls(data["groups"], data["alpha"], *arrays, data["trial_offsets"])
+        return cls(
+            data["groups"], data["alpha"], *arrays, data["trial_offsets"], data.get("sum_steps", 1)
+        )
 
 
 class DeadReckoning:
