@@ -142,6 +142,8 @@ monitor:                   # online check and re-identification (README "Monitor
   cusum_threshold: 0.26    # cusum: alarm above this much evidence (a sum of log scores)
   min_data_s: 40.0         # a re-identification trains on at least this many seconds
   holdout_s: 10.0          # the newest seconds, held back: the new model is kept if better there
+  follow_s: 80.0           # after a swap, re-identify on all the data since the change each time
+                           # it has doubled, until it spans this many seconds (0: only when alarmed)
   ridge_alpha: 0.1         # penalty of the closed-form refit (the hybrid's linear part, the
                            # gray-box's factors; null: none)
   epochs: 0                # then this many epochs of the network, from its current weights

@@ -136,7 +136,15 @@ def main() -> None:
             rows.append({"change": change, "seed": seed} | row)
             print(f"{change} seed {seed}: {row}", flush=True)
     table = pd.DataFrame(rows)
-    for key in ("model", "sigma", "ridge_alpha", "epochs", "min_data_s", "original_share"):
+    for key in (
+        "model",
+        "sigma",
+        "ridge_alpha",
+        "epochs",
+        "min_data_s",
+        "original_share",
+        "follow_s",
+    ):
         table[key] = getattr(cfg, key)
     table.to_csv(args.out, index=False)
     print(f"{cfg.model} model, change at {params.simulate.change.at_s:g} s, sigma {cfg.sigma:g}:")

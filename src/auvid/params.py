@@ -230,6 +230,7 @@ class Monitor(Section):
     cusum_threshold: Positive  # an alarm above this much evidence (a sum of log scores)
     min_data_s: Positive
     holdout_s: Positive
+    follow_s: NonNegative  # after a swap, re-identify as the data since the change doubles
     ridge_alpha: Positive | None
     epochs: Annotated[int, Field(ge=0)]
     learning_rate: Positive

@@ -151,3 +151,18 @@ def test_the_cusum_alarms_on_the_thrust_loss_and_restarts_after_a_swap(model):
         by_hand.append(s := max(0.0, s + np.log(value / 2.0)))
     np.testing.assert_allclose(checks["statistic"], by_hand)
     assert [e["event"] for e in events].count("swap")
+
+
+def test_after_a_swap_the_model_follows_the_change_as_its_data_doubles(model):
+    log = recorded(2000, 6, thrust=0.6)
+    network, original = model
+    cfg = CFG.model_copy(update={"follow_s": 80.0})
+    checks, events, final = replay(log, network, original, cfg, PARAMS.prepare, 0)
+    runs = [e for e in events if e["event"] in ("swap", "keep")]
+    first = next(i for i, e in enumerate(runs) if e["event"] == "swap")
+    following = [e for e in runs[first:] if e["since"] == runs[first]["since"]]
+    data = [e["t"] - e["since"] - cfg.holdout_s for e in following]
+    assert len(data) >= 3 and data[-1] >= cfg.follow_s  # 20, 40, 80 s: doubled, then capped
+    assert all(b >= min(2 * a, cfg.follow_s) for a, b in zip(data, data[1:], strict=False))
+    # follow_s 0 is the monitor that re-identifies only while alarmed
+    assert run(model, log)[1] != events

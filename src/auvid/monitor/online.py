@@ -6,7 +6,9 @@ alarms (`monitor.detection`: the score above `sigma`, or the score's CUSUM), the
 re-identified from its current state on the data received since the last re-identification
 (`fine_tune`: the hybrid's linear part refitted to its residual, then optionally epochs of the
 network with some original training windows mixed in) and swapped in only if it scores better
-on the newest `holdout_s` seconds, which it did not train on.
+on the newest `holdout_s` seconds, which it did not train on. After a swap it is re-identified
+again on all the data since the change each time that data has doubled, alarm or not, until it
+spans `follow_s` seconds: 30 s pin a change's factors down only roughly.
 
 The score is in units of the model's own validation error, so it needs no tuning on a new
 vehicle: the larger of
@@ -149,6 +151,7 @@ def replay(
     `fixed_lag` False cleans the whole received log at every check (the reference)."""
     first, times = log["t"].min(), check_times(log, cfg)
     active, version, since, alarmed, detector = model, 0, None, False, Detector(cfg)
+    follow = None  # after a swap: the seconds of data at which to re-identify again
     checks, events, receiver = [], [], Receiver(log, prepare, source)
     history = model.time_step * model.family.dt  # the rows before a window's last one
     for t in tqdm(times, desc=f"monitor {source}", unit="check", mininterval=5, leave=False):
@@ -166,9 +169,10 @@ def replay(
         if alarm and not alarmed:
             events.append({"t": t - first, "event": "alarm", "score": now["score"]})
             opened = t - cfg.window_s  # the start of the window that saw the change
-            since = opened if since is None else max(since, opened)
+            since, follow = (opened if since is None else max(since, opened)), None
         alarmed = alarm
-        if not alarm or t - since < cfg.min_data_s:
+        due = follow is not None and t - cfg.holdout_s - since >= follow
+        if not due and (not alarm or t - since < cfg.min_data_s):
             continue
         start = time.perf_counter()
         trainable = span_windows(table, active, since, t - cfg.holdout_s)
@@ -196,6 +200,10 @@ def replay(
         if result.swapped:
             active, version = candidate, version + 1
             detector.reset()
+        data = t - cfg.holdout_s - since
+        following = (result.swapped or follow is not None) and data < cfg.follow_s
+        follow = min(2 * data, cfg.follow_s) if following else None
+        if result.swapped and not following:
             since = t - cfg.holdout_s  # the held-back seconds train the next one
     return pd.DataFrame(checks), events, active
 
