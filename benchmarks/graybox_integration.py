@@ -13,10 +13,8 @@ import argparse
 from pathlib import Path
 
 import pandas as pd
+from graybox_terms import pipeline_data, scored
 
-from auvid.data.scaling import MinMaxScaler
-from auvid.data.windowing import load_windows
-from auvid.evaluation.score import load_inputs, score
 from auvid.hpo.grayboxgrid import identify
 from auvid.models.graybox import INTEGRATIONS, GrayboxFamily
 from auvid.params import load_params
@@ -27,10 +25,9 @@ def main() -> None:
     parser.add_argument("--out", default="benchmarks/graybox_integration.csv")
     args = parser.parse_args()
     params = load_params()
-    scaler = MinMaxScaler.load("data/windows/scaler.json")
-    windows, tables, truths = load_inputs("data/windows", "data/prepared")
-    splits = {"train": load_windows("data/windows/train.npz"), **windows}
-    length, horizons = splits["train"]["inputs"].shape[1], params.common.horizons
+    data = pipeline_data()
+    scaler, train, windows, tables, _ = data
+    splits, horizons = {"train": train, **windows}, params.common.horizons
     grid = params.search.space.graybox.model_dump()
     rows = []
     for integration in INTEGRATIONS:
@@ -38,16 +35,7 @@ def main() -> None:
         family = identify(
             splits, tables["val"], scaler, params.prepare.dt, max(horizons), grid, **options
         ).family
-        scores = score(
-            integration,
-            family.predictor(family.regress),
-            length,
-            windows,
-            tables,
-            scaler,
-            horizons,
-            truths,
-        )
+        scores = scored(integration, family, horizons, data)
         rows += [r | {"model": family.label} for r in scores.rows]
         print(f"{integration}: {family.label}", flush=True)
     table = pd.DataFrame(rows).rename(columns={"method": "integration"})

@@ -21,6 +21,22 @@ from auvid.models.library import GROUPS
 from auvid.params import load_params
 
 
+def pipeline_data() -> tuple[MinMaxScaler, dict, dict, dict, dict]:
+    """What `evaluate` scores on, from `dvc repro`'s outputs: the scaler, the train windows, the
+    val and test windows, their prepared logs and the simulator's truths."""
+    scaler = MinMaxScaler.load("data/windows/scaler.json")
+    windows, tables, truths = load_inputs("data/windows", "data/prepared")
+    return scaler, load_windows("data/windows/train.npz"), windows, tables, truths
+
+
+def scored(label: str, family: GrayboxFamily, horizons: list[int], data: tuple):
+    """`family` scored as `evaluate` scores it, on `pipeline_data()`."""
+    scaler, train, windows, tables, truths = data
+    length = train["inputs"].shape[1]
+    predict = family.predictor(family.regress)
+    return score(label, predict, length, windows, tables, scaler, horizons, truths)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", default="benchmarks/graybox_terms.csv")
@@ -28,9 +44,8 @@ def main() -> None:
     params = load_params()
     chosen = json.loads(Path("reports/train_graybox/details.json").read_text())
     lags = (chosen["propeller_lag_s"], chosen["fin_lag_s"])
-    scaler = MinMaxScaler.load("data/windows/scaler.json")
-    train = load_windows("data/windows/train.npz")
-    windows, tables, truths = load_inputs("data/windows", "data/prepared")
+    data = pipeline_data()
+    scaler, train = data[:2]
     length, horizon = train["inputs"].shape[1], max(params.common.horizons)
     rows = []
     for left_out in [None, *GROUPS]:
@@ -48,16 +63,7 @@ def main() -> None:
         )
         with warnings.catch_warnings():  # a rollout without thrust or fins diverges: inf, not noise
             warnings.simplefilter("ignore", RuntimeWarning)
-            _, multi, _, _ = score(
-                "graybox",
-                family.predictor(family.regress),
-                length,
-                windows,
-                tables,
-                scaler,
-                [horizon],
-                truths,
-            )
+            _, multi, _, _ = scored("graybox", family, [horizon], data)
         error = {r["split"]: r["position_error_m"] for r in multi if r["target"] == "recorded"}
         rows.append(
             {

@@ -35,6 +35,8 @@ from auvid.params import Monitor, Params, load_params
 from auvid.physics.simulation import changed_trial
 
 UNCHANGED = {"thrust": 1.0, "rudder": 1.0, "mass": 1.0}
+# the monitor settings each row records
+RECORDED = ("model", "sigma", "ridge_alpha", "epochs", "min_data_s", "original_share", "follow_s")
 
 
 def changed_log(params: Params, change: str, seed: int) -> pd.DataFrame:
@@ -136,15 +138,7 @@ def main() -> None:
             rows.append({"change": change, "seed": seed} | row)
             print(f"{change} seed {seed}: {row}", flush=True)
     table = pd.DataFrame(rows)
-    for key in (
-        "model",
-        "sigma",
-        "ridge_alpha",
-        "epochs",
-        "min_data_s",
-        "original_share",
-        "follow_s",
-    ):
+    for key in RECORDED:
         table[key] = getattr(cfg, key)
     table.to_csv(args.out, index=False)
     print(f"{cfg.model} model, change at {params.simulate.change.at_s:g} s, sigma {cfg.sigma:g}:")

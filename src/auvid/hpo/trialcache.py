@@ -113,10 +113,10 @@ class TrialCache:
     def has_model(self, config: LSTMConfig | dict) -> bool:
         return (self.entry(config) / "model.pt").exists()
 
-    def adopt(self, path: Path | None) -> int:
+    def adopt(self, path: Path | None) -> None:
         """Keep the committed records at `path` (a list of `record`s; none if it is None or does
         not exist) whose key is this cache's for their configuration: those of the same data,
-        settings, seed and code. Returns how many."""
+        settings, seed and code."""
         self.records_path = path
         try:
             records = json.loads(path.read_text()) if path and path.exists() else []
@@ -130,7 +130,6 @@ class TrialCache:
                 f"{path}: not a list of trial records ({exc!r}); delete it (the search then "
                 "trains what its trial cache lacks)"
             ) from None
-        return len(self.records)
 
     def record(self, trial: Trial) -> dict:
         """A trial as a committed record: the trial and its key."""

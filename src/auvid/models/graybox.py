@@ -79,7 +79,7 @@ class Design(NamedTuple):
     kept: list[int]
 
     @classmethod
-    def of(cls, train, scaler, dt, time_step, groups, lags_s, integration="euler") -> "Design":
+    def of(cls, train, scaler, dt, time_step, groups, lags_s, integration) -> "Design":
         lags = [lags_s[0], lags_s[1], lags_s[1]]
         family = GrayboxFamily(scaler, dt, list(groups), lags, integration=integration)
         inputs = family.inputs(train["inputs"][:, -time_step:])[:, -1]

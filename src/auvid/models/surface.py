@@ -96,9 +96,8 @@ class Graybox:
         standard errors. `trial_offsets`: every trial its own (unpenalised) intercept, so that a
         trial's own asymmetry (its neutral rudder angle, how it was set up) does not bias the
         shared coefficients; the model keeps the trials' mean intercept."""
-        pairs = [sum_pairs(trial, groups, sum_steps) for trial in trials]
-        xs = [x for x, _ in pairs]
-        x, y = np.vstack(xs), np.vstack([rates for _, rates in pairs])
+        xs, ys = zip(*(sum_pairs(trial, groups, sum_steps) for trial in trials), strict=True)
+        x, y = np.vstack(xs), np.vstack(ys)
         # centring within each trial is fitting an unpenalised intercept per trial
         ends = np.cumsum([0] + [len(part) for part in xs])
         parts = list(zip(ends[:-1], ends[1:], strict=True)) if trial_offsets else None
