@@ -1,4 +1,5 @@
-"""Simulate every `val` and `test` trial of a vessel with every family, over the whole trial.
+"""Simulate every `test` trial of a vessel (and with `graybox.selection: val` every `val` trial)
+with every family, over the whole trial.
 
 Reads the vessel's params file and IDENTIFY_DIR (models.json, lstm.pt, selection.csv,
 details.json). Each trial is simulated open-loop from its first state with the measured
@@ -37,7 +38,9 @@ def main(params_path: str, identify_dir: str, out_dir: str) -> None:
     details["vessel"] = Path(params_path).parent.name.upper()
 
     rows, traces = [], {}
-    for trial in read_trials(params, roles=("val", "test")):
+    # a leave-one-out selection fitted the chosen models on the val trials too
+    roles = ("val", "test") if params.graybox.selection == "val" else ("test",)
+    for trial in read_trials(params, roles=roles):
         traces[trial.name] = {"measured": {"measured": trial.table}, "zigzag rule": {}}
         zigzag = ZigzagRule.of(trial.table)
         for family, model in families.items():

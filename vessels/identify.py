@@ -1,28 +1,67 @@
-"""Identify a vessel's manoeuvring models on its `ident` trials; choose on its `val` trials.
+"""Identify a vessel's manoeuvring models on its trials; choose every setting on trials left out.
 
 Reads the vessel's params file (runs, read, graybox, lstm; e.g. vessels/kvlcc2/params.yaml) and the
-trials it lists. Every candidate term library, ridge penalty and intercept (one, or one per `ident`
-trial) of `graybox` is fitted on the `ident` trials and simulated over each whole `val` trial; the
-one whose heading follows best (lowest mean heading RMSE) is the gray-box, the best with the linear
-terms alone the linear model. The paper's LSTM is trained on the `ident` trials, its epoch chosen
-on the `val` trials' one-step loss. Writes OUT_DIR: models.json (graybox, linear), lstm.pt,
-coefficients.csv (term, rate, value, standard error), selection.csv (every candidate's val scores),
-lstm_epochs.csv and details.json (the trials by role, what was chosen, the fitting times).
+trials it lists. Every candidate term library, ridge penalty, intercept (one, or one per trial)
+and K of `graybox` is scored by whole-trial simulations of trials it was not fitted on:
+`graybox.selection: val` fits it on the `ident` trials and simulates each `val` trial;
+`leave_one_out` fits it on all but one of the `ident` and `val` trials and simulates that one,
+each in turn. The candidate whose heading follows best (the lowest mean heading RMSE, under the
+measured rudder and under the zigzag rule) is the gray-box, the best with the linear terms alone
+the linear model, each then fitted on every trial its folds fitted on. The paper's LSTM is
+trained on the `ident` trials, its epoch chosen on the `val` trials' one-step loss. Writes
+OUT_DIR: models.json (graybox, linear), lstm.pt, coefficients.csv (term, rate, value, standard
+error), selection.csv (every candidate's scores), lstm_epochs.csv and details.json (the trials
+by role, what was chosen, the fitting times).
 """
 
 import time
 from itertools import product
 
+import numpy as np
 import pandas as pd
 import torch
 
-from auvid.data.runs import read_trials
+from auvid.data.runs import Trial, read_trials
 from auvid.errors import stage_cli
-from auvid.evaluation.zigzag import trial_scores
+from auvid.evaluation.zigzag import ZigzagRule, trial_scores
 from auvid.models.network import LSTMConfig
 from auvid.models.surface import Graybox, Lstm, simulate
 from auvid.outputs import staged_dir, write_json
 from auvid.vesselparams import load_vessel_params
+
+
+def folds(trials: list[Trial], selection: str) -> list[tuple[list[Trial], list[Trial]]]:
+    """(fitted on, scored on) per fold: the ident trials and the val trials, or each ident and
+    val trial left out of them in turn."""
+    ident = [t for t in trials if t.role == "ident"]
+    val = [t for t in trials if t.role == "val"]
+    if selection == "val":
+        return [(ident, val)]
+    pool = ident + val
+    return [([t for t in pool if t is not held], [held]) for held in pool]
+
+
+def fold_scores(trials: list[Trial], candidate: tuple, selection: str) -> dict[str, float]:
+    """A candidate's mean heading RMSE over the trials its folds score, under the measured rudder
+    and under the zigzag rule, the mean of the two (`score`, what is minimised: the replayed
+    rudder alone leaves a nearly course-unstable ship's heading at the mercy of its yaw balance),
+    and the track RMSE; a simulation that diverges scores inf."""
+    scores = []
+    for fitted_on, scored_on in folds(trials, selection):
+        model = Graybox.fit(fitted_on, *candidate)
+        for trial in scored_on:
+            with np.errstate(all="ignore"):
+                replay = trial_scores(trial.table, simulate(model, trial))
+                rule = ZigzagRule.of(trial.table)
+                ruled = trial_scores(trial.table, simulate(model, trial, rule), True)
+            scores.append(
+                {"heading_rmse_deg": replay["heading_rmse_deg"]}
+                | {"heading_rmse_deg_zigzag_rule": ruled["heading_rmse_deg"]}
+                | {"track_rmse_m": replay["track_rmse_m"]}
+            )
+    means = pd.DataFrame(scores).mean().fillna(np.inf)
+    score = (means["heading_rmse_deg"] + means["heading_rmse_deg_zigzag_rule"]) / 2
+    return means.to_dict() | {"score": score}
 
 
 def main(params_path: str, out_dir: str) -> None:
@@ -33,25 +72,25 @@ def main(params_path: str, out_dir: str) -> None:
     libraries = [list(terms) for terms in params.graybox.terms]
     if ["linear"] not in libraries:
         libraries.insert(0, ["linear"])
-    rows, fitted = [], []
     grid = params.graybox
-    candidates = product(libraries, grid.ridge_alpha, grid.trial_offsets, grid.sum_steps)
-    for groups, alpha, offsets, sum_steps in candidates:
+    # the chosen candidate is fitted on every trial its folds fitted on
+    fit_on = ident if grid.selection == "val" else ident + val
+    rows, fitted = [], []
+    for candidate in product(libraries, grid.ridge_alpha, grid.trial_offsets, grid.sum_steps):
         started = time.perf_counter()
-        model = Graybox.fit(ident, groups, alpha, offsets, sum_steps)
+        model = Graybox.fit(fit_on, *candidate)
         seconds = time.perf_counter() - started
-        scores = pd.DataFrame([trial_scores(t.table, simulate(model, t)) for t in val])
+        groups, alpha, offsets, sum_steps = candidate
         rows.append(
             {"terms": "+".join(groups), "ridge_alpha": alpha, "trial_offsets": offsets}
-            | {"sum_steps": sum_steps}
-            | {"fit_seconds": seconds}
-            | scores[["heading_rmse_deg", "track_rmse_m"]].mean().to_dict()
+            | {"sum_steps": sum_steps, "fit_seconds": seconds}
+            | fold_scores(trials, candidate, grid.selection)
         )
         fitted.append(model)
-        print(f"identify: {model.label}: val heading RMSE {rows[-1]['heading_rmse_deg']:.2f}")
+        print(f"identify: {model.label}: score {rows[-1]['score']:.2f} deg")
     selection = pd.DataFrame(rows)
-    best = int(selection["heading_rmse_deg"].idxmin())
-    linear = int(selection[selection["terms"] == "linear"]["heading_rmse_deg"].idxmin())
+    best = int(selection["score"].idxmin())
+    linear = int(selection[selection["terms"] == "linear"]["score"].idxmin())
     selection["chosen"] = ""
     selection.loc[linear, "chosen"] = "linear"
     selection.loc[best, "chosen"] = "graybox"  # the linear terms may be the best library too
@@ -77,6 +116,7 @@ def main(params_path: str, out_dir: str) -> None:
         write_json(
             tmp / "details.json",
             {"trials": roles, "graybox": fitted[best].label, "linear": fitted[linear].label}
+            | {"selection": grid.selection}
             | {"lstm": lstm.label, "lstm_seconds": lstm_seconds},
         )
     print(f"identify: chose {fitted[best].label} -> {out_dir}")

@@ -32,6 +32,8 @@ class Graybox(Section):
     ridge_alpha: Annotated[list[Annotated[float, Field(ge=0)]], Field(min_length=1)]
     trial_offsets: Annotated[list[bool], Field(min_length=1)]  # an intercept per ident trial
     sum_steps: Annotated[list[Annotated[int, Field(ge=1)]], Field(min_length=1)]  # K rows
+    selection: Literal["val", "leave_one_out"]  # on the val trials, or on every ident and val
+    # trial left out in turn (the model then fitted on them all)
 
 
 class Lstm(Section):

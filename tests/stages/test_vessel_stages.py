@@ -5,6 +5,7 @@ nothing."""
 import importlib.util
 import json
 
+import pandas as pd
 import pytest
 import yaml
 from helpers import REPO, snapshot
@@ -42,6 +43,7 @@ def vessel(tmp_path, monkeypatch):
     raw["runs"] = [{"path": short_copy(n, folder), "role": r} for n, r in TRIALS.items()]
     raw["graybox"] = {"terms": [["linear", "second"]], "ridge_alpha": [1e-6]}
     raw["graybox"] |= {"trial_offsets": [False, True], "sum_steps": [1, 20]}
+    raw["graybox"]["selection"] = "leave_one_out"
     raw["lstm"] = {"config": [8, 8, 64, 5], "epochs": 1, "learning_rate": 0.001}
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(raw))
     return tmp_path
@@ -52,7 +54,11 @@ def run_both() -> None:
     assert run_stage(evaluate.main, "params.yaml", "out/identify", "out/evaluate") == 0
 
 
-def test_the_stages_score_every_family_on_the_held_out_trials(vessel):
+@pytest.mark.parametrize("selection", ["leave_one_out", "val"])
+def test_the_stages_score_every_family_on_the_held_out_trials(vessel, selection):
+    raw = yaml.safe_load((vessel / "params.yaml").read_text())
+    raw["graybox"]["selection"] = selection
+    (vessel / "params.yaml").write_text(yaml.safe_dump(raw))
     run_both()
     details = json.loads((vessel / "out/identify/details.json").read_text())
     assert details["trials"]["test"] == ["HSVA_CPMC_KVLCC2_Z_15_05"]
@@ -64,6 +70,13 @@ def test_the_stages_score_every_family_on_the_held_out_trials(vessel):
     report = (vessel / "out/evaluate/REPORT.md").read_text()
     assert "reported on HSVA_CPMC_KVLCC2_Z_15_05" in report
     assert (vessel / "out/evaluate/HSVA_CPMC_KVLCC2_Z_15_05.png").stat().st_size > 10_000
+    # a leave-one-out selection fits the chosen models on the val trial: it is not scored
+    scored = set(pd.read_csv(vessel / "out/evaluate/scores.csv")["trial"])
+    assert ("HSVA_CPMC_KVLCC2_Z_10_05" in scored) == (selection == "val")
+    selection_csv = pd.read_csv(vessel / "out/identify/selection.csv")
+    assert (selection_csv["chosen"] == "graybox").sum() == 1
+    best = selection_csv.loc[selection_csv["chosen"] == "graybox", "score"].item()
+    assert best == selection_csv["score"].min()
 
 
 def test_a_further_trial_needs_only_its_line_in_the_runs(vessel):

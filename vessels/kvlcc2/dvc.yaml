@@ -1,6 +1,6 @@
 # The KVLCC2 tank trials (data/external/kvlcc2_hsva) through auvid, outside the default pipeline:
 #   dvc repro vessels/kvlcc2/dvc.yaml
-# A minute on 2 cores. Another vessel: copy this folder, list its trials in its params.yaml.
+# 2.5 minutes on 2 cores. Another vessel: copy this folder, list its trials in its params.yaml.
 stages:
   identify:
     wdir: ../..
@@ -83,6 +83,7 @@ stages:
       - vessels/kvlcc2/params.yaml:
           - runs
           - read
+          - graybox.selection
     outs:
       - reports/kvlcc2/evaluate:
           cache: false

@@ -1,6 +1,7 @@
 # The KVLCC2 tank trials through auvid (README "Your own vessel"): dvc repro vessels/kvlcc2/dvc.yaml
-# The roles were fixed before any model was fitted: the two `test` trials are reported, the
-# `val` trial chooses every setting, the `ident` trials identify.
+# The roles were fixed before any model was fitted: the two `test` trials are reported; the
+# `ident` trials identify, the `val` trial stops the LSTM, and the gray-box's settings are chosen
+# on the ident and val trials (graybox.selection).
 seed: 2022
 runs:                      # a trial per line: path (under data/external/), role (ident | val | test)
   - {path: data/external/kvlcc2_hsva/HSVA_CPMC_KVLCC2_Z_10_01.dat, role: ident}
@@ -30,6 +31,11 @@ graybox:                   # the manoeuvring model from the equations of motion 
                            # trial gets their mean
   sum_steps: [1, 5, 20, 40, 80]  # K: each rate fitted as its mean over K rows (20 Hz) on the
                            # mean terms over them; 1 is the one-step change
+  selection: leave_one_out # how a candidate is scored: val (fitted on the ident trials, simulated
+                           # over the val trials) | leave_one_out (each ident and val trial
+                           # simulated by the candidate fitted on the others; the chosen one is
+                           # then fitted on them all): 7 trials' yaw balances judge the
+                           # intercepts, not one
 lstm:                      # the paper's network on the ship's channels
   config: [50, 50, 64, 10] # (N_n1, N_n2, N_b, N_ts)
   epochs: 10

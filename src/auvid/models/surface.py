@@ -38,13 +38,13 @@ GROUPS = {  # term group -> the terms' names (MMG: Yasukawa & Yoshimura 2015; Ab
 def terms(inputs: np.ndarray, groups: list[str]) -> np.ndarray:
     """The library's regressors (m, terms) from rows (m, 5) of u, v, r, delta, n."""
     u, v, r, d, _ = inputs.T
-    columns = {
-        "linear": [u, v, r, d],
-        "second": [u * u, v * v, r * r, v * r, u * v, u * r, d * d],
-        "cubic": [v**3, v * v * r, v * r * r, r**3],
-        "rudder": [u * u * d, u * u * d**3, u * v * d, u * r * d, u * u * d * d],
+    columns = {  # built for the groups asked only: a simulation calls this at every row
+        "linear": lambda: [u, v, r, d],
+        "second": lambda: [u * u, v * v, r * r, v * r, u * v, u * r, d * d],
+        "cubic": lambda: [v**3, v * v * r, v * r * r, r**3],
+        "rudder": lambda: [u * u * d, u * u * d**3, u * v * d, u * r * d, u * u * d * d],
     }
-    return np.stack([c for g in groups for c in columns[g]], axis=1)
+    return np.stack([c for g in groups for c in columns[g]()], axis=1)
 
 
 def one_step_pairs(trials: list[Trial], history: int = 1) -> tuple[np.ndarray, np.ndarray]:
@@ -238,8 +238,9 @@ def simulate(model, trial: Trial, rudder: Rudder | None = None) -> pd.DataFrame:
     start = model.history - 1
     window = values[: start + 1].copy()
     pose = table[["x", "y", "psi"]].to_numpy(float)[start].copy()
-    rows = [np.r_[pose, window[-1, :4]]]
-    for k in range(start, len(table) - 1):
+    out = np.empty((len(table) - start, 7))  # x, y, psi, u, v, r, delta_r
+    out[0] = np.concatenate([pose, window[-1, :4]])
+    for i, k in enumerate(range(start, len(table) - 1), start=1):
         u, v, r = window[-1, :3]
         state = window[-1, :3] + model.rates(window) * trial.dt
         c, s = np.cos(pose[2]), np.sin(pose[2])
@@ -247,7 +248,9 @@ def simulate(model, trial: Trial, rudder: Rudder | None = None) -> pd.DataFrame:
         commands = values[k + 1, 3:].copy()
         if rudder is not None:
             commands[0] = rudder(k + 1, pose[2], window[-1, 3])
-        window = np.vstack([window[1:], np.r_[state, commands]])
-        rows.append(np.r_[pose, state, commands[0]])
-    out = pd.DataFrame(rows, columns=["x", "y", "psi", *STATES, "delta_r"])
-    return out.assign(t=table["t"].to_numpy()[start:])[["t", "x", "y", "psi", *STATES, "delta_r"]]
+        window[:-1] = window[1:]
+        window[-1, :3], window[-1, 3:] = state, commands
+        out[i, :3], out[i, 3:6], out[i, 6] = pose, state, commands[0]
+    simulated = pd.DataFrame(out, columns=["x", "y", "psi", *STATES, "delta_r"])
+    simulated.insert(0, "t", table["t"].to_numpy()[start:])
+    return simulated

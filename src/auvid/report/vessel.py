@@ -77,15 +77,20 @@ def common_prefix(names: pd.Series) -> str:
 
 
 def selection_table(selection: pd.DataFrame) -> str:
-    """Every gray-box candidate with its mean scores on the val trials."""
+    """Every gray-box candidate with its mean scores on the trials it was not fitted on."""
     return markdown(
         pd.DataFrame(
             {
                 "terms": selection["terms"],
                 "ridge penalty": selection["ridge_alpha"].map("{:g}".format),
                 "offset per trial": selection["trial_offsets"].map({True: "yes", False: "no"}),
-                "val heading RMSE (deg)": selection["heading_rmse_deg"].map("{:.2f}".format),
-                "val track RMSE (m)": selection["track_rmse_m"].map("{:.2f}".format),
+                "K": selection["sum_steps"],
+                "heading RMSE (deg), measured rudder": selection["heading_rmse_deg"].map(
+                    "{:.2f}".format
+                ),
+                "zigzag rule": selection["heading_rmse_deg_zigzag_rule"].map("{:.2f}".format),
+                "score (deg), their mean": selection["score"].map("{:.2f}".format),
+                "track RMSE (m)": selection["track_rmse_m"].map("{:.2f}".format),
                 "fit (s)": selection["fit_seconds"].map("{:.3f}".format),
                 "chosen as": selection["chosen"].fillna(""),
             }
@@ -106,11 +111,18 @@ def document(
     test, val = scores[scores["role"] == "test"], scores[scores["role"] == "val"]
     replay = test[test["rudder"] == "measured"]
     best = replay.groupby("family")["heading_rmse_deg"].mean().idxmin()
+    ident, chooser = ", ".join(trials["ident"]), ", ".join(trials["val"])
+    identified = (
+        f"Identified on {ident}; every setting chosen on {chooser}"
+        if details["selection"] == "val"
+        else f"The gray-box and the linear model identified on {ident} and {chooser}, every "
+        f"setting chosen by leaving each of these trials out in turn; the LSTM trained on "
+        f"{ident}, its epoch chosen on {chooser}"
+    )
     lines = [
         f"# {details['vessel']}: manoeuvring models on whole trials",
         "",
-        f"Identified on {', '.join(trials['ident'])}; every setting chosen on "
-        f"{', '.join(trials['val'])}; reported on {', '.join(trials['test'])}, which were named "
+        f"{identified}; reported on {', '.join(trials['test'])}, which were named "
         "before any model was fitted. Each trial is simulated open-loop over its whole length "
         "from its first state with the measured propeller, twice: with the measured rudder "
         "replayed, and under the zigzag rule the trial followed (the rudder reversed when the "
@@ -122,11 +134,11 @@ def document(
         "",
     ]
     for title, part in (("Test trials", test), ("Validation trial", val)):
-        for rudder in ("measured", "zigzag rule"):
+        for rudder in ("measured", "zigzag rule") if len(part) else ():
             lines += [f"## {title}, {rudder} rudder", "", "Overshoots are measured / predicted."]
             lines += ["", scores_table(part[part["rudder"] == rudder]), ""]
     lines += [
-        "## The gray-box's candidates, on the validation trial (measured rudder)",
+        "## The gray-box's candidates, scored on trials they were not fitted on",
         "",
         selection_table(selection),
         "",
