@@ -127,6 +127,9 @@ graybox:                   # the gray-box family from the equations of motion (d
                            # its candidates: search.space.graybox
   integration: trapezoidal  # euler | trapezoidal: the step's terms at its start, or the mean of
                            # those at its start and end (README "Model families")
+  instruments: 2           # L > 0: instrumental variables, the terms L windows earlier, so that
+                           # the readings' noise does not shrink the coefficients; 0: least squares
+                           # (2 of {0, 1, 2, 3} on val: benchmarks/graybox_instruments.csv)
 
 monitor:                   # online check and re-identification (README "Monitoring")
   source: simulated        # simulated: data/raw/changed_recorded.csv | a log under data/external/

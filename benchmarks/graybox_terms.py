@@ -60,6 +60,7 @@ def main() -> None:
             params.common.ridge_alpha,
             chosen["sum_steps"],
             params.graybox.integration,
+            params.graybox.instruments,
         )
         with warnings.catch_warnings():  # a rollout without thrust or fins diverges: inf, not noise
             warnings.simplefilter("ignore", RuntimeWarning)

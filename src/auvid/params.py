@@ -171,6 +171,7 @@ class Hybrid(Section):
 class Graybox(Section):
     terms: Annotated[list[TermGroup], Field(min_length=1)]  # docs/graybox.md
     integration: Literal["euler", "trapezoidal"]  # the form of the step (docs/graybox.md)
+    instruments: Annotated[int, Field(ge=0)]  # lag of the instrumental variables; 0: least squares
 
 
 class LstmSpace(Section):

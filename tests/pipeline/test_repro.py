@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pytest
 from helpers import REPO, write_params
 
 
@@ -80,7 +81,11 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     assert (project / "models/best.pt").is_file() and (project / ".auvid/trials").is_dir()
     assert (project / "models/hybrid.pt").is_file() and (project / "models/graybox.pt").is_file()
     candidates = pd.read_csv(project / "reports/train_graybox/candidates.csv")
-    assert len(candidates) == 6 and candidates["val_position_error_m"].notna().all()
+    # a candidate whose val rollouts diverge scores nan; the kept one is the best of the rest
+    kept = json.loads((project / "reports/train_graybox/metrics.json").read_text())
+    scores = candidates["val_position_error_m"]
+    assert len(candidates) == 6 and scores.notna().sum() >= 3
+    assert kept["val_position_error_m_at_20"] == pytest.approx(scores.min())
     coefficients = pd.read_csv(project / "reports/train_graybox/coefficients.csv")
     assert coefficients["implied"].notna().sum() >= 9  # the simulator's own, where one to one
     text = (project / "reports/REPORT.md").read_text()

@@ -11,7 +11,7 @@ from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import FEATURE_NAMES
 from auvid.models.base import current_states
 from auvid.models.checkpoint import load_checkpoint, save_checkpoint
-from auvid.models.graybox import VELOCITIES, GrayboxFamily
+from auvid.models.graybox import VELOCITIES, GrayboxFamily, lagged_sums, standardised_ridge
 from auvid.models.hybrid import HybridFamily
 from auvid.models.library import DOFS, GROUPS, advanced, lagged, term_names, terms
 from auvid.models.network import LSTMConfig
@@ -48,6 +48,13 @@ def windows(n: int, rng: np.random.Generator, length: int = 8) -> dict[str, np.n
     return {"inputs": inputs, "targets": np.zeros((n, 12), dtype=np.float32), "t": t}
 
 
+def smooth(inputs: np.ndarray, span: int = 5) -> np.ndarray:
+    """Each window's readings averaged with those of the `span` windows before it."""
+    kernel = np.ones(span) / span
+    rolled = np.apply_along_axis(lambda c: np.convolve(c, kernel)[: len(c)], 0, inputs)
+    return rolled.astype(np.float32)
+
+
 def library(family: GrayboxFamily, train: dict, ends: bool = False) -> np.ndarray:
     """The terms at each window's last row; `ends`: with the next window's states (its last row
     is the row after) and this window's actuators, the terms at the end of the step."""
@@ -58,9 +65,14 @@ def library(family: GrayboxFamily, train: dict, ends: bool = False) -> np.ndarra
 
 @pytest.mark.parametrize("sum_steps", [1, 5])
 @pytest.mark.parametrize("integration", ["euler", "trapezoidal"])
-def test_the_fit_recovers_coefficients_that_generated_the_changes(sum_steps, integration):
+@pytest.mark.parametrize("instruments", [0, 2])
+def test_the_fit_recovers_coefficients_that_generated_the_changes(
+    sum_steps, integration, instruments
+):
     rng = np.random.default_rng(0)
     train, groups = windows(3000, rng), ["linear", "thrust", "fins", "restoring"]
+    if instruments:  # slowly varying readings: earlier windows are instruments of the later
+        train["inputs"] = smooth(train["inputs"])
     family = GrayboxFamily(SCALER, DT, groups, [0.5, 0.1, 0.1])
     x = library(family, train)
     if integration == "trapezoidal":  # the rows before the gap and the last: dropped
@@ -69,12 +81,33 @@ def test_the_fit_recovers_coefficients_that_generated_the_changes(sum_steps, int
     span = SCALER.select(STATE_NAMES).span
     train["targets"][:, VELOCITIES] = (x @ theta + 2e-3) / span[VELOCITIES]
     fitted = GrayboxFamily.fit(
-        train, SCALER, DT, 8, groups, (0.5, 0.1), 0.0, sum_steps, integration
+        train, SCALER, DT, 8, groups, (0.5, 0.1), 0.0, sum_steps, integration, instruments
     )
     np.testing.assert_allclose(fitted.coefficients, theta, atol=1e-6)
     np.testing.assert_allclose(fitted.intercept, 2e-3, atol=1e-6)
     assert len(fitted.coefficient_table()) == 6 * (len(term_names(groups)) + 1)
     assert (fitted.standard_errors < 1e-6).all()  # noise-free data: nothing left unexplained
+
+
+def test_instrumental_variables_undo_the_shrinkage_that_noisy_terms_give_least_squares():
+    rng = np.random.default_rng(1)
+    smooth = np.convolve(rng.normal(size=20_050), np.ones(50) / 50, mode="valid")[:20_000]
+    signal = smooth / smooth.std()
+    noisy = (signal + rng.normal(scale=0.7, size=len(signal)))[:, None]
+    y = 2.0 * signal[1:, None]
+    least_squares = standardised_ridge(noisy[1:], y, 0.0)[0][0, 0]
+    instrumental = standardised_ridge(noisy[1:], y, 0.0, instruments=noisy[:-1])[0][0, 0]
+    assert least_squares < 1.5  # 2 / (1 + 0.7^2): attenuated
+    assert abs(instrumental - 2.0) < 0.05
+
+
+def test_lagged_sums_pair_each_run_with_the_run_lag_windows_before_it_never_across_a_gap():
+    t = DT * np.r_[np.arange(10), np.arange(20, 30)]
+    x = np.arange(20.0)[:, None]
+    sums, changes, instruments = lagged_sums(x, 2 * x, t, DT, steps=3, lag=2)
+    assert len(sums) == 2 * 6  # per stretch of 10 windows, 8 runs of 3, 6 with a run 2 before
+    np.testing.assert_allclose(sums - instruments, 3 * 2)  # every window 2 further on
+    np.testing.assert_allclose(changes, 2 * sums)
 
 
 def test_the_trapezoidal_step_solves_its_own_equation_in_numpy_and_torch():

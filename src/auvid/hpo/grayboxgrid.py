@@ -40,16 +40,17 @@ def identify(
     groups: tuple[str, ...],
     alpha: float,
     integration: str,
+    instruments: int = 0,
 ) -> Identified:
     """The gray-box kept on validation, beside every candidate's score.
 
     For each pair of lags of `grid` (propeller_lag_s x fin_lag_s) the terms are fitted at every
     K of grid["sum_steps"], and once more with each degree of freedom at the K whose val
     rollouts end with the smallest error in it (fast modes such as roll want few steps, slow
-    ones such as surge many), each in the step's form `integration`. The candidate whose val
-    rollouts (from `splits["val"]`, cut from `val_log`) end nearest in position after `horizon`
-    steps is kept (the first of equals; a diverged rollout counts as the worst); test is never
-    looked at."""
+    ones such as surge many), each in the step's form `integration`, with `instruments`. The
+    candidate whose val rollouts (from `splits["val"]`, cut from `val_log`) end nearest in
+    position after `horizon` steps is kept (the first of equals; a diverged rollout counts as
+    the worst); test is never looked at."""
     train, val = splits["train"], splits["val"]
     time_step, rows, slowest = train["inputs"].shape[1], [], 0.0
     kept, kept_error = None, np.inf
@@ -70,7 +71,7 @@ def identify(
                     for d in range(len(DOFS))
                 ]
             start = time.perf_counter()
-            family = design.fit(alpha, steps)
+            family = design.fit(alpha, steps, instruments)
             slowest = max(slowest, built + time.perf_counter() - start)
             predict = family.predictor(family.regress)
             position, velocity = open_loop_errors(predict, time_step, val, val_log, scaler, horizon)

@@ -58,18 +58,19 @@ class LstmTrials:
 
 class GrayboxTrials:
     """The gray-box: (propeller_lag_s, fin_lag_s, sum_steps) fitted with `graybox.terms`,
-    `graybox.integration` and `common.ridge_alpha`; the design is built once per pair of lags."""
+    `graybox.integration`, `graybox.instruments` and `common.ridge_alpha`; the design is built
+    once per pair of lags."""
 
     def __init__(self, params: Params, splits: dict, scaler: MinMaxScaler, state_dir: Path):
         options = GrayboxFamily.options(params)
         self.groups, self.alpha = options["groups"], options["alpha"]
-        self.integration = options["integration"]
+        self.integration, self.instruments = options["integration"], options["instruments"]
         self.splits, self.scaler, self.dt = splits, scaler, params.prepare.dt
         self.designs: dict[tuple[float, float], Design] = {}
         context = {
             "seed": params.seed,  # a fit draws nothing; kept so that the key reads as the LSTM's
             "family": {"kind": "graybox", "groups": list(self.groups), "alpha": self.alpha}
-            | {"integration": self.integration},
+            | {"integration": self.integration, "instruments": self.instruments},
             "code": code_fingerprint("models/graybox"),
             "test": data_fingerprint(splits["test"]) if "test" in splits else None,
         }
@@ -86,7 +87,7 @@ class GrayboxTrials:
                 train, self.scaler, self.dt, length, self.groups, lags, self.integration
             )
             self.designs[lags] = design
-        family = self.designs[lags].fit(self.alpha, config["sum_steps"])
+        family = self.designs[lags].fit(self.alpha, config["sum_steps"], self.instruments)
         seconds = time.perf_counter() - start
         save_checkpoint(self.cache.model_path(config), None, family)
         scores = split_scores(None, family, self.splits)

@@ -31,35 +31,60 @@ INTEGRATIONS = ("euler", "trapezoidal")
 ITERATIONS = 3  # of the trapezoidal step's fixed point: each shrinks its error about 4-fold
 
 
+def run_starts(t: np.ndarray, dt: float, steps: int) -> np.ndarray:
+    """The first window of every run of `steps` consecutive windows (never across a gap)."""
+    return np.flatnonzero(np.isclose(t[steps - 1 :] - t[: len(t) - steps + 1], (steps - 1) * dt))
+
+
 def step_sums(values: np.ndarray, t: np.ndarray, dt: float, steps: int) -> np.ndarray:
-    """Sums of `values` (n, k) over every run of `steps` consecutive windows (times `t` dt apart:
-    never across a gap or a segment)."""
-    starts = np.flatnonzero(np.isclose(t[steps - 1 :] - t[: len(t) - steps + 1], (steps - 1) * dt))
-    return values[starts[:, None] + np.arange(steps)].sum(axis=1)
+    """Sums of `values` (n, k) over every run of `steps` consecutive windows."""
+    return values[run_starts(t, dt, steps)[:, None] + np.arange(steps)].sum(axis=1)
+
+
+def lagged_sums(
+    x: np.ndarray, y: np.ndarray, t: np.ndarray, dt: float, steps: int, lag: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The sums of the terms x and the changes y over every run of `steps` windows with a run
+    `lag` windows before it, and the terms' sums over that run (instruments)."""
+    starts = run_starts(t, dt, steps)
+    later = starts[np.isin(starts - lag, starts)]
+    later = later[np.isclose(t[later] - t[later - lag], lag * dt)]
+    rows = later[:, None] + np.arange(steps)
+    return x[rows].sum(axis=1), y[rows].sum(axis=1), x[rows - lag].sum(axis=1)
 
 
 def standardised_ridge(
-    x: np.ndarray, y: np.ndarray, alpha: float, parts: list[tuple[int, int]] | None = None
+    x: np.ndarray,
+    y: np.ndarray,
+    alpha: float,
+    parts: list[tuple[int, int]] | None = None,
+    instruments: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Ridge least squares of y (n, k) on the terms x (n, p), standardised, penalty `alpha` per
     sample: coefficients (p, k), intercept (k,) and the coefficients' standard errors,
-    sqrt(diag((Z'Z + aI)^-1 Z'Z (Z'Z + aI)^-1)) times each column's residual deviation.
+    sqrt(diag(A W'W A')) times each column's residual deviation, A = (W'Z + aI)^-1.
     `parts`: row ranges each centred on its own, i.e. an unpenalised intercept per part (the
-    mean of theirs is returned); by default one. The pseudo-inverse: a constant or repeated term
-    leaves the gram matrix singular."""
+    mean of theirs is returned); by default one. `instruments` W (n, p), e.g. the terms of
+    earlier rows: instrumental variables, W'(y - Z b) = 0, not biased by the terms' noise as
+    least squares (W = Z, the default) is: it shrinks noisy terms' coefficients. The
+    pseudo-inverse: a constant or repeated term leaves the gram matrix singular."""
     parts = parts or [(0, len(x))]
     mean, scale = x.mean(axis=0), x.std(axis=0)
     scale = np.where(scale > 0, scale, 1.0)
-    z = (x - mean) / scale
-    zc, yc = z.copy(), y.copy()
-    for a, b in parts:
-        zc[a:b] -= z[a:b].mean(axis=0)
-        yc[a:b] -= y[a:b].mean(axis=0)
-    inverse = np.linalg.pinv(zc.T @ zc + alpha * len(z) * np.eye(z.shape[1]))
-    weights = inverse @ zc.T @ yc
-    dof = max(len(z) - z.shape[1] - len(parts), 1)
+
+    def centred(values: np.ndarray) -> np.ndarray:
+        values = values.copy()
+        for a, b in parts:
+            values[a:b] -= values[a:b].mean(axis=0)
+        return values
+
+    zc, yc = centred((x - mean) / scale), centred(y)
+    wc = zc if instruments is None else centred((instruments - mean) / scale)
+    inverse = np.linalg.pinv(wc.T @ zc + alpha * len(zc) * np.eye(zc.shape[1]))
+    weights = inverse @ wc.T @ yc
+    dof = max(len(zc) - zc.shape[1] - len(parts), 1)
     variance = ((yc - zc @ weights) ** 2).sum(axis=0) / dof
-    spread = np.sqrt(np.outer(np.diag(inverse @ zc.T @ zc @ inverse), variance))
+    spread = np.sqrt(np.outer(np.diag(inverse @ wc.T @ wc @ inverse.T), variance))
     coefficients = weights / scale[:, None]
     offsets = [y[a:b].mean(axis=0) - x[a:b].mean(axis=0) @ coefficients for a, b in parts]
     return coefficients, np.mean(offsets, axis=0), spread / scale[:, None]
@@ -93,19 +118,25 @@ class Design(NamedTuple):
         kept = [i for i in later if not any(np.allclose(x[:, i], x[:, j]) for j in later[i + 1 :])]
         return cls(family, x, y, t, kept)
 
-    def fit(self, alpha: float, sum_steps: int | list[int]) -> "GrayboxFamily":
+    def fit(
+        self, alpha: float, sum_steps: int | list[int], instruments: int = 0
+    ) -> "GrayboxFamily":
         """The family fitted on this design (see `GrayboxFamily.fit`)."""
         steps = [sum_steps] * len(DOFS) if isinstance(sum_steps, int) else list(sum_steps)
         base = self.family
         family = copy.copy(base)
-        family.sum_steps = steps
+        family.sum_steps, family.instruments = steps, instruments
         family.coefficients = np.zeros((self.x.shape[1], len(DOFS)))
         family.standard_errors = np.full_like(family.coefficients, np.nan)
         family.intercept, kept, dt = np.zeros(len(DOFS)), self.kept, base.dt
         for k in sorted(set(steps)):
             dofs = [i for i, s in enumerate(steps) if s == k]
-            sums = [step_sums(a, self.t, dt, k) for a in (self.x[:, kept], self.y[:, dofs])]
-            coefficients, intercept, errors = standardised_ridge(*sums, alpha)
+            if instruments:
+                x, y, w = lagged_sums(self.x[:, kept], self.y[:, dofs], self.t, dt, k, instruments)
+                coefficients, intercept, errors = standardised_ridge(x, y, alpha, instruments=w)
+            else:
+                sums = [step_sums(a, self.t, dt, k) for a in (self.x[:, kept], self.y[:, dofs])]
+                coefficients, intercept, errors = standardised_ridge(*sums, alpha)
             family.coefficients[np.ix_(kept, dofs)] = coefficients
             family.intercept[dofs] = intercept / k
             # overlapping sums share their residuals: about 1 / K of them are independent
@@ -129,15 +160,17 @@ class GrayboxFamily(Family):
         standard_errors: np.ndarray | None = None,
         sum_steps: list[int] | None = None,
         integration: str = "euler",
+        instruments: int = 0,
     ):
         """`coefficients` (terms, 6): physical velocity change per step per unit of each term;
         `lags_s`: the time constants of the propeller and of both fins; `sum_steps`: the K each
-        degree of freedom was fitted with (a record); `integration`: one of INTEGRATIONS."""
+        degree of freedom was fitted with and `instruments` the lag of its instruments (0: least
+        squares), records; `integration`: one of INTEGRATIONS."""
         super().__init__(scaler, dt)
         if integration not in INTEGRATIONS:
             raise AuvidError(f"graybox.integration: {integration!r}; choose one of {INTEGRATIONS}")
         self.groups, self.lags_s, self.integration = list(groups), list(lags_s), integration
-        self.sum_steps = list(sum_steps or [1] * len(DOFS))
+        self.sum_steps, self.instruments = list(sum_steps or [1] * len(DOFS)), instruments
         self.coefficients, self.intercept = coefficients, intercept
         self.standard_errors = standard_errors
         self.features = scaler.select(FEATURE_NAMES)
@@ -155,20 +188,26 @@ class GrayboxFamily(Family):
         alpha: float = 1e-6,
         sum_steps: int | list[int] = 1,
         integration: str = "euler",
+        instruments: int = 0,
     ) -> "GrayboxFamily":
         """Ridge least squares of the velocity changes on the terms (standardised, penalty
         `alpha` per sample), with the coefficients' standard errors; `lags_s`: (propeller, fins).
         `sum_steps` K > 1 (one for all, or one per degree of freedom): the change over K
         consecutive steps on the sum of the terms along them (still linear in the coefficients;
-        the signal grows K-fold, the noise of the two end readings does not)."""
+        the signal grows K-fold, the noise of the two end readings does not). `instruments` L >
+        0: instrumental variables, the sums of the terms over the run L windows before
+        (`lagged_sums`), so that the noise of the readings in the terms does not shrink their
+        coefficients (a measured roll of small amplitude damps and slows the fitted roll)."""
         design = Design.of(train, scaler, dt, time_step, groups, lags_s, integration)
-        return design.fit(alpha, sum_steps)
+        return design.fit(alpha, sum_steps, instruments)
 
     @classmethod
     def options(cls, params) -> dict:
         cfg = params.graybox
         alpha = params.common.ridge_alpha
-        return {"groups": tuple(cfg.terms), "alpha": alpha, "integration": cfg.integration}
+        return {"groups": tuple(cfg.terms), "alpha": alpha, "integration": cfg.integration} | {
+            "instruments": cfg.instruments
+        }
 
     def build(self, config):
         raise AuvidError(
@@ -283,6 +322,7 @@ class GrayboxFamily(Family):
             "standard_errors": self.standard_errors.tolist(),
             "sum_steps": self.sum_steps,
             "integration": self.integration,
+            "instruments": self.instruments,
         }
 
     @classmethod
@@ -297,6 +337,7 @@ class GrayboxFamily(Family):
             *arrays,
             data["sum_steps"],
             integration,
+            data.get("instruments", 0),  # checkpoints from before the choice: least squares
         )
 
     def settings(self) -> dict:
@@ -305,4 +346,5 @@ class GrayboxFamily(Family):
             "lags_s": self.lags_s,
             "sum_steps": self.sum_steps,
             "integration": self.integration,
+            "instruments": self.instruments,
         }
