@@ -67,6 +67,7 @@ def main(
         "fin_lag_s": float(best["fin_lag_s"]),
         "sum_steps": family.sum_steps,
         "integration": family.integration,
+        "instruments": family.instruments,
         f"val_position_error_m_at_{horizon}": float(best["val_position_error_m"]),
         "fit_seconds": fit_seconds,  # the slowest fit
         "candidates": len(candidates),

@@ -131,12 +131,10 @@ class Design(NamedTuple):
         family.intercept, kept, dt = np.zeros(len(DOFS)), self.kept, base.dt
         for k in sorted(set(steps)):
             dofs = [i for i, s in enumerate(steps) if s == k]
-            if instruments:
-                x, y, w = lagged_sums(self.x[:, kept], self.y[:, dofs], self.t, dt, k, instruments)
-                coefficients, intercept, errors = standardised_ridge(x, y, alpha, instruments=w)
-            else:
-                sums = [step_sums(a, self.t, dt, k) for a in (self.x[:, kept], self.y[:, dofs])]
-                coefficients, intercept, errors = standardised_ridge(*sums, alpha)
+            # lag 0: every run, and least squares
+            x, y, w = lagged_sums(self.x[:, kept], self.y[:, dofs], self.t, dt, k, instruments)
+            w = w if instruments else None
+            coefficients, intercept, errors = standardised_ridge(x, y, alpha, instruments=w)
             family.coefficients[np.ix_(kept, dofs)] = coefficients
             family.intercept[dofs] = intercept / k
             # overlapping sums share their residuals: about 1 / K of them are independent

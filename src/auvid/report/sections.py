@@ -114,6 +114,12 @@ def table5_sections(details: dict, split: SplitName, floor: float | None) -> lis
     return lines
 
 
+def fit_method(instruments: int) -> str:
+    if not instruments:
+        return "ridge least squares"
+    return f"ridge instrumental variables (the terms {instruments} windows earlier as instruments)"
+
+
 def graybox_section(graybox: dict, coefficients: pd.DataFrame, replayed: pd.DataFrame) -> list[str]:
     """The identified gray-box model: its actuator lags, its K, every coefficient, and beside
     the simulator's own values where a term maps one to one; then the optimizers replayed on its
@@ -121,8 +127,9 @@ def graybox_section(graybox: dict, coefficients: pd.DataFrame, replayed: pd.Data
     sums = ", ".join(f"{d} {k}" for d, k in zip("uvwpqr", graybox["sum_steps"], strict=True))
     lines = ["## The gray-box model's coefficients", ""]
     lines += [
-        f"{graybox['terms']} terms of the equations of motion (docs/graybox.md), fitted by ridge "
-        f"least squares ({graybox['fit_seconds']:.2f} s a fit), each step "
+        f"{graybox['terms']} terms of the equations of motion (docs/graybox.md), fitted by "
+        f"{fit_method(graybox.get('instruments', 0))} ({graybox['fit_seconds']:.2f} s a fit), "
+        "each step "
         f"{graybox.get('integration', 'euler')}, for {graybox['candidates']} "
         "candidates of actuator lags and steps summed over; kept on the validation rollouts: "
         f"propeller {graybox['propeller_lag_s']:g} s, fins {graybox['fin_lag_s']:g} s, "
