@@ -133,24 +133,27 @@ graybox:                   # the gray-box family from the equations of motion (d
 
 monitor:                   # online check and re-identification (README "Monitoring")
   source: simulated        # simulated: data/raw/changed_recorded.csv | a log under data/external/
-  model: hybrid            # hybrid | optimized | graybox: the model it checks and re-identifies
+  model: graybox           # graybox | hybrid | optimized: the model it checks and re-identifies
+                           # (graybox: the lower error after re-identification on seeds 1-3)
   check_every_s: 5.0       # s of log time between checks (a multiple of prepare.dt)
   window_s: 20.0           # each check scores the last this many seconds
   drift_s: 5.0             # length of the open-loop rollouts of the drift score
   test: threshold          # threshold | cusum: the alarm rule; both levels below are set for at
                            # most 0.05 false alarms per hour on 10 h of unchanged validation
                            # missions, the rule on validation delays (benchmarks/monitor_detection)
-  sigma: 3.39              # threshold: alarm above this multiple of the model's validation error
+  sigma: 3.27              # threshold: alarm above this multiple of the model's validation error
   cusum_reference: 3.0     # cusum: a score above this multiple adds evidence, one below removes it
-  cusum_threshold: 0.26    # cusum: alarm above this much evidence (a sum of log scores)
+  cusum_threshold: 0.18    # cusum: alarm above this much evidence (a sum of log scores)
   min_data_s: 40.0         # a re-identification trains on at least this many seconds
   holdout_s: 10.0          # the newest seconds, held back: the new model is kept if better there
-  follow_s: 80.0           # after a swap, re-identify on all the data since the change each time
+  follow_s: 160.0          # after a swap, re-identify on all the data since the change each time
                            # it has doubled, until it spans this many seconds (0: only when alarmed)
-  ridge_alpha: 0.1         # penalty of the closed-form refit (the hybrid's linear part, the
-                           # gray-box's factors; null: none)
+  max_data_s: 160.0        # a re-identification trains on at most the newest this many seconds
+  ridge_alpha: 0.001       # penalty of the closed-form refit (the gray-box's factors, the hybrid's
+                           # linear part; null: none); it, follow_s, max_data_s: seeds 1-3
+                           # (benchmarks/monitor_graybox_choice.csv)
   epochs: 0                # then this many epochs of the network, from its current weights
-                           # (ridge_alpha and epochs: seeds 1-3 too, monitor_tuning.json)
+                           # (the hybrid; epochs: seeds 1-3 too, monitor_tuning.json)
   learning_rate: 0.001
   original_share: 1.0      # original training windows mixed in, per new window
 

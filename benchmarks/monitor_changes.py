@@ -11,7 +11,8 @@ and seed: false alarms before the change and the highest score there, the detect
 re-identifications and swaps, the mean score over the windows wholly after the change and after
 the first swap, with and without re-identification, the worst re-identification time per
 second of data, and the 10 s position error of the re-identified model on the changed vehicle
-beside the never-retrained model's there and on the unchanged vehicle (`position_errors`).
+beside the never-retrained model's there and on the unchanged vehicle (`position_errors`); and
+OUT with the suffix .medians.csv: their medians over the seeds per change, and the ratio.
 benchmarks/monitor_tuning.py picks the monitor's defaults with the same replays.
 """
 
@@ -36,7 +37,8 @@ from auvid.physics.simulation import changed_trial
 
 UNCHANGED = {"thrust": 1.0, "rudder": 1.0, "mass": 1.0}
 # the monitor settings each row records
-RECORDED = ("model", "sigma", "ridge_alpha", "epochs", "min_data_s", "original_share", "follow_s")
+RECORDED = ("model", "sigma", "ridge_alpha", "epochs", "min_data_s", "original_share")
+RECORDED += ("holdout_s", "follow_s", "max_data_s")
 
 
 def changed_log(params: Params, change: str, seed: int) -> pd.DataFrame:
@@ -115,6 +117,15 @@ def position_errors(
     }
 
 
+def medians(table: pd.DataFrame) -> pd.DataFrame:
+    """Per change, the medians over the seeds of the delay, the three position errors and the
+    ratio of the re-identified model's to the unchanged model's on the unchanged vehicle."""
+    positions = [c for c in table.columns if c.startswith("position_10s_")]
+    ratio = table["position_10s_reidentified_m"] / table["position_10s_unchanged_m"]
+    columns = table[["change", "delay_s", *positions]].assign(ratio=ratio)
+    return columns.groupby("change", sort=False).median()
+
+
 def with_overrides(cfg: Monitor, overrides: list[str]) -> Monitor:
     """`monitor` params with KEY=VALUE overrides (values read as YAML: 0.1, 5, null), checked."""
     update = {k: yaml.safe_load(v) for k, v in (o.split("=", 1) for o in overrides)}
@@ -141,8 +152,11 @@ def main() -> None:
     for key in RECORDED:
         table[key] = getattr(cfg, key)
     table.to_csv(args.out, index=False)
+    summary = medians(table)
+    summary.to_csv(Path(args.out).with_suffix(".medians.csv"))
     print(f"{cfg.model} model, change at {params.simulate.change.at_s:g} s, sigma {cfg.sigma:g}:")
     print(table.drop(columns=["model"]).round(3).to_string(index=False))
+    print(summary.round(4).to_string())
     print(f"-> {args.out}")
 
 

@@ -232,6 +232,7 @@ class Monitor(Section):
     min_data_s: Positive
     holdout_s: Positive
     follow_s: NonNegative  # after a swap, re-identify as the data since the change doubles
+    max_data_s: Positive  # a re-identification trains on at most the newest this many seconds
     ridge_alpha: Positive | None
     epochs: Annotated[int, Field(ge=0)]
     learning_rate: Positive
@@ -248,12 +249,14 @@ class Monitor(Section):
                     f"{getattr(self, long)}: its rollouts start and end inside that span"
                 )
         if self.model == "optimized" and self.epochs == 0:
-            raise ValueError(
-                "epochs = 0 would leave the paper's LSTM unchanged (only the hybrid has a linear "
-                "part that re-identification refits); set epochs, e.g. 10"
-            )
+            raise ValueError("epochs = 0 leaves the paper's LSTM unchanged; set epochs, e.g. 10")
         if self.model == "graybox" and self.ridge_alpha is None:
             raise ValueError("model = graybox is re-identified by its refit; set ridge_alpha")
+        if (first := self.min_data_s - self.holdout_s) > self.max_data_s:
+            raise ValueError(
+                f"max_data_s = {self.max_data_s} must be at least min_data_s - "
+                f"holdout_s = {first}, the data of the first re-identification"
+            )
         if self.holdout_s >= self.min_data_s:
             raise ValueError(
                 f"holdout_s = {self.holdout_s} must be shorter than min_data_s = "

@@ -156,6 +156,22 @@ def test_the_refit_scales_the_terms_a_change_acts_through():
     assert np.abs(shrunk - theta).max() < 0.5 * np.abs(refitted.coefficients - theta).max()
 
 
+def test_the_refit_follows_a_payload_through_the_mass_matrix():
+    """A payload: every velocity change of the changed vehicle a mix of the old model's (the
+    inverse of a heavier mass matrix times the old one), with its own balance: recovered."""
+    train, changed, theta, _ = propeller_loss()
+    rng = np.random.default_rng(2)
+    mix = np.eye(6) * 0.7 + rng.normal(size=(6, 6)) * 0.05
+    span = SCALER.select(STATE_NAMES).span[VELOCITIES]
+    family = GrayboxFamily(SCALER, DT, GROUPS_REFIT, [0.5, 0.1, 0.1])
+    balance = rng.normal(size=6) * 1e-4
+    changed["targets"][:, VELOCITIES] = (library(family, changed) @ theta @ mix + balance) / span
+    fitted = GrayboxFamily.fit(train, SCALER, DT, 8, GROUPS_REFIT, (0.5, 0.1), 0.0)
+    refitted = fitted.refit(None, changed, 8, 0.0)
+    np.testing.assert_allclose(refitted.coefficients, theta @ mix, atol=1e-6)
+    np.testing.assert_allclose(refitted.intercept, balance, atol=1e-7)
+
+
 def test_a_hybrid_on_the_graybox_refits_the_graybox_first():
     train, changed, theta, lost = propeller_loss()
     graybox = GrayboxFamily.fit(train, SCALER, DT, 8, GROUPS_REFIT, (0.5, 0.1), 0.0)

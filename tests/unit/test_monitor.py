@@ -153,16 +153,22 @@ def test_the_cusum_alarms_on_the_thrust_loss_and_restarts_after_a_swap(model):
     assert [e["event"] for e in events].count("swap")
 
 
+def reidentifications(checks: pd.DataFrame, events: list[dict]) -> list[tuple[float, bool]]:
+    """(seconds of data, whether its check alarmed) of each re-identification."""
+    alarmed = dict(zip(checks["t"], checks["alarm"], strict=True))
+    runs = [e for e in events if e["event"] in ("swap", "keep")]
+    return [(e["t"] - e["since"] - CFG.holdout_s, bool(alarmed[e["t"]])) for e in runs]
+
+
 def test_after_a_swap_the_model_follows_the_change_as_its_data_doubles(model):
     log = recorded(2000, 6, thrust=0.6)
     network, original = model
-    cfg = CFG.model_copy(update={"follow_s": 80.0})
-    checks, events, final = replay(log, network, original, cfg, PARAMS.prepare, 0)
-    runs = [e for e in events if e["event"] in ("swap", "keep")]
-    first = next(i for i, e in enumerate(runs) if e["event"] == "swap")
-    following = [e for e in runs[first:] if e["since"] == runs[first]["since"]]
-    data = [e["t"] - e["since"] - cfg.holdout_s for e in following]
-    assert len(data) >= 3 and data[-1] >= cfg.follow_s  # 20, 40, 80 s: doubled, then capped
-    assert all(b >= min(2 * a, cfg.follow_s) for a, b in zip(data, data[1:], strict=False))
+    cfg = CFG.model_copy(update={"follow_s": 80.0, "max_data_s": 60.0})
+    checks, events, _ = replay(log, network, original, cfg, PARAMS.prepare, 0)
+    runs = reidentifications(checks, events)
+    assert max(data for data, _ in runs) <= cfg.max_data_s + 1e-9  # the newest 60 s at most
+    assert any(not alarmed for _, alarmed in runs)  # following: re-identified without an alarm
     # follow_s 0 is the monitor that re-identifies only while alarmed
-    assert run(model, log)[1] != events
+    unfollowed = cfg.model_copy(update={"follow_s": 0.0})
+    checks, events, _ = replay(log, network, original, unfollowed, PARAMS.prepare, 0)
+    assert runs and all(alarmed for _, alarmed in reidentifications(checks, events))

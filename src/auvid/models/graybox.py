@@ -1,16 +1,11 @@
 """The gray-box family `graybox`: the change of the body velocities (u, v, w, p, q, r) over one
 step as a linear combination of the terms of a Fossen-type model of the vehicle (docs/graybox.md),
-identified in closed form by ridge least squares; position and attitude follow from the rigid-body
-kinematics, as in the hybrid. No network: the family is the model.
-
-M nu_dot + C(nu) nu + D(nu) nu + g(eta) = tau(actuators) is linear in its coefficients once its
-terms are known, and M^-1 mixes every term into every degree of freedom, so each of the six
-velocity changes regresses on the whole library. The actuators lag their commands (a spinning-up
-propeller, a fin servo): their positions are estimated by first-order lags of the commands over
-the window, with time constants picked on the validation windows. `integration` is the form of
-the step: `euler`, the terms at its start; `trapezoidal`, the mean of the terms at its start and
-at its end (the implicit step is solved by fixed-point iteration), which a fast mode such as roll
-(period 1.2 s, 12 steps) needs.
+identified in closed form; position and attitude follow from the rigid-body kinematics, as in the
+hybrid. No network: the family is the model. M^-1 mixes every term into every degree of freedom,
+so each velocity change regresses on the whole library. The actuators' positions are first-order
+lags of the commands, their time constants picked on the validation windows. `integration`:
+`euler`, the terms at the step's start; `trapezoidal`, the mean of the terms at its start and end
+(solved by fixed-point iteration), which a fast mode such as roll (period 1.2 s, 12 steps) needs.
 """
 
 import copy
@@ -25,7 +20,15 @@ from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES
 from auvid.errors import AuvidError
 from auvid.models.base import Family
 from auvid.models.hybrid import VELOCITIES, body_changes
-from auvid.models.library import DOFS, GROUPS, advanced, lagged, term_names, terms
+from auvid.models.library import (
+    DOFS,
+    GROUPS,
+    advanced,
+    lagged,
+    service_groups,
+    term_names,
+    terms,
+)
 
 INTEGRATIONS = ("euler", "trapezoidal")
 ITERATIONS = 3  # of the trapezoidal step's fixed point: each shrinks its error about 4-fold
@@ -256,31 +259,32 @@ class GrayboxFamily(Family):
     def refit(
         self, model: None, windows: dict[str, np.ndarray], time_step: int, alpha: float
     ) -> "GrayboxFamily":
-        """The monitor's re-identification: a copy with, per degree of freedom, the propeller's
-        terms (n|n|, n u), the fins' terms and then every term scaled by the factors (1 + s)
-        whose s the standardised ridge (penalty `alpha`) fits to the model's residual on
-        `windows`, over its K-step sums as it was fitted. These are the ways a vehicle changes
-        in service (a fouled propeller, a damaged fin, a payload: 1/m on every force), and
-        three numbers per degree of freedom are what the 20-40 s of a check can pin down,
-        where a refit of every term follows the window's collinear terms anywhere."""
+        """The monitor's re-identification: a copy with, per degree of freedom, disjoint term
+        groups (propeller n|n| n u, rudder, stern planes, Coriolis, the rest) scaled by (1 + s),
+        the other degrees of freedom's modelled changes added with weights m (a payload changes
+        the inverse mass matrix that mixes every force) and the intercept moved, all fitted by
+        the standardised ridge (penalty `alpha`) to the residual's K-step sums on `windows`: what
+        30-160 s pin down, where a refit of every term follows collinear terms anywhere."""
         lags = (self.lags_s[0], self.lags_s[1])
         design = Design.of(
             windows, self.scaler, self.dt, time_step, self.groups, lags, self.integration
         )
-        residual = design.y - (design.x @ self.coefficients + self.intercept)
-        names = term_names(self.groups)
-        scaled = [
-            [i for i, name in enumerate(names) if name in chosen]
-            for chosen in (("n|n|", "n*u"), GROUPS["fins"], names)
-        ]
-        scaled = [rows for rows in scaled if rows]  # a group switched off scales nothing
+        modelled = design.x @ self.coefficients + self.intercept
+        groups = service_groups(self.groups)
         family = copy.copy(self)
-        family.coefficients = self.coefficients.copy()
+        family.coefficients, family.intercept = self.coefficients.copy(), self.intercept.copy()
         for d, k in enumerate(self.sum_steps):
-            parts = np.stack([design.x[:, r] @ self.coefficients[r, d] for r in scaled], axis=1)
-            sums = [step_sums(a, design.t, self.dt, k) for a in (parts, residual[:, [d]])]
-            for rows, factor in zip(scaled, standardised_ridge(*sums, alpha)[0][:, 0], strict=True):
+            others = [e for e in range(len(DOFS)) if e != d]
+            parts = [design.x[:, r] @ self.coefficients[r, d] for r in groups]
+            parts = np.column_stack([*parts, modelled[:, others]])
+            y = design.y[:, [d]] - modelled[:, [d]]
+            sums = [step_sums(a, design.t, self.dt, k) for a in (parts, y)]
+            weights, offset, _ = standardised_ridge(*sums, alpha)
+            factors, mixed = weights[: len(groups), 0], weights[len(groups) :, 0]
+            for rows, factor in zip(groups, factors, strict=True):
                 family.coefficients[rows, d] *= 1 + factor
+            family.coefficients[:, d] += self.coefficients[:, others] @ mixed
+            family.intercept[d] += self.intercept[others] @ mixed + offset[0] / k
         return family
 
     def regress(self, inputs: np.ndarray) -> np.ndarray:
@@ -297,9 +301,8 @@ class GrayboxFamily(Family):
         return f"{len(self.coefficients)} terms, {self.integration}, {lags}, sums of K ({sums})"
 
     def coefficient_table(self) -> list[dict]:
-        """One row per term and degree of freedom: value and standard error (physical units: the
-        velocity change per step per unit of the term; a term left out for repeating another:
-        0, without a standard error)."""
+        """One row per term and degree of freedom: value and standard error (the velocity change
+        per step per unit of the term; a term left out for repeating another: 0, no error)."""
         return [
             {"term": term, "dof": dof, "value": value, "standard_error": error}
             for term, values, errors in zip(
@@ -326,17 +329,9 @@ class GrayboxFamily(Family):
     @classmethod
     def from_dict(cls, data: dict, scaler: MinMaxScaler) -> "GrayboxFamily":
         arrays = [np.asarray(data[k]) for k in ("coefficients", "intercept", "standard_errors")]
-        integration = data.get("integration", "euler")  # checkpoints from before the choice
-        return cls(
-            scaler,
-            data["dt"],
-            data["groups"],
-            data["lags_s"],
-            *arrays,
-            data["sum_steps"],
-            integration,
-            data.get("instruments", 0),  # checkpoints from before the choice: least squares
-        )
+        # checkpoints from before the choices: the explicit step, least squares
+        settings = data["sum_steps"], data.get("integration", "euler"), data.get("instruments", 0)
+        return cls(scaler, data["dt"], data["groups"], data["lags_s"], *arrays, *settings)
 
     def settings(self) -> dict:
         return super().settings() | {

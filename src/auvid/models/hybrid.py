@@ -176,11 +176,12 @@ class HybridFamily(Family):
         self, model: nn.Module, windows: dict[str, np.ndarray], time_step: int, alpha: float
     ) -> "HybridFamily":
         """A copy re-identified on `windows` in closed form: the gray-box base's factors first
-        (`GrayboxFamily.refit`: the propeller's, the fins' and every term's, the products a
-        change acts through), then the linear part, the old one plus a ridge fit of the model's
-        one-step residual; with a strong penalty it shifts the dynamics the new data show
-        without following their noise. (The gray-box's factors first: on changed logs of seeds
-        1-3, a mean score after the change of 9.9 against 36.2 for the linear part alone.)"""
+        (`GrayboxFamily.refit`: its term groups, the mixing of the degrees of freedom and the
+        intercept, what a change acts through), then the linear part, the old one plus a ridge
+        fit of the model's one-step residual; with a strong penalty it shifts the dynamics the
+        new data show without following their noise. (The gray-box's factors first: on changed
+        logs of seeds 1-3, a mean score after the change of 9.9 against 36.2 for the linear
+        part alone.)"""
         family = copy.copy(self)
         if self.graybox is not None:
             family.graybox = self.graybox.refit(None, windows, time_step, alpha)

@@ -75,3 +75,15 @@ def advanced(states: np.ndarray, change: np.ndarray, dt: float) -> np.ndarray:
 
 def term_names(groups: list[str]) -> list[str]:
     return [name for g in groups for name in GROUPS[g]]
+
+
+def service_groups(groups: list[str]) -> list[list[int]]:
+    """The library's terms (their indices) in disjoint groups that a change in service acts
+    through: the propeller's (n|n|, n u), the rudder's, the stern planes', the Coriolis products
+    (rigid-body mass, a payload) and the rest; groups switched off are left out."""
+    names = term_names(groups)
+    chosen = [("n|n|", "n*u"), [n for n in names if "delta_r" in n]]
+    chosen += [[n for n in names if "delta_s" in n], GROUPS["coriolis"]]
+    rows = [[i for i, name in enumerate(names) if name in c] for c in chosen]
+    rows.append([i for i in range(len(names)) if not any(i in r for r in rows)])
+    return [r for r in rows if r]

@@ -2,13 +2,16 @@
 
 A log is replayed as the vehicle would receive it. Every `check_every_s` the current model is
 scored on the last `window_s` seconds that have arrived (`monitor.scoring`); when its alarm rule
-alarms (`monitor.detection`: the score above `sigma`, or the score's CUSUM), the model is
-re-identified from its current state on the data received since the last re-identification
-(`fine_tune`: the hybrid's linear part refitted to its residual, then optionally epochs of the
-network with some original training windows mixed in) and swapped in only if it scores better
-on the newest `holdout_s` seconds, which it did not train on. After a swap it is re-identified
-again on all the data since the change each time that data has doubled, alarm or not, until it
-spans `follow_s` seconds: 30 s pin a change's factors down only roughly.
+alarms (`monitor.detection`: the score above `sigma`, or the score's CUSUM), a change opens: from
+then on the model in use at that alarm (the anchor) is re-identified (`fine_tune`: the family's
+closed-form refit, then optionally epochs of the network with some original training windows
+mixed in) on the data since the window that saw the change, at most its newest `max_data_s`
+seconds, and the candidate is swapped in only if it scores better on the newest `holdout_s`
+seconds, which it did not train on. It re-identifies at every alarmed check, and after a swap
+also each time the data since the change has doubled, alarm or not, until it spans `follow_s`
+seconds: 30 s pin a change's factors down only roughly. Always from the anchor: a ridge refit
+iterated from its own result on the same data sheds its penalty step by step (on the validation
+seeds the gray-box's chained refits diverged on later rows).
 
 The score is in units of the model's own validation error, so it needs no tuning on a new
 vehicle: the larger of
@@ -151,11 +154,14 @@ def replay(
     `fixed_lag` False cleans the whole received log at every check (the reference)."""
     first, times = log["t"].min(), check_times(log, cfg)
     active, version, since, alarmed, detector = model, 0, None, False, Detector(cfg)
+    anchor, last_alarm = model, -np.inf  # a change's re-identifications start from the anchor
     follow = None  # after a swap: the seconds of data at which to re-identify again
     checks, events, receiver = [], [], Receiver(log, prepare, source)
     history = model.time_step * model.family.dt  # the rows before a window's last one
     for t in tqdm(times, desc=f"monitor {source}", unit="check", mininterval=5, leave=False):
-        oldest = t - cfg.window_s if since is None else min(t - cfg.window_s, since)
+        held = t - cfg.holdout_s
+        data_from = None if since is None else max(since, held - cfg.max_data_s)
+        oldest = t - cfg.window_s if since is None else min(t - cfg.window_s, data_from)
         start = oldest - history - CLEAN_MARGIN_S if fixed_lag else -np.inf
         table = receiver.cleaned(start, t)  # what has arrived, from before what is read
         now = score(active, table, t - cfg.window_s, t, cfg.drift_s)
@@ -168,21 +174,25 @@ def replay(
         )
         if alarm and not alarmed:
             events.append({"t": t - first, "event": "alarm", "score": now["score"]})
-            opened = t - cfg.window_s  # the start of the window that saw the change
-            since, follow = (opened if since is None else max(since, opened)), None
-        alarmed = alarm
-        due = follow is not None and t - cfg.holdout_s - since >= follow
+        if alarm and since is None:  # a change opens, seen by the window that ends now
+            since, anchor, follow = t - cfg.window_s, active, None
+            data_from = max(since, held - cfg.max_data_s)
+        elif since is not None and follow is None and t - last_alarm >= cfg.max_data_s:
+            since, anchor = None, active  # quiet for as long as a refit's data: it is over
+        last_alarm, alarmed = t if alarm else last_alarm, alarm
+        if since is None:
+            continue
+        due = follow is not None and held - since >= follow
         if not due and (not alarm or t - since < cfg.min_data_s):
             continue
         start = time.perf_counter()
-        trainable = span_windows(table, active, since, t - cfg.holdout_s)
-        candidate, losses, mixed = fine_tune(active, trainable, original, cfg, seed + len(events))
-        held_back = (t - cfg.holdout_s, t)
-        before = score(active, table, *held_back, cfg.drift_s)["score"]
-        after = score(candidate, table, *held_back, cfg.drift_s)["score"]
+        trainable = span_windows(table, anchor, data_from, held)
+        candidate, losses, mixed = fine_tune(anchor, trainable, original, cfg, seed + len(events))
+        before = score(active, table, held, t, cfg.drift_s)["score"]
+        after = score(candidate, table, held, t, cfg.drift_s)["score"]
         result = Reidentification(
             t - first,
-            since - first,
+            data_from - first,
             candidate,
             losses,
             len(trainable["t"]),
@@ -193,18 +203,16 @@ def replay(
         )
         events.append(
             {"t": t - first, "event": "swap" if result.swapped else "keep", "score": after}
-            | {"score_before": before, "since": since - first, "seconds": result.seconds}
+            | {"score_before": before, "since": data_from - first, "seconds": result.seconds}
         )
         if on_reidentify is not None:
             on_reidentify(result)
         if result.swapped:
             active, version = candidate, version + 1
             detector.reset()
-        data = t - cfg.holdout_s - since
+        data = held - since
         following = (result.swapped or follow is not None) and data < cfg.follow_s
         follow = min(2 * data, cfg.follow_s) if following else None
-        if result.swapped and not following:
-            since = t - cfg.holdout_s  # the held-back seconds train the next one
     return pd.DataFrame(checks), events, active
 
 

@@ -171,9 +171,10 @@ def monitor_intro(cfg: Monitor) -> str:
         f"{cfg.window_s:g} s of {source}, received as a vehicle receives it. Its score is in "
         "units of its own validation error: the larger of the worst channel's one-step MSE "
         f"ratio and the ratio of the position error of {cfg.drift_s:g} s open-loop rollouts. "
-        f"{rule} it is re-identified on the data received since the last "
-        f"time (at least {cfg.min_data_s:g} s), and swapped in only if it scores better on "
-        f"the newest {cfg.holdout_s:g} s, which it did not train on."
+        f"{rule} a change opens: the model in use then is re-identified on the data since the "
+        f"window that saw it (at least {cfg.min_data_s:g} s, at most the newest "
+        f"{cfg.max_data_s:g} s), and swapped in only if it scores better on the newest "
+        f"{cfg.holdout_s:g} s, which it did not train on."
     )
 
 
