@@ -37,8 +37,17 @@ from auvid.physics.simulation import changed_trial
 
 UNCHANGED = {"thrust": 1.0, "rudder": 1.0, "mass": 1.0}
 # the monitor settings each row records
-RECORDED = ("model", "sigma", "ridge_alpha", "epochs", "min_data_s", "original_share")
-RECORDED += ("holdout_s", "follow_s", "max_data_s")
+RECORDED = (
+    "model",
+    "sigma",
+    "ridge_alpha",
+    "epochs",
+    "min_data_s",
+    "original_share",
+    "holdout_s",
+    "follow_s",
+    "max_data_s",
+)
 
 
 def changed_log(params: Params, change: str, seed: int) -> pd.DataFrame:

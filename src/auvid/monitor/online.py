@@ -159,9 +159,9 @@ def replay(
     checks, events, receiver = [], [], Receiver(log, prepare, source)
     history = model.time_step * model.family.dt  # the rows before a window's last one
     for t in tqdm(times, desc=f"monitor {source}", unit="check", mininterval=5, leave=False):
-        held = t - cfg.holdout_s
+        held = t - cfg.holdout_s  # a re-identification trains on (data_from, held]
         data_from = None if since is None else max(since, held - cfg.max_data_s)
-        oldest = t - cfg.window_s if since is None else min(t - cfg.window_s, data_from)
+        oldest = t - cfg.window_s if data_from is None else min(t - cfg.window_s, data_from)
         start = oldest - history - CLEAN_MARGIN_S if fixed_lag else -np.inf
         table = receiver.cleaned(start, t)  # what has arrived, from before what is read
         now = score(active, table, t - cfg.window_s, t, cfg.drift_s)
@@ -176,7 +176,6 @@ def replay(
             events.append({"t": t - first, "event": "alarm", "score": now["score"]})
         if alarm and since is None:  # a change opens, seen by the window that ends now
             since, anchor, follow = t - cfg.window_s, active, None
-            data_from = max(since, held - cfg.max_data_s)
         elif since is not None and follow is None and t - last_alarm >= cfg.max_data_s:
             since, anchor = None, active  # quiet for as long as a refit's data: it is over
         last_alarm, alarmed = t if alarm else last_alarm, alarm
@@ -185,7 +184,7 @@ def replay(
         due = follow is not None and held - since >= follow
         if not due and (not alarm or t - since < cfg.min_data_s):
             continue
-        start = time.perf_counter()
+        start, data_from = time.perf_counter(), max(since, held - cfg.max_data_s)
         trainable = span_windows(table, anchor, data_from, held)
         candidate, losses, mixed = fine_tune(anchor, trainable, original, cfg, seed + len(events))
         before = score(active, table, held, t, cfg.drift_s)["score"]
