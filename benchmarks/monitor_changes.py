@@ -1,11 +1,12 @@
 """The monitor over change kinds and simulation seeds, with the models the pipeline built.
 
-    python benchmarks/monitor_changes.py [--seeds 2022 1 2 3] [--change thrust=0.7 mass=1.5]
+    python benchmarks/monitor_changes.py [--seeds 2022 4 5 6] [--change thrust=0.7 mass=1.5]
         [--set ridge_alpha=0.1 epochs=5] [--out benchmarks/monitor_changes.csv]
 
 For each change and seed it simulates a changed-vehicle log as the simulate stage does (params.yaml
-`simulate`, the change at `simulate.change.at_s`; seed 2022 is the pipeline's own log) and replays
-it with `monitor` params (`--set` overrides some) and the model of `monitor.model` (models/*.pt,
+`simulate`, the change at `simulate.change.at_s`; seed 2022 is the pipeline's own log; seeds 1-3
+chose the monitor's defaults, so the reported ones are 2022 and 4-6) and replays it with
+`monitor` params (`--set` overrides some) and the model of `monitor.model` (models/*.pt,
 data/windows, data/prepared: run `dvc repro train_hybrid` first). Writes OUT, one row per change
 and seed: false alarms before the change and the highest score there, the detection delay, the
 re-identifications and swaps, the mean score over the windows wholly after the change and after
@@ -13,7 +14,6 @@ the first swap, with and without re-identification, the worst re-identification 
 second of data, and the 10 s position error of the re-identified model on the changed vehicle
 beside the never-retrained model's there and on the unchanged vehicle (`position_errors`); and
 OUT with the suffix .medians.csv: their medians over the seeds per change, and the ratio.
-benchmarks/monitor_tuning.py picks the monitor's defaults with the same replays.
 """
 
 import argparse
@@ -143,7 +143,7 @@ def with_overrides(cfg: Monitor, overrides: list[str]) -> Monitor:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--seeds", type=int, nargs="+", default=[2022, 1, 2, 3])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[2022, 4, 5, 6])
     parser.add_argument("--change", nargs="+", default=["thrust=0.7", "rudder=0.3", "mass=1.5"])
     parser.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE")
     parser.add_argument("--out", default="benchmarks/monitor_changes.csv")

@@ -1,5 +1,8 @@
-"""Pick the monitor's `sigma`, `ridge_alpha` and `epochs` on changed logs of other seeds than the
-pipeline's, so that the figures reported for the pipeline's own log (seed 2022) select nothing.
+"""The monitor's first tuning: `sigma`, `ridge_alpha` and `epochs` for the hybrid on the structured
+ridge, on changed logs of other seeds than the pipeline's. Of its choices only the hybrid's
+`epochs: 0` is still in use: today's `sigma` and CUSUM level come from monitor_detection.py, the
+gray-box's `ridge_alpha`, `follow_s` and `max_data_s` from monitor_changes.py on seeds 1-3
+(monitor_graybox_choice.csv). Kept to reproduce benchmarks/monitor_tuning.*.
 
     python benchmarks/monitor_tuning.py [--seeds 1 2 3] [--change thrust=0.7]
         [--sigmas 2 2.5 3 4 5] [--alphas 0.01 0.1 1 10] [--epochs 0 5]

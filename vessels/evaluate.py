@@ -1,14 +1,15 @@
 """Simulate every `test` trial of a vessel (and with `graybox.selection: val` every `val` trial)
 with every family, over the whole trial.
 
-Reads the vessel's params file and IDENTIFY_DIR (models.json, lstm.pt, selection.csv,
-details.json). Each trial is simulated open-loop from its first state with the measured
-propeller by the gray-box, the linear model, the paper's LSTM and dead reckoning, twice: with
-the measured rudder replayed, and under the zigzag rule the trial followed (the rudder reversed
-when the simulated heading reaches the switching angle, as SIMMAN simulates a zigzag). Writes
-OUT_DIR: scores.csv (per trial, rudder and family: heading, yaw-rate, track and surge RMSE, the
-first two overshoot angles and switch times measured and predicted), metrics.json (each family's
-mean over the test trials), a figure per trial (<trial>.png) and REPORT.md.
+Reads the vessel's params file and IDENTIFY_DIR (models.json, hybrid.pt, lstm.pt,
+selection.csv, details.json). Each trial is simulated open-loop from its first state with the
+measured propeller by the gray-box, the linear model, the hybrid (the LSTM on the gray-box), the
+paper's LSTM and dead reckoning, twice: with the measured rudder replayed, and under the zigzag
+rule the trial followed (the rudder reversed when the simulated heading reaches the switching
+angle, as SIMMAN simulates a zigzag). Writes OUT_DIR: scores.csv (per trial, rudder and family:
+heading, yaw-rate, track and surge RMSE, the first two overshoot angles and switch times
+measured and predicted), metrics.json (each family's mean over the test trials), a figure per
+trial (<trial>.png) and REPORT.md.
 """
 
 import dataclasses
@@ -32,7 +33,8 @@ def main(params_path: str, identify_dir: str, out_dir: str) -> None:
     identified = Path(identify_dir)
     stored = json.loads((identified / "models.json").read_text())
     families = {name: Graybox.from_dict(stored[name]) for name in ("graybox", "linear")}
-    families["lstm"] = Lstm.from_dict(torch.load(identified / "lstm.pt", weights_only=True))
+    for name in ("hybrid", "lstm"):
+        families[name] = Lstm.from_dict(torch.load(identified / f"{name}.pt", weights_only=True))
     families["dead_reckoning"] = DeadReckoning()
     details = json.loads((identified / "details.json").read_text())
     details["vessel"] = Path(params_path).parent.name.upper()

@@ -7,15 +7,19 @@ and K of `graybox` is scored by whole-trial simulations of trials it was not fit
 `leave_one_out` fits it on all but one of the `ident` and `val` trials and simulates that one,
 each in turn. The candidate whose heading follows best (the lowest mean heading RMSE, under the
 measured rudder and under the zigzag rule) is the gray-box, the best with the linear terms alone
-the linear model, each then fitted on every trial its folds fitted on. The paper's LSTM is
-trained on the `ident` trials, its epoch chosen on the `val` trials' one-step loss. Writes
-OUT_DIR: models.json (graybox, linear), lstm.pt, coefficients.csv (term, rate, value, standard
-error), selection.csv (every candidate's scores), lstm_epochs.csv and details.json (the trials
-by role, what was chosen, the fitting times).
+the linear model, each then fitted on every trial its folds fitted on. The paper's LSTM: its
+configuration found by the paper's Q-learning search over `lstm.space` (`max_trainings` of
+them trained on the `ident` trials, each scored by, and its epoch chosen on, the `val` trials'
+one-step MSE; every training an MLflow run). The hybrid: that configuration trained on what
+the gray-box leaves of the rates. Writes OUT_DIR: models.json (graybox, linear), lstm.pt,
+hybrid.pt, coefficients.csv (term, rate, value, standard error), selection.csv (every
+candidate's scores), lstm_search.csv (every search step) and details.json (the trials by role,
+what was chosen, the fitting times).
 """
 
 import time
 from itertools import product
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -24,7 +28,7 @@ import torch
 from auvid.data.runs import Trial, read_trials
 from auvid.errors import stage_cli
 from auvid.evaluation.zigzag import ZigzagRule, trial_scores
-from auvid.models.network import LSTMConfig
+from auvid.hpo.vesselsearch import search_lstm
 from auvid.models.surface import Graybox, Lstm, simulate
 from auvid.outputs import staged_dir, write_json
 from auvid.vesselparams import load_vessel_params
@@ -96,20 +100,21 @@ def main(params_path: str, out_dir: str) -> None:
     selection.loc[best, "chosen"] = "graybox"  # the linear terms may be the best library too
 
     started = time.perf_counter()
-    cfg = params.lstm
-    lstm, epochs = Lstm.fit(
-        ident, val, LSTMConfig(*cfg.config), cfg.epochs, cfg.learning_rate, params.seed
-    )
+    lstm, search = search_lstm(ident, val, params.lstm, params.seed, Path(params_path).parent.name)
     lstm_seconds = time.perf_counter() - started
-    print(f"identify: {lstm.label} trained in {lstm_seconds:.0f} s")
+    print(f"identify: the search chose {lstm.label} in {lstm_seconds:.0f} s")
+    cfg = params.lstm  # the hybrid: the search's configuration on what the gray-box leaves
+    config, base = lstm.network.config, fitted[best]
+    hybrid, _ = Lstm.fit(ident, val, config, cfg.epochs, cfg.learning_rate, params.seed, base)
 
     with staged_dir(out_dir) as tmp:
         models = {"graybox": fitted[best].to_dict(), "linear": fitted[linear].to_dict()}
         write_json(tmp / "models.json", models)
         torch.save(lstm.to_dict(), tmp / "lstm.pt")
+        torch.save(hybrid.to_dict(), tmp / "hybrid.pt")
         fitted[best].coefficient_table().to_csv(tmp / "coefficients.csv", index=False)
         selection.to_csv(tmp / "selection.csv", index=False)
-        pd.DataFrame(epochs).to_csv(tmp / "lstm_epochs.csv", index=False)
+        search.to_csv(tmp / "lstm_search.csv", index=False)
         roles = {
             role: [t.name for t in trials if t.role == role] for role in ("ident", "val", "test")
         }
@@ -117,7 +122,7 @@ def main(params_path: str, out_dir: str) -> None:
             tmp / "details.json",
             {"trials": roles, "graybox": fitted[best].label, "linear": fitted[linear].label}
             | {"selection": grid.selection}
-            | {"lstm": lstm.label, "lstm_seconds": lstm_seconds},
+            | {"lstm": lstm.label, "lstm_seconds": lstm_seconds, "hybrid": hybrid.label},
         )
     print(f"identify: chose {fitted[best].label} -> {out_dir}")
 

@@ -36,8 +36,19 @@ class Graybox(Section):
     # trial left out in turn (the model then fitted on them all)
 
 
+Values = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=1)]
+
+
+class Space(Section):  # the paper's hyperparameters, the grid the search moves through
+    n_n1: Values
+    n_n2: Values
+    batch_size: Values
+    time_step: Values
+
+
 class Lstm(Section):
-    config: Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=4, max_length=4)]
+    space: Space
+    max_trainings: Annotated[int, Field(ge=1)]  # configurations the search trains
     epochs: Annotated[int, Field(ge=1)]
     learning_rate: Annotated[float, Field(gt=0)]
 

@@ -35,7 +35,7 @@ def short_copy(name: str, folder, rows: int = 1200) -> str:
 
 
 @pytest.fixture
-def vessel(tmp_path, monkeypatch):
+def vessel(tmp_path, monkeypatch, mlflow_store):
     monkeypatch.chdir(tmp_path)
     folder = tmp_path / "data/external/ship"
     folder.mkdir(parents=True)
@@ -44,7 +44,8 @@ def vessel(tmp_path, monkeypatch):
     raw["graybox"] = {"terms": [["linear", "second"]], "ridge_alpha": [1e-6]}
     raw["graybox"] |= {"trial_offsets": [False, True], "sum_steps": [1, 20]}
     raw["graybox"]["selection"] = "leave_one_out"
-    raw["lstm"] = {"config": [8, 8, 64, 5], "epochs": 1, "learning_rate": 0.001}
+    space = {"n_n1": [8], "n_n2": [8], "batch_size": [64], "time_step": [3, 5]}
+    raw["lstm"] = {"space": space, "max_trainings": 2, "epochs": 1, "learning_rate": 0.001}
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(raw))
     return tmp_path
 
@@ -63,7 +64,7 @@ def test_the_stages_score_every_family_on_the_held_out_trials(vessel, selection)
     details = json.loads((vessel / "out/identify/details.json").read_text())
     assert details["trials"]["test"] == ["HSVA_CPMC_KVLCC2_Z_15_05"]
     metrics = json.loads((vessel / "out/evaluate/metrics.json").read_text())
-    families = ("graybox", "linear", "lstm", "dead_reckoning")
+    families = ("graybox", "linear", "hybrid", "lstm", "dead_reckoning")
     assert set(metrics) == {
         f"{f}{rule}_heading_rmse_deg" for f in families for rule in ("", "_zigzag_rule")
     }
@@ -77,6 +78,13 @@ def test_the_stages_score_every_family_on_the_held_out_trials(vessel, selection)
     assert (selection_csv["chosen"] == "graybox").sum() == 1
     best = selection_csv.loc[selection_csv["chosen"] == "graybox", "score"].item()
     assert best == selection_csv["score"].min()
+    # the LSTM: the search's best of the configurations it trained
+    search = pd.read_csv(vessel / "out/identify/lstm_search.csv")
+    trained = search[search["trained"]]
+    assert sorted(trained["time_step"]) == [3, 5]
+    chosen = trained.loc[trained["val_mse"].idxmin(), "time_step"]
+    assert details["lstm"] == f"LSTM (8, 8, 64, {chosen})"
+    assert details["hybrid"] == f"LSTM (8, 8, 64, {chosen}) on the gray-box"
 
 
 def test_a_further_trial_needs_only_its_line_in_the_runs(vessel):

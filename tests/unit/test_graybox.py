@@ -13,7 +13,15 @@ from auvid.models.base import current_states
 from auvid.models.checkpoint import load_checkpoint, save_checkpoint
 from auvid.models.graybox import VELOCITIES, GrayboxFamily, lagged_sums, standardised_ridge
 from auvid.models.hybrid import HybridFamily
-from auvid.models.library import DOFS, GROUPS, advanced, lagged, term_names, terms
+from auvid.models.library import (
+    DOFS,
+    GROUPS,
+    advanced,
+    lagged,
+    rigid_body_coriolis,
+    term_names,
+    terms,
+)
 from auvid.models.network import LSTMConfig
 from auvid.models.training import predict_windows
 from auvid.physics.implied import implied_coefficients
@@ -125,7 +133,7 @@ def test_the_trapezoidal_step_solves_its_own_equation_in_numpy_and_torch():
     # the fixed point's iterations leave a small part of the step from its explicit start
     assert np.abs(change - implied).max() < 0.02 * np.abs(change - start).max()
     in_torch = family.step(torch.from_numpy(states), torch.from_numpy(actuators)).numpy()
-    np.testing.assert_allclose(in_torch, change, rtol=1e-12)
+    np.testing.assert_allclose(in_torch, change, rtol=1e-9)  # summation orders differ
 
 
 GROUPS_REFIT = ["linear", "thrust"]
@@ -156,20 +164,30 @@ def test_the_refit_scales_the_terms_a_change_acts_through():
     assert np.abs(shrunk - theta).max() < 0.5 * np.abs(refitted.coefficients - theta).max()
 
 
-def test_the_refit_follows_a_payload_through_the_mass_matrix():
+def test_the_refit_follows_a_payload_through_the_mass_matrix_and_the_rigid_body():
     """A payload: every velocity change of the changed vehicle a mix of the old model's (the
-    inverse of a heavier mass matrix times the old one), with its own balance: recovered."""
-    train, changed, theta, _ = propeller_loss()
+    inverse of a heavier mass matrix times the old one), plus more of the rigid-body Coriolis
+    force (which shares its products with the added mass's), with its own balance: recovered."""
+    groups = ["linear", "coriolis", "thrust"]
     rng = np.random.default_rng(2)
+    train, changed = windows(3000, rng), windows(600, rng)
+    family = GrayboxFamily(SCALER, DT, groups, [0.5, 0.1, 0.1])
+    theta = rng.normal(size=(len(term_names(groups)), 6)) * 1e-3
     mix = np.eye(6) * 0.7 + rng.normal(size=(6, 6)) * 0.05
-    span = SCALER.select(STATE_NAMES).span[VELOCITIES]
-    family = GrayboxFamily(SCALER, DT, GROUPS_REFIT, [0.5, 0.1, 0.1])
+    rigid = np.column_stack([w @ rng.normal(size=w.shape[1]) for w in rigid_body_coriolis(groups)])
+    payload = theta @ mix + 1e-3 * rigid
     balance = rng.normal(size=6) * 1e-4
-    changed["targets"][:, VELOCITIES] = (library(family, changed) @ theta @ mix + balance) / span
-    fitted = GrayboxFamily.fit(train, SCALER, DT, 8, GROUPS_REFIT, (0.5, 0.1), 0.0)
+    span = SCALER.select(STATE_NAMES).span[VELOCITIES]
+    train["targets"][:, VELOCITIES] = library(family, train) @ theta / span
+    changed["targets"][:, VELOCITIES] = (library(family, changed) @ payload + balance) / span
+    fitted = GrayboxFamily.fit(train, SCALER, DT, 8, groups, (0.5, 0.1), 0.0)
     refitted = fitted.refit(None, changed, 8, 0.0)
-    np.testing.assert_allclose(refitted.coefficients, theta @ mix, atol=1e-6)
+    names = term_names(groups)  # u goes only ahead: u*u is u|u|, which keeps the coefficient
+    payload[names.index("u|u|")] += payload[names.index("u*u")]
+    payload[names.index("u*u")] = 0.0
+    np.testing.assert_allclose(refitted.coefficients, payload, atol=1e-6)
     np.testing.assert_allclose(refitted.intercept, balance, atol=1e-7)
+    assert np.abs(rigid).sum(axis=0).min() > 0  # every degree of freedom's part moved
 
 
 def test_a_hybrid_on_the_graybox_refits_the_graybox_first():

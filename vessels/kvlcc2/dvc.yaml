@@ -1,6 +1,6 @@
 # The KVLCC2 tank trials (data/external/kvlcc2_hsva) through auvid, outside the default pipeline:
 #   dvc repro vessels/kvlcc2/dvc.yaml
-# 2.5 minutes on 2 cores. Another vessel: copy this folder, list its trials in its params.yaml.
+# About 4 minutes on 2 cores. Another vessel: copy this folder, list its trials in its params.yaml.
 stages:
   identify:
     wdir: ../..
@@ -14,6 +14,8 @@ stages:
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
       - src/auvid/evaluation/zigzag.py
+      - src/auvid/hpo/qlearning.py
+      - src/auvid/hpo/vesselsearch.py
       - src/auvid/models/base.py
       - src/auvid/models/device.py
       - src/auvid/models/graybox.py
@@ -29,6 +31,7 @@ stages:
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
       - src/auvid/schema.py
+      - src/auvid/tracking.py
       - src/auvid/vesselparams.py
       - data/external/kvlcc2_hsva
     params:

@@ -36,7 +36,14 @@ graybox:                   # the manoeuvring model from the equations of motion 
                            # simulated by the candidate fitted on the others; the chosen one is
                            # then fitted on them all): 7 trials' yaw balances judge the
                            # intercepts, not one
-lstm:                      # the paper's network on the ship's channels
-  config: [50, 50, 64, 10] # (N_n1, N_n2, N_b, N_ts)
-  epochs: 10
+lstm:                      # the paper's network on the ship's channels, its configuration found
+                           # by the paper's Q-learning search (params.yaml `search` settings)
+  space:                   # the grid it moves through (N_n1, N_n2, N_b, N_ts)
+    n_n1: [50, 100]
+    n_n2: [50, 100]
+    batch_size: [32, 64]
+    time_step: [5, 10, 20]
+  max_trainings: 6         # configurations trained on the ident trials, each scored by its
+                           # one-step MSE on the val trial (about 15-40 s each)
+  epochs: 10               # the epoch with the lowest val MSE is kept
   learning_rate: 0.001

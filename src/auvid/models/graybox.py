@@ -25,6 +25,7 @@ from auvid.models.library import (
     GROUPS,
     advanced,
     lagged,
+    rigid_body_coriolis,
     service_groups,
     term_names,
     terms,
@@ -261,29 +262,34 @@ class GrayboxFamily(Family):
     ) -> "GrayboxFamily":
         """The monitor's re-identification: a copy with, per degree of freedom, disjoint term
         groups (propeller n|n| n u, rudder, stern planes, Coriolis, the rest) scaled by (1 + s),
-        the other degrees of freedom's modelled changes added with weights m (a payload changes
-        the inverse mass matrix that mixes every force) and the intercept moved, all fitted by
-        the standardised ridge (penalty `alpha`) to the residual's K-step sums on `windows`: what
-        30-160 s pin down, where a refit of every term follows collinear terms anywhere."""
+        the other degrees of freedom's modelled changes added with weights m and the parts of the
+        rigid-body Coriolis force with weights c (a payload changes the inverse mass matrix that
+        mixes every force, and the rigid body's share of the Coriolis products), and the intercept
+        moved, all fitted by the standardised ridge (penalty `alpha`) to the residual's K-step
+        sums on `windows`: what 30-160 s pin down, where a refit of every term follows collinear
+        terms anywhere."""
         lags = (self.lags_s[0], self.lags_s[1])
         design = Design.of(
             windows, self.scaler, self.dt, time_step, self.groups, lags, self.integration
         )
         modelled = design.x @ self.coefficients + self.intercept
-        groups = service_groups(self.groups)
+        groups, rigid = service_groups(self.groups), rigid_body_coriolis(self.groups)
         family = copy.copy(self)
         family.coefficients, family.intercept = self.coefficients.copy(), self.intercept.copy()
         for d, k in enumerate(self.sum_steps):
             others = [e for e in range(len(DOFS)) if e != d]
             parts = [design.x[:, r] @ self.coefficients[r, d] for r in groups]
-            parts = np.column_stack([*parts, modelled[:, others]])
+            parts = np.column_stack([*parts, modelled[:, others], design.x @ rigid[d]])
             y = design.y[:, [d]] - modelled[:, [d]]
             sums = [step_sums(a, design.t, self.dt, k) for a in (parts, y)]
             weights, offset, _ = standardised_ridge(*sums, alpha)
-            factors, mixed = weights[: len(groups), 0], weights[len(groups) :, 0]
+            split = [len(groups), len(groups) + len(others)]
+            factors, mixed, rigid_body = np.split(weights[:, 0], split)
             for rows, factor in zip(groups, factors, strict=True):
                 family.coefficients[rows, d] *= 1 + factor
-            family.coefficients[:, d] += self.coefficients[:, others] @ mixed
+            family.coefficients[:, d] += (
+                self.coefficients[:, others] @ mixed + rigid[d] @ rigid_body
+            )
             family.intercept[d] += self.intercept[others] @ mixed + offset[0] / k
         return family
 

@@ -18,6 +18,16 @@ GROUPS = {
     "thrust": ["n|n|", "n*u", "u|u|"],  # K_T(J) rho n^2 D^4 with J = u (1 - w) / (n D)
     "fins": ["u^2*delta_r", "u^2*delta_s", "u^2*delta_r^2", "u^2*delta_s^2", "v*u*delta_r"],
 }
+# per degree of freedom, the parts of the rigid-body Coriolis force C_RB(nu) nu of a body whose
+# centre of gravity lies below the origin: m (omega x v) in fixed ratios, and the CG's own terms
+RIGID_BODY = {
+    "u": [{"w*q": 1, "v*r": -1}, {"p*r": 1}],
+    "v": [{"u*r": 1, "w*p": -1}, {"q*r": 1}],
+    "w": [{"v*p": 1, "u*q": -1}, {"p*p": 1, "q*q": 1}],
+    "p": [{"w*p": 1, "u*r": -1}, {"q*r": 1}],
+    "q": [{"w*q": 1, "v*r": -1}, {"p*r": 1}],
+    "r": [{"p*q": 1}],
+}
 
 
 def lagged(commands: np.ndarray, dt: float, tau: np.ndarray) -> np.ndarray:
@@ -87,3 +97,16 @@ def service_groups(groups: list[str]) -> list[list[int]]:
     rows = [[i for i, name in enumerate(names) if name in c] for c in chosen]
     rows.append([i for i in range(len(names)) if not any(i in r for r in rows)])
     return [r for r in rows if r]
+
+
+def rigid_body_coriolis(groups: list[str]) -> list[np.ndarray]:
+    """Per degree of freedom, weights (terms, parts) that make the library's Coriolis products
+    into the parts of the rigid-body force (`RIGID_BODY`; none without the Coriolis group): a
+    payload scales these and not the added mass's, which share the products."""
+    names = term_names(groups)
+    weights = [np.zeros((len(names), len(RIGID_BODY[d]) * ("coriolis" in groups))) for d in DOFS]
+    for d, w in zip(DOFS, weights, strict=True):
+        for j, part in enumerate(RIGID_BODY[d][: w.shape[1]]):
+            for name, sign in part.items():
+                w[names.index(name), j] = sign
+    return weights

@@ -7,8 +7,8 @@ terms, identified in closed form by ridge least squares on the changes over K st
 `ident` trials (M^-1 mixes every force into every rate, so each rate regresses on the whole
 library).
 `linear` is the same with the linear terms only. `lstm`: the paper's network on the ship's
-channels, reading a window of them. `dead_reckoning`: the first state's body velocities and yaw
-rate, held.
+channels, reading a window of them; `hybrid`: the same network on what the gray-box leaves.
+`dead_reckoning`: the first state's body velocities and yaw rate, held.
 """
 
 from collections.abc import Callable
@@ -104,8 +104,12 @@ class Graybox:
         coefficients, intercept, errors = standardised_ridge(x, y, alpha, parts)
         return cls(list(groups), alpha, coefficients, intercept, errors, trial_offsets, sum_steps)
 
+    def predict(self, windows: np.ndarray) -> np.ndarray:
+        """The rates (m, 3) at the last rows of windows (m, history, 5)."""
+        return terms(windows[:, -1], self.groups) @ self.coefficients + self.intercept
+
     def rates(self, window: np.ndarray) -> np.ndarray:
-        return terms(window[-1:], self.groups)[0] @ self.coefficients + self.intercept
+        return self.predict(window[None])[0]
 
     @property
     def label(self) -> str:
@@ -156,12 +160,20 @@ class DeadReckoning:
 
 class Lstm:
     """The paper's two-layer LSTM on windows of the normalised INPUTS, predicting the normalised
-    rates of u, v, r; min-max bounds and rate scales from the `ident` trials."""
+    rates of u, v, r; min-max bounds and rate scales from the `ident` trials. With a `base`
+    gray-box, the hybrid: the network predicts what the gray-box leaves of the rates."""
 
-    def __init__(self, network: IdentificationLSTM, bounds: np.ndarray, rate_scale: np.ndarray):
+    def __init__(
+        self,
+        network: IdentificationLSTM,
+        bounds: np.ndarray,
+        rate_scale: np.ndarray,
+        base: Graybox | None = None,
+    ):
         self.network, self.bounds, self.rate_scale = network.eval(), bounds, rate_scale
-        self.history = network.config.time_step
-        self.label = f"LSTM {network.config.label}"
+        self.history, self.base = network.config.time_step, base
+        on = "" if base is None else " on the gray-box"
+        self.label = f"LSTM {network.config.label}{on}"
 
     def normalised(self, windows: np.ndarray) -> torch.Tensor:
         span = np.where(self.bounds[1] > self.bounds[0], self.bounds[1] - self.bounds[0], 1.0)
@@ -176,19 +188,23 @@ class Lstm:
         epochs: int,
         lr: float,
         seed: int,
+        base: Graybox | None = None,
     ) -> tuple["Lstm", list[dict]]:
-        """Adam on the one-step MSE; the epoch with the lowest val loss is kept. Returns the model
-        and the loss per epoch."""
+        """Adam on the one-step MSE (of the rates, or of what `base` leaves of them); the epoch
+        with the lowest val loss is kept. Returns the model and the loss per epoch."""
         torch.manual_seed(seed)
         windows, rates = one_step_pairs(ident, config.time_step)
+        val_windows, val_rates = one_step_pairs(val, config.time_step)
+        if base is not None:
+            rates, val_rates = rates - base.predict(windows), val_rates - base.predict(val_windows)
         flat = windows.reshape(-1, windows.shape[-1])
         model = cls(
             IdentificationLSTM(config, len(INPUTS), len(STATES)),
             np.stack([flat.min(axis=0), flat.max(axis=0)]),
             rates.std(axis=0),
+            base,
         )
         x, y = model.normalised(windows), torch.as_tensor(rates / model.rate_scale).float()
-        val_windows, val_rates = one_step_pairs(val, config.time_step)
         vx = model.normalised(val_windows)
         vy = torch.as_tensor(val_rates / model.rate_scale).float()
         optimiser = torch.optim.Adam(model.network.parameters(), lr=lr)
@@ -208,8 +224,8 @@ class Lstm:
 
     def rates(self, window: np.ndarray) -> np.ndarray:
         with torch.no_grad():
-            out = self.network(self.normalised(window[None]))[0].numpy()
-        return out * self.rate_scale
+            out = self.network(self.normalised(window[None]))[0].numpy() * self.rate_scale
+        return out if self.base is None else out + self.base.rates(window)
 
     def to_dict(self) -> dict:
         return {
@@ -217,6 +233,7 @@ class Lstm:
             "state_dict": self.network.state_dict(),
             "bounds": self.bounds.tolist(),
             "rate_scale": self.rate_scale.tolist(),
+            "base": None if self.base is None else self.base.to_dict(),
         }
 
     @classmethod
@@ -224,7 +241,8 @@ class Lstm:
         config = LSTMConfig(**data["config"])
         network = IdentificationLSTM(config, len(INPUTS), len(STATES))
         network.load_state_dict(data["state_dict"])
-        return cls(network, np.asarray(data["bounds"]), np.asarray(data["rate_scale"]))
+        base = Graybox.from_dict(data["base"]) if data.get("base") else None
+        return cls(network, np.asarray(data["bounds"]), np.asarray(data["rate_scale"]), base)
 
 
 def simulate(model, trial: Trial, rudder: Rudder | None = None) -> pd.DataFrame:

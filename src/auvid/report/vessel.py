@@ -15,6 +15,7 @@ FAMILY_STYLE = {  # family: (label, colour, line)
     "measured": ("measured", "k", "-"),
     "graybox": ("gray-box (MMG-type terms)", "tab:cyan", "-"),
     "linear": ("linear", "tab:purple", "-."),
+    "hybrid": ("hybrid (LSTM on the gray-box)", "tab:orange", "-"),
     "lstm": ("LSTM (the paper's)", "tab:blue", "--"),
     "dead_reckoning": ("dead reckoning", "tab:green", ":"),
 }
@@ -130,7 +131,9 @@ def document(
         "",
         f"Lowest mean heading RMSE on the test trials under the measured rudder: "
         f"**{FAMILY_STYLE[best][0]}**. The gray-box is {details['graybox']}; the linear model "
-        f"{details['linear']}; the {details['lstm']} trained in {details['lstm_seconds']:.0f} s.",
+        f"{details['linear']}; the hybrid the {details['hybrid']}; the paper's network the "
+        f"{details['lstm']}, found by the Q-learning search on the val trials' one-step MSE "
+        f"(lstm_search.csv) in {details['lstm_seconds']:.0f} s.",
         "",
     ]
     for title, part in (("Test trials", test), ("Validation trial", val)):
