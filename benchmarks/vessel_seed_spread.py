@@ -15,7 +15,6 @@ a slightly different network, and a whole-trial simulation magnifies the differe
 """
 
 import argparse
-import dataclasses
 import json
 from pathlib import Path
 
@@ -23,8 +22,8 @@ import pandas as pd
 import torch
 
 from auvid.data.runs import read_trials
-from auvid.evaluation.zigzag import ZigzagRule, trial_scores
-from auvid.models.surface import Graybox, Lstm, simulate
+from auvid.evaluation.zigzag import simulate_both
+from auvid.models.surface import Graybox, Lstm
 from auvid.vesselparams import load_vessel_params
 
 COLUMNS = ["heading_rmse_deg", "track_rmse_m", "predicted_overshoot_1_deg"]
@@ -50,11 +49,7 @@ def main() -> None:
         for family, on in (("hybrid", base), ("lstm", None)):
             model, _ = Lstm.fit(ident, val, config, cfg.epochs, cfg.learning_rate, seed, on)
             for trial in (t for t in trials if t.role == "test"):
-                zigzag = ZigzagRule.of(trial.table)
-                for rudder in ("measured", "zigzag rule"):
-                    # a fresh copy per simulation: the rule keeps the side its rudder is on
-                    rule = dataclasses.replace(zigzag) if rudder == "zigzag rule" else None
-                    scores = trial_scores(trial.table, simulate(model, trial, rule), bool(rule))
+                for rudder, (_, scores) in simulate_both(model, trial).items():
                     rows.append({"family": family, "seed": seed, "trial": trial.name})
                     rows[-1] |= {"rudder": rudder} | {c: scores[c] for c in COLUMNS}
             print(f"{family} seed {seed}: {model.label}", flush=True)

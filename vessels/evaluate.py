@@ -12,7 +12,6 @@ measured and predicted), metrics.json (each family's mean over the test trials),
 trial (<trial>.png) and REPORT.md.
 """
 
-import dataclasses
 import json
 from pathlib import Path
 
@@ -21,8 +20,8 @@ import torch
 
 from auvid.data.runs import read_trials
 from auvid.errors import stage_cli
-from auvid.evaluation.zigzag import ZigzagRule, trial_scores
-from auvid.models.surface import DeadReckoning, Graybox, Lstm, simulate
+from auvid.evaluation.zigzag import simulate_both
+from auvid.models.surface import DeadReckoning, Graybox, Lstm
 from auvid.outputs import staged_dir, write_json
 from auvid.report.vessel import document, trial_figure
 from auvid.vesselparams import load_vessel_params
@@ -44,15 +43,11 @@ def main(params_path: str, identify_dir: str, out_dir: str) -> None:
     roles = ("val", "test") if params.graybox.selection == "val" else ("test",)
     for trial in read_trials(params, roles=roles):
         traces[trial.name] = {"measured": {"measured": trial.table}, "zigzag rule": {}}
-        zigzag = ZigzagRule.of(trial.table)
         for family, model in families.items():
-            for rudder, traced in traces[trial.name].items():
-                # a fresh copy per simulation: the rule keeps the side its rudder is on
-                rule = dataclasses.replace(zigzag) if rudder == "zigzag rule" else None
-                simulated = simulate(model, trial, rule)
-                traced[family] = simulated
+            for rudder, (simulated, scores) in simulate_both(model, trial).items():
+                traces[trial.name][rudder][family] = simulated
                 rows.append({"trial": trial.name, "role": trial.role, "rudder": rudder})
-                rows[-1] |= {"family": family} | trial_scores(trial.table, simulated, bool(rule))
+                rows[-1] |= {"family": family} | scores
         print(f"evaluate: {trial.name} simulated by {len(families)} families")
     scores = pd.DataFrame(rows)
     test = scores[scores["role"] == "test"]

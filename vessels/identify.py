@@ -27,9 +27,9 @@ import torch
 
 from auvid.data.runs import Trial, read_trials
 from auvid.errors import stage_cli
-from auvid.evaluation.zigzag import ZigzagRule, trial_scores
+from auvid.evaluation.zigzag import simulate_both
 from auvid.hpo.vesselsearch import search_lstm
-from auvid.models.surface import Graybox, Lstm, simulate
+from auvid.models.surface import Graybox, Lstm
 from auvid.outputs import staged_dir, write_json
 from auvid.vesselparams import load_vessel_params
 
@@ -55,9 +55,7 @@ def fold_scores(trials: list[Trial], candidate: tuple, selection: str) -> dict[s
         model = Graybox.fit(fitted_on, *candidate)
         for trial in scored_on:
             with np.errstate(all="ignore"):
-                replay = trial_scores(trial.table, simulate(model, trial))
-                rule = ZigzagRule.of(trial.table)
-                ruled = trial_scores(trial.table, simulate(model, trial, rule), True)
+                (_, replay), (_, ruled) = simulate_both(model, trial).values()
             scores.append(
                 {"heading_rmse_deg": replay["heading_rmse_deg"]}
                 | {"heading_rmse_deg_zigzag_rule": ruled["heading_rmse_deg"]}

@@ -14,7 +14,11 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from auvid.data.runs import Trial
+from auvid.models.surface import simulate
 from auvid.physics.kinematics import wrap_angle
+
+RUDDERS = ("measured", "zigzag rule")  # a trial replayed, and the manoeuvre as SIMMAN simulates it
 
 
 def reversals(delta: np.ndarray, still: float = np.radians(0.02)) -> np.ndarray:
@@ -124,3 +128,14 @@ def trial_scores(measured: pd.DataFrame, simulated: pd.DataFrame, own_rudder: bo
         scores[f"measured_{key}"] = value
         scores[f"predicted_{key}"] = predicted_marks.get(key, np.nan)
     return scores
+
+
+def simulate_both(model, trial: Trial) -> dict[str, tuple[pd.DataFrame, dict]]:
+    """The trial simulated by `model` under each of `RUDDERS`, each with its `trial_scores`: the
+    measured rudder, and a fresh `ZigzagRule` of the trial (a rule keeps the side it is on)."""
+    both = {}
+    for rudder in RUDDERS:
+        rule = ZigzagRule.of(trial.table) if rudder == "zigzag rule" else None
+        simulated = simulate(model, trial, rule)
+        both[rudder] = simulated, trial_scores(trial.table, simulated, own_rudder=rule is not None)
+    return both
