@@ -144,6 +144,9 @@ monitor:                   # online check and re-identification (README "Monitor
   sigma: 3.27              # threshold: alarm above this multiple of the model's validation error
   cusum_reference: 3.0     # cusum: a score above this multiple adds evidence, one below removes it
   cusum_threshold: 0.18    # cusum: alarm above this much evidence (a sum of log scores)
+  change_start: change_point  # where a change's data begins: window (the start of the window
+                           # that alarmed) | change_point (the row in it after which the one-step
+                           # error rose, monitor.scoring): seeds 1-3, benchmarks/monitor_start.csv
   min_data_s: 40.0         # a re-identification trains on at least this many seconds
   holdout_s: 10.0          # the newest seconds, held back: the new model is kept if better there
   follow_s: 160.0          # after a swap, re-identify on all the data since the change each time

@@ -11,9 +11,11 @@ data/windows, data/prepared: run `dvc repro train_hybrid` first). Writes OUT, on
 and seed: false alarms before the change and the highest score there, the detection delay, the
 re-identifications and swaps, the mean score over the windows wholly after the change and after
 the first swap, with and without re-identification, the worst re-identification time per
-second of data, and the 10 s position error of the re-identified model on the changed vehicle
-beside the never-retrained model's there and on the unchanged vehicle (`position_errors`); and
-OUT with the suffix .medians.csv: their medians over the seeds per change, and the ratio.
+second of data, and the 10 s position error of the model in use at the replay's end on the
+changed vehicle beside the never-retrained model's there and on the unchanged vehicle, all on
+another log of the same change that the replay never read (seed + FRESH_SEED: a fixed set of
+rows, where the rows after the last swap moved with the swaps; `position_errors`); and OUT with
+the suffix .medians.csv: their medians over the seeds per change, and the ratio.
 """
 
 import argparse
@@ -36,12 +38,14 @@ from auvid.params import Monitor, Params, load_params
 from auvid.physics.simulation import changed_trial
 
 UNCHANGED = {"thrust": 1.0, "rudder": 1.0, "mass": 1.0}
+FRESH_SEED = 10_000  # the position errors of seed s are measured on the log of s + FRESH_SEED
 # the monitor settings each row records
 RECORDED = (
     "model",
     "sigma",
     "ridge_alpha",
     "epochs",
+    "change_start",
     "min_data_s",
     "original_share",
     "holdout_s",
@@ -83,9 +87,11 @@ def replay_row(
     original: tuple[np.ndarray, np.ndarray],
     cfg: Monitor,
     params: Params,
+    fresh: pd.DataFrame | None = None,
 ) -> tuple[dict, pd.DataFrame]:
     """One replay's figures (`monitor.summary`, plus the highest score before the change and
-    the replay's seconds) and its checks."""
+    the replay's seconds), with `fresh` (a log of the same change never replayed) the position
+    errors on it (`position_errors`), and the checks."""
     at, start = params.simulate.change.at_s, time.perf_counter()
     checks, events, final = replay(log, model, original, cfg, params.prepare, params.seed)
     m = summary(checks, events, at, cfg)
@@ -104,21 +110,23 @@ def replay_row(
         "worst_s_per_data_s": m.get("reidentify_seconds_per_data_second_max"),
         "replay_s": round(time.perf_counter() - start, 1),
     }
-    return row | position_errors(log, model, final, events, at, params), checks
+    if fresh is not None:
+        row |= position_errors(fresh, model, final, at, params)
+    return row, checks
 
 
 def position_errors(
-    log: pd.DataFrame, model: Model, final: Model, events: list[dict], at: float, params: Params
+    fresh: pd.DataFrame, model: Model, final: Model, at: float, params: Params
 ) -> dict:
-    """The mean position error after 10 s of open-loop rollout (against the recorded log): of
-    the model in use at the end, from the rows after the last swap (after the change if none),
-    beside the never-retrained model's from the same rows and its own on the unchanged vehicle
-    (from the rows before the change)."""
-    table, _ = clean_log(log, params.prepare)
-    t = table["t"].to_numpy() - log["t"].min()
-    swaps = [e["t"] for e in events if e["event"] == "swap"]
-    after = table["t"].to_numpy()[t > (swaps[-1] if swaps else at)][::DRIFT_START_EVERY]
-    before = table["t"].to_numpy()[t < at - 10.0][::DRIFT_START_EVERY]
+    """The mean position error after 10 s of open-loop rollout (against the recorded log) on
+    `fresh`, a log of the same change with its own excitation that the replay never read: of
+    the model in use at the replay's end and of the never-retrained model, from every 5th row
+    after its change, and of the never-retrained model on the unchanged vehicle before it."""
+    table, _ = clean_log(fresh, params.prepare)
+    times = table["t"].to_numpy()
+    t = times - fresh["t"].min()
+    after = times[t > at][::DRIFT_START_EVERY]
+    before = times[t < at - 10.0][::DRIFT_START_EVERY]
     return {
         "position_10s_reidentified_m": drift(final, table, after, 10.0),
         "position_10s_never_retrained_m": drift(model, table, after, 10.0),
@@ -154,7 +162,8 @@ def main() -> None:
     rows = []
     for change in args.change:
         for seed in args.seeds:
-            row, _ = replay_row(changed_log(params, change, seed), model, original, cfg, params)
+            log, fresh = (changed_log(params, change, s) for s in (seed, seed + FRESH_SEED))
+            row, _ = replay_row(log, model, original, cfg, params, fresh)
             rows.append({"change": change, "seed": seed} | row)
             print(f"{change} seed {seed}: {row}", flush=True)
     table = pd.DataFrame(rows)

@@ -229,6 +229,7 @@ class Monitor(Section):
     sigma: Annotated[float, Field(gt=1)]  # in units of the model's own validation error
     cusum_reference: Annotated[float, Field(gt=1)]  # a score above it adds evidence
     cusum_threshold: Positive  # an alarm above this much evidence (a sum of log scores)
+    change_start: Literal["window", "change_point"]  # where a change's data begins
     min_data_s: Positive
     holdout_s: Positive
     follow_s: NonNegative  # after a swap, re-identify as the data since the change doubles

@@ -14,7 +14,7 @@ from auvid.models.hybrid import HybridFamily
 from auvid.models.network import LSTMConfig
 from auvid.monitor.online import calibrate, replay
 from auvid.monitor.receiver import Receiver
-from auvid.monitor.scoring import score, unretrained_scores
+from auvid.monitor.scoring import change_point, score, unretrained_scores
 from auvid.params import Params
 from auvid.physics.simulation import add_sensor_noise, changed_vehicle, simulate_trial
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
@@ -74,12 +74,25 @@ def test_a_thrust_loss_alarms_and_the_swapped_model_scores_better(model):
     assert CHANGE_AT < alarms["t"].iloc[0] <= CHANGE_AT + 20
     swaps = [e for e in events if e["event"] == "swap"]
     assert swaps and swaps[0]["score"] < swaps[0]["score_before"]
+    # its data begins at the change point, after the change, not at the alarmed window's start
+    since = next(e["since"] for e in events if e["event"] in ("swap", "keep"))
+    assert alarms["t"].iloc[0] - CFG.window_s < CHANGE_AT - 1.0 <= since < alarms["t"].iloc[0]
     table, _ = clean_log(log, PARAMS.prepare)
     late = (swaps[-1]["t"], log["t"].max())
     assert (
         score(final, table, *late, CFG.drift_s)["score"]
         < score(model[0], table, *late, CFG.drift_s)["score"]
     )
+
+
+def test_the_change_point_is_where_the_one_step_error_rose(model):
+    """Within a few seconds after the change, where the window's start is 8-12 s before it."""
+    log = recorded(1500, 6, thrust=0.6)
+    table, _ = clean_log(log, PARAMS.prepare)
+    t0 = log["t"].min()
+    for before, after in [(12.0, 8.0), (8.0, 12.0)]:
+        found = change_point(model[0], table, t0 + CHANGE_AT - before, t0 + CHANGE_AT + after)
+        assert CHANGE_AT - 1.0 <= found - t0 <= CHANGE_AT + 5.0
 
 
 def test_no_decision_reads_the_future(model):

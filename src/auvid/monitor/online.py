@@ -5,11 +5,14 @@ scored on the last `window_s` seconds that have arrived (`monitor.scoring`); whe
 alarms (`monitor.detection`: the score above `sigma`, or the score's CUSUM), a change opens: from
 then on the model in use at that alarm (the anchor) is re-identified (`fine_tune`: the family's
 closed-form refit, then optionally epochs of the network with some original training windows
-mixed in) on the data since the window that saw the change, at most its newest `max_data_s`
-seconds, and the candidate is swapped in only if it scores better on the newest `holdout_s`
-seconds, which it did not train on. It re-identifies at every alarmed check, and after a swap
-also each time the data since the change has doubled, alarm or not, until it spans `follow_s`
-seconds: 30 s pin a change's factors down only roughly. Always from the anchor: a ridge refit
+mixed in) on the data since the change, at most its newest `max_data_s` seconds, and the
+candidate is swapped in only if it scores better on the newest `holdout_s` seconds, which it
+did not train on. The change begins where, in the window that alarmed, the model's one-step
+error rose (`change_start: change_point`, `monitor.scoring.change_point`; from the window's
+start, `window`, the data held pre-change rows, and their refits kept alarming). It
+re-identifies at every alarmed check, and after a swap also each time the data since the change
+has doubled, alarm or not, until it spans `follow_s` seconds: 30 s pin a change's factors down
+only roughly. Always from the anchor: a ridge refit
 iterated from its own result on the same data sheds its penalty step by step (on the validation
 seeds the gray-box's chained refits diverged on later rows).
 
@@ -49,7 +52,15 @@ from auvid.models.network import IdentificationLSTM
 from auvid.models.training import make_optimiser, predict_windows, train_epoch
 from auvid.monitor.detection import Detector
 from auvid.monitor.receiver import CLEAN_MARGIN_S, Receiver
-from auvid.monitor.scoring import DRIFT_START_EVERY, Model, check_times, drift, score, span_windows
+from auvid.monitor.scoring import (
+    DRIFT_START_EVERY,
+    Model,
+    change_point,
+    check_times,
+    drift,
+    score,
+    span_windows,
+)
 from auvid.outputs import staged_files
 from auvid.params import Monitor, Prepare
 from auvid.tracking import log_training
@@ -176,6 +187,8 @@ def replay(
             events.append({"t": t - first, "event": "alarm", "score": now["score"]})
         if alarm and since is None:  # a change opens, seen by the window that ends now
             since, anchor, follow = t - cfg.window_s, active, None
+            if cfg.change_start == "change_point":
+                since = change_point(active, table, since, t)
         elif since is not None and follow is None and t - last_alarm >= cfg.max_data_s:
             since, anchor = None, active  # quiet for as long as a refit's data: it is over
         last_alarm, alarmed = t if alarm else last_alarm, alarm

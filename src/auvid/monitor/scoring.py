@@ -64,6 +64,23 @@ def span_windows(
     return {k: v[keep] for k, v in windows.items()}
 
 
+def change_point(model: Model, table: pd.DataFrame, since: float, until: float) -> float:
+    """Where in the rows since < t <= until the model's one-step error stepped up: the time of
+    the last row before the split that best divides the worst channel's normalised squared
+    errors into a lower and a higher mean (the least-squares change point of a mean shift)."""
+    windows = span_windows(table, model, since, until)
+    if len(windows["t"]) < 3:
+        return since
+    errors = (predict_windows(model.network, model.family, windows) - windows["targets"]) ** 2
+    ratio = errors / model.channel_mse
+    worst = ratio[:, int(np.argmax(ratio.mean(axis=0)))]
+    n, k = len(worst), np.arange(1, len(worst))
+    head = np.cumsum(worst)[:-1]
+    shift = head / k - (worst.sum() - head) / (n - k)  # mean before the split minus after
+    split = np.where(shift < 0, shift**2 * k * (n - k) / n, 0.0)  # a rise only
+    return float(windows["t"][int(np.argmax(split))]) if split.max() > 0 else since
+
+
 def score(model: Model, table: pd.DataFrame, since: float, until: float, drift_s: float) -> dict:
     """The score of the rows since < t <= until (see monitor.online), its two parts, the worst
     channel and the plain one-step MSE over all 12 changes."""

@@ -166,13 +166,16 @@ def monitor_intro(cfg: Monitor) -> str:
             f"When the CUSUM of ln(score / {cfg.cusum_reference:g}) over the checks exceeds "
             f"{cfg.cusum_threshold:g} (`monitor.test: cusum`; it restarts at a swap)"
         )
+    start = "change point in the window that saw it, where the one-step error rose"
+    if cfg.change_start == "window":
+        start = "start of the window that saw it"
     return (
         f"The {cfg.model} model is checked every {cfg.check_every_s:g} s on the last "
         f"{cfg.window_s:g} s of {source}, received as a vehicle receives it. Its score is in "
         "units of its own validation error: the larger of the worst channel's one-step MSE "
         f"ratio and the ratio of the position error of {cfg.drift_s:g} s open-loop rollouts. "
         f"{rule} a change opens: the model in use then is re-identified on the data since the "
-        f"window that saw it (at least {cfg.min_data_s:g} s, at most the newest "
+        f"{start} (at least {cfg.min_data_s:g} s, at most the newest "
         f"{cfg.max_data_s:g} s), and swapped in only if it scores better on the newest "
         f"{cfg.holdout_s:g} s, which it did not train on."
     )
