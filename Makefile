@@ -29,7 +29,7 @@ kvlcc2: setup
 test: setup
 	ruff check .
 	ruff format --check .
-	pytest -q
+	pytest -q --durations=15
 
 ui: setup
 	mkdir -p $(MLFLOW_STORE)/artifacts

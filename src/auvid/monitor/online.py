@@ -12,9 +12,9 @@ error rose (`change_start: change_point`, `monitor.scoring.change_point`; from t
 start, `window`, the data held pre-change rows, and their refits kept alarming). It
 re-identifies at every alarmed check, and after a swap also each time the data since the change
 has doubled, alarm or not, until it spans `follow_s` seconds: 30 s pin a change's factors down
-only roughly. Always from the anchor: a ridge refit
-iterated from its own result on the same data sheds its penalty step by step (on the validation
-seeds the gray-box's chained refits diverged on later rows).
+only roughly. Always from the anchor: a ridge refit iterated from its own result on the same
+data sheds its penalty step by step (on the validation seeds the gray-box's chained refits
+diverged on later rows).
 
 The score is in units of the model's own validation error, so it needs no tuning on a new
 vehicle: the larger of
