@@ -29,7 +29,7 @@ kvlcc2: setup
 test: setup
 	ruff check .
 	ruff format --check .
-	pytest -q --durations=15
+	pytest -q -n 2 --durations=15  # two workers: one per core of the 2-core machine it targets
 
 ui: setup
 	mkdir -p $(MLFLOW_STORE)/artifacts

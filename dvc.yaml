@@ -519,7 +519,6 @@ stages:
       - src/auvid/hpo/grayboxgrid.py
       - src/auvid/hpo/hpobench.py
       - src/auvid/hpo/qlearning.py
-      - src/auvid/hpo/search.py
       - src/auvid/hpo/trialcache.py
       - src/auvid/hpo/trials.py
       - src/auvid/models/base.py

@@ -24,8 +24,7 @@ import pandas as pd
 
 from auvid.errors import stage_cli
 from auvid.hpo.grayboxgrid import replay_candidates
-from auvid.hpo.qlearning import Grid
-from auvid.hpo.search import agent_settings
+from auvid.hpo.qlearning import Grid, agent_settings
 from auvid.outputs import staged_dir, staged_file
 from auvid.params import load_params
 from auvid.report import figures, operating, reading, sections, tables

@@ -1,10 +1,23 @@
 """Fixtures shared by every test folder."""
 
+import os
 import shutil
 from pathlib import Path
 
 import pytest
+import stage_scripts
+import torch
 from helpers import write_params
+from pydantic import BaseModel
+from stage_scripts import STAGE_ARGS
+
+from auvid.errors import run_stage
+from auvid.params import load_params
+
+if os.environ.get("PYTEST_XDIST_WORKER"):  # `make test`: one worker per core
+    # torch's own threads would spin against the other worker's (small ops, many of them)
+    torch.set_num_threads(1)
+    os.environ["OMP_NUM_THREADS"] = "1"  # and the stages a test runs as subprocesses (dvc)
 
 
 @pytest.fixture
@@ -49,3 +62,44 @@ def mlflow_store(mlflow_template: Path, tmp_path: Path, monkeypatch) -> str:
     uri = f"sqlite:///{db}"
     monkeypatch.setenv("MLFLOW_TRACKING_URI", uri)
     return uri
+
+
+class Recorder:
+    """A params model that records the dotted key of everything read from it; `model_dump`
+    reads the whole (sub)section."""
+
+    def __init__(self, model: BaseModel, path: str, seen: set[str]):
+        self._model, self._path, self._seen = model, path, seen
+
+    def __getattr__(self, name: str):
+        if name == "model_dump":  # the whole (sub)section; at the top, every section
+            self._seen.update([self._path] if self._path else type(self._model).model_fields)
+            return self._model.model_dump
+        value = getattr(self._model, name)
+        key = f"{self._path}.{name}" if self._path else name
+        if isinstance(value, BaseModel):
+            return Recorder(value, key, self._seen)
+        self._seen.add(key)
+        return value
+
+
+@pytest.fixture(scope="session")
+def pipeline(tmp_path_factory, mlflow_template: Path) -> tuple[Path, dict[str, set[str]]]:
+    """Every stage run once on the tiny params in a fresh folder (its own MLflow store),
+    recording the params keys each reads; returns the folder (with every output) and those keys
+    by stage. Read it, or copy it (`reported`) to change it."""
+    folder = tmp_path_factory.mktemp("pipeline")
+    write_params(folder / "params.yaml")
+    shutil.copy(mlflow_template, folder / "mlflow-test.db")
+    seen_by: dict[str, set[str]] = {}
+    with pytest.MonkeyPatch.context() as patch:
+        patch.chdir(folder)
+        patch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{folder}/mlflow-test.db")
+        for name, args in STAGE_ARGS.items():
+            module, seen = getattr(stage_scripts, name), set()
+            patch.setattr(
+                module, "load_params", lambda path, s=seen: Recorder(load_params(path), "", s)
+            )
+            assert run_stage(module.main, *args) == 0, name
+            seen_by[name] = seen
+    return folder, seen_by

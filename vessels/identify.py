@@ -8,13 +8,13 @@ and K of `graybox` is scored by whole-trial simulations of trials it was not fit
 each in turn. The candidate whose heading follows best (the lowest mean heading RMSE, under the
 measured rudder and under the zigzag rule) is the gray-box, the best with the linear terms alone
 the linear model, each then fitted on every trial its folds fitted on. The paper's LSTM: its
-configuration found by the paper's Q-learning search over `lstm.space` (`max_trainings` of
-them trained on the `ident` trials, each scored by, and its epoch chosen on, the `val` trials'
-one-step MSE; every training an MLflow run). The hybrid: that configuration trained on what
-the gray-box leaves of the rates. Writes OUT_DIR: models.json (graybox, linear), lstm.pt,
-hybrid.pt, coefficients.csv (term, rate, value, standard error), selection.csv (every
-candidate's scores), lstm_search.csv (every search step) and details.json (the trials by role,
-what was chosen, the fitting times).
+configuration found by the paper's Q-learning search (the agent of params.yaml's `search`)
+over `lstm.space` (`max_trainings` of them trained on the `ident` trials, each scored by, and
+its epoch chosen on, the `val` trials' one-step MSE; every training an MLflow run). The
+hybrid: that configuration trained on what the gray-box leaves of the rates. Writes OUT_DIR:
+models.json (graybox, linear), lstm.pt, hybrid.pt, coefficients.csv (term, rate, value,
+standard error), selection.csv (every candidate's scores), lstm_search.csv (every search step)
+and details.json (the trials by role, what was chosen, the fitting times).
 """
 
 import time
@@ -28,9 +28,11 @@ import torch
 from auvid.data.runs import Trial, read_trials
 from auvid.errors import stage_cli
 from auvid.evaluation.zigzag import simulate_both
+from auvid.hpo.qlearning import agent_settings
 from auvid.hpo.vesselsearch import search_lstm
 from auvid.models.surface import Graybox, Lstm
 from auvid.outputs import staged_dir, write_json
+from auvid.params import load_params
 from auvid.vesselparams import load_vessel_params
 
 
@@ -98,7 +100,9 @@ def main(params_path: str, out_dir: str) -> None:
     selection.loc[best, "chosen"] = "graybox"  # the linear terms may be the best library too
 
     started = time.perf_counter()
-    lstm, search = search_lstm(ident, val, params.lstm, params.seed, Path(params_path).parent.name)
+    agent = agent_settings(load_params().search)  # the project's params.yaml, as DVC's wdir
+    name = Path(params_path).parent.name
+    lstm, search = search_lstm(ident, val, params.lstm, agent, params.seed, name)
     lstm_seconds = time.perf_counter() - started
     print(f"identify: the search chose {lstm.label} in {lstm_seconds:.0f} s")
     cfg = params.lstm  # the hybrid: the search's configuration on what the gray-box leaves

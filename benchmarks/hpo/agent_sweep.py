@@ -31,8 +31,7 @@ from auvid.hpo.hpobench import (
     replay,
     seed_matrix,
 )
-from auvid.hpo.qlearning import AgentSettings, Grid, QSearch
-from auvid.hpo.search import agent_settings
+from auvid.hpo.qlearning import AgentSettings, Grid, QSearch, agent_settings
 from auvid.params import load_params
 
 HERE = Path(__file__).parent

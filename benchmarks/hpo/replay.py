@@ -35,8 +35,7 @@ from auvid.hpo.hpobench import (
     seed_matrix,
     summary,
 )
-from auvid.hpo.qlearning import Grid
-from auvid.hpo.search import agent_settings
+from auvid.hpo.qlearning import Grid, agent_settings
 from auvid.hpo.table import COLUMNS, seed_spread
 from auvid.params import load_params
 

@@ -3,19 +3,12 @@ and exactly the params it reads, so that editing a module or a param re-runs exa
 that use it; and declares each DVC plot once, titled, on columns the stages write."""
 
 import csv
-import shutil
 from collections import Counter
-from pathlib import Path
 
-import pytest
-import stage_scripts
 import yaml
-from helpers import REPO, write_params
-from pydantic import BaseModel
+from helpers import REPO
 from stage_scripts import STAGE_ARGS
 
-from auvid.errors import run_stage
-from auvid.params import load_params
 from auvid.sources import import_closure
 
 
@@ -40,48 +33,8 @@ def test_every_vessel_stage_depends_on_the_modules_it_imports():
             assert f"vessels/{name}.py" in stage["deps"] and listed == needed, dvc_file
 
 
-class Recorder:
-    """A params model that records the dotted key of everything read from it; `model_dump`
-    reads the whole (sub)section."""
-
-    def __init__(self, model: BaseModel, path: str, seen: set[str]):
-        self._model, self._path, self._seen = model, path, seen
-
-    def __getattr__(self, name: str):
-        if name == "model_dump":  # the whole (sub)section; at the top, every section
-            self._seen.update([self._path] if self._path else type(self._model).model_fields)
-            return self._model.model_dump
-        value = getattr(self._model, name)
-        key = f"{self._path}.{name}" if self._path else name
-        if isinstance(value, BaseModel):
-            return Recorder(value, key, self._seen)
-        self._seen.add(key)
-        return value
-
-
 def covers(listed: str, key: str) -> bool:
     return key == listed or key.startswith(listed + ".")
-
-
-@pytest.fixture(scope="module")
-def pipeline(tmp_path_factory, mlflow_template: Path) -> tuple[Path, dict[str, set[str]]]:
-    """Every stage run once on the tiny params in a fresh folder, recording the params keys each
-    reads; returns the folder (with every output) and those keys by stage."""
-    folder = tmp_path_factory.mktemp("pipeline")
-    write_params(folder / "params.yaml")
-    shutil.copy(mlflow_template, folder / "mlflow-test.db")
-    seen_by: dict[str, set[str]] = {}
-    with pytest.MonkeyPatch.context() as patch:
-        patch.chdir(folder)
-        patch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{folder}/mlflow-test.db")
-        for name, args in STAGE_ARGS.items():
-            module, seen = getattr(stage_scripts, name), set()
-            patch.setattr(
-                module, "load_params", lambda path, s=seen: Recorder(load_params(path), "", s)
-            )
-            assert run_stage(module.main, *args) == 0, name
-            seen_by[name] = seen
-    return folder, seen_by
 
 
 # Keys a stage reads only under other params than the tiny ones: the search reads the gray-box's

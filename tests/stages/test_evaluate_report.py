@@ -4,6 +4,7 @@ with percentages that follow from the table, every figure, and Table 6 for a fie
 import itertools
 import json
 import re
+import shutil
 
 import numpy as np
 import pandas as pd
@@ -34,17 +35,13 @@ FIGURES = {
 }
 
 
-def run_after_window(folder) -> None:
-    after = list(STAGE_ARGS)[list(STAGE_ARGS).index("window") + 1 :]
-    steps = [(getattr(stage_scripts, name).main, *STAGE_ARGS[name]) for name in after]
-    for main, *args in steps:
-        assert run_stage(main, *args) == 0, main.__module__
-
-
 @pytest.fixture
-def reported(built, mlflow_store):
-    run_after_window(built)
-    return built
+def reported(pipeline, tmp_path, monkeypatch):
+    """A copy of every stage's outputs on the tiny params, with its MLflow store, to change."""
+    shutil.copytree(pipeline[0], tmp_path, dirs_exist_ok=True)
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{tmp_path}/mlflow-test.db")
+    return tmp_path
 
 
 def table_after(text: str, heading: str) -> pd.DataFrame:
@@ -124,6 +121,12 @@ def test_report_renders_the_paper_tables_and_every_figure(reported):
     assert "seed 2022" in text
 
 
+def run_after_window() -> None:
+    after = list(STAGE_ARGS)[list(STAGE_ARGS).index("window") + 1 :]
+    for name in after:
+        assert run_stage(getattr(stage_scripts, name).main, *STAGE_ARGS[name]) == 0, name
+
+
 def test_a_field_log_gets_table_6_labelled_synthetic(built, mlflow_store):
     write_params(built / "params.yaml", **{"prepare.source": "data/raw/ident_faulty.csv"})
     assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 0
@@ -132,7 +135,7 @@ def test_a_field_log_gets_table_6_labelled_synthetic(built, mlflow_store):
     hpo.mkdir(parents=True)
     for name, frame in hpo_outputs(0.0).items():
         frame.reset_index().to_csv(hpo / f"{name}.csv", index=False)
-    run_after_window(built)
+    run_after_window()
     text = (built / "reports/REPORT.md").read_text()
     t6 = table_after(text, "## Table 6.")
     assert list(t6["Method"]) == ["Proposed method", "DR", "Hybrid (physics-structured)"]

@@ -1,16 +1,19 @@
 """The vessel stages (vessels/identify.py, vessels/evaluate.py) on short copies of the KVLCC2
 trials: they run through, a further trial needs only its line in the runs, bad params change
-nothing."""
+nothing; the search takes its agent from the project's params.yaml."""
 
 import importlib.util
 import json
+import shutil
 
 import pandas as pd
 import pytest
 import yaml
-from helpers import REPO, snapshot
+from helpers import REPO, params_dict, snapshot
+from mlflow import MlflowClient
 
 from auvid.errors import run_stage
+from auvid.tracking import experiment_id, tracking_uri
 
 SOURCE = REPO / "data/external/kvlcc2_hsva"
 TRIALS = {"Z_10_01": "ident", "Z_20_05": "ident", "Z_10_05": "val", "Z_15_05": "test"}
@@ -34,33 +37,63 @@ def short_copy(name: str, folder, rows: int = 1200) -> str:
     return f"data/external/ship/{path.name}"
 
 
-@pytest.fixture
-def vessel(tmp_path, monkeypatch, mlflow_store):
-    monkeypatch.chdir(tmp_path)
-    folder = tmp_path / "data/external/ship"
-    folder.mkdir(parents=True)
+def vessel_folder(folder) -> None:
+    """Short copies of TRIALS, the vessel's params (a small grid) as vessel.yaml, and the
+    project's params.yaml (search.alpha 0.3: the agent's settings come from it) in `folder`."""
+    ship = folder / "data/external/ship"
+    ship.mkdir(parents=True)
     raw = yaml.safe_load((REPO / "vessels/kvlcc2/params.yaml").read_text())
-    raw["runs"] = [{"path": short_copy(n, folder), "role": r} for n, r in TRIALS.items()]
+    raw["runs"] = [{"path": short_copy(n, ship), "role": r} for n, r in TRIALS.items()]
     raw["graybox"] = {"terms": [["linear", "second"]], "ridge_alpha": [1e-6]}
     raw["graybox"] |= {"trial_offsets": [False, True], "sum_steps": [1, 20]}
     raw["graybox"]["selection"] = "leave_one_out"
     space = {"n_n1": [8], "n_n2": [8], "batch_size": [64], "time_step": [3, 5]}
     raw["lstm"] = {"space": space, "max_trainings": 2, "epochs": 1, "learning_rate": 0.001}
-    (tmp_path / "params.yaml").write_text(yaml.safe_dump(raw))
+    (folder / "vessel.yaml").write_text(yaml.safe_dump(raw))
+    (folder / "params.yaml").write_text(yaml.safe_dump(params_dict(**{"search.alpha": 0.3})))
+
+
+@pytest.fixture
+def vessel(tmp_path, monkeypatch, mlflow_store):
+    monkeypatch.chdir(tmp_path)
+    vessel_folder(tmp_path)
     return tmp_path
 
 
+@pytest.fixture(scope="session")
+def vessel_run(tmp_path_factory, mlflow_template):
+    """Both stages run once on the vessel folder (leave_one_out), with its own MLflow store."""
+    folder = tmp_path_factory.mktemp("vessel")
+    vessel_folder(folder)
+    shutil.copy(mlflow_template, folder / "mlflow-test.db")
+    with pytest.MonkeyPatch.context() as patch:
+        patch.chdir(folder)
+        patch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{folder}/mlflow-test.db")
+        run_both()
+    return folder
+
+
 def run_both() -> None:
-    assert run_stage(identify.main, "params.yaml", "out/identify") == 0
-    assert run_stage(evaluate.main, "params.yaml", "out/identify", "out/evaluate") == 0
+    assert run_stage(identify.main, "vessel.yaml", "out/identify") == 0
+    assert run_stage(evaluate.main, "vessel.yaml", "out/identify", "out/evaluate") == 0
 
 
-@pytest.mark.parametrize("selection", ["leave_one_out", "val"])
-def test_the_stages_score_every_family_on_the_held_out_trials(vessel, selection):
-    raw = yaml.safe_load((vessel / "params.yaml").read_text())
-    raw["graybox"]["selection"] = selection
-    (vessel / "params.yaml").write_text(yaml.safe_dump(raw))
+def test_the_stages_score_every_family_on_the_held_out_trials(vessel_run, monkeypatch):
+    monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{vessel_run}/mlflow-test.db")
+    scored_the_held_out_trials(vessel_run, "leave_one_out")
+
+
+def test_a_val_selection_scores_the_val_trial_too(vessel):
+    raw = yaml.safe_load((vessel / "vessel.yaml").read_text())
+    raw["graybox"]["selection"] = "val"
+    (vessel / "vessel.yaml").write_text(yaml.safe_dump(raw))
     run_both()
+    scored_the_held_out_trials(vessel, "val")
+
+
+def scored_the_held_out_trials(vessel, selection: str) -> None:
+    """Every family scored on the test trial (and, with a val selection, the val trial), the
+    gray-box the best candidate, the LSTM the search's best, with the project's agent."""
     details = json.loads((vessel / "out/identify/details.json").read_text())
     assert details["trials"]["test"] == ["HSVA_CPMC_KVLCC2_Z_15_05"]
     metrics = json.loads((vessel / "out/evaluate/metrics.json").read_text())
@@ -85,25 +118,32 @@ def test_the_stages_score_every_family_on_the_held_out_trials(vessel, selection)
     chosen = trained.loc[trained["val_mse"].idxmin(), "time_step"]
     assert details["lstm"] == f"LSTM (8, 8, 64, {chosen})"
     assert details["hybrid"] == f"LSTM (8, 8, 64, {chosen}) on the gray-box"
+    # with the agent of the project's params.yaml (search.alpha 0.3 there) and lstm's budget
+    client = MlflowClient(tracking_uri())
+    (parent,) = client.search_runs([experiment_id()], "params.alpha = '0.3'")
+    assert parent.data.params["max_trainings"] == "2"
 
 
 def test_a_further_trial_needs_only_its_line_in_the_runs(vessel):
-    raw = yaml.safe_load((vessel / "params.yaml").read_text())
+    raw = yaml.safe_load((vessel / "vessel.yaml").read_text())
     path = short_copy("Z_20_10_S", vessel / "data/external/ship")
     raw["runs"].append({"path": path, "role": "test"})
-    (vessel / "params.yaml").write_text(yaml.safe_dump(raw))
+    (vessel / "vessel.yaml").write_text(yaml.safe_dump(raw))
     run_both()
     scores = (vessel / "out/evaluate/scores.csv").read_text()
     assert "HSVA_CPMC_KVLCC2_Z_20_10_S,test,zigzag rule,graybox" in scores
 
 
-def test_bad_params_stop_the_stages_and_change_nothing(vessel, capsys):
-    run_both()
+def test_bad_params_stop_the_stages_and_change_nothing(vessel_run, tmp_path, monkeypatch, capsys):
+    vessel = tmp_path / "vessel"
+    shutil.copytree(vessel_run, vessel)
+    monkeypatch.chdir(vessel)
+    monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{vessel}/mlflow-test.db")
     before = snapshot(vessel / "out")
-    raw = yaml.safe_load((vessel / "params.yaml").read_text())
+    raw = yaml.safe_load((vessel / "vessel.yaml").read_text())
     raw["read"]["format"] = "xlsx"
-    (vessel / "params.yaml").write_text(yaml.safe_dump(raw))
-    assert run_stage(identify.main, "params.yaml", "out/identify") == 1
-    assert run_stage(evaluate.main, "params.yaml", "out/identify", "out/evaluate") == 1
+    (vessel / "vessel.yaml").write_text(yaml.safe_dump(raw))
+    assert run_stage(identify.main, "vessel.yaml", "out/identify") == 1
+    assert run_stage(evaluate.main, "vessel.yaml", "out/identify", "out/evaluate") == 1
     assert "read.format" in capsys.readouterr().err
     assert snapshot(vessel / "out") == before

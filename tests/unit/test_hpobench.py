@@ -22,8 +22,7 @@ from auvid.hpo.hpobench import (
     summary,
     top_states,
 )
-from auvid.hpo.qlearning import Grid
-from auvid.hpo.search import agent_settings
+from auvid.hpo.qlearning import Grid, agent_settings
 from auvid.params import load_params
 
 GRID = Grid({"a": [1, 2], "b": [1, 2], "c": [1, 2, 3], "d": [1, 2]})  # 24 configurations
@@ -213,7 +212,7 @@ def test_median_differences_compares_with_optimizers_and_a_fixed_regret():
 
 def test_the_graybox_candidates_become_the_replayed_table():
     from auvid.hpo.grayboxgrid import candidate_matrix, replay_candidates
-    from auvid.hpo.search import agent_settings
+    from auvid.hpo.qlearning import agent_settings
     from auvid.hpo.trials import DIVERGED_M
     from auvid.params import load_params
 

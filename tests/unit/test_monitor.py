@@ -58,6 +58,13 @@ def run(model, log: pd.DataFrame):
     return replay(log, network, original, CFG, PARAMS.prepare, 0)
 
 
+@pytest.fixture(scope="module")
+def thrust_loss(model):
+    """A 40 % thrust loss at CHANGE_AT, and its replay (checks, events, final model)."""
+    log = recorded(1500, 6, thrust=0.6)
+    return log, run(model, log)
+
+
 def test_an_unchanged_vehicle_raises_no_alarm(model):
     checks, events, final = run(model, recorded(1200, 5))
     assert len(checks) == 20 and not checks["alarm"].any()
@@ -65,9 +72,8 @@ def test_an_unchanged_vehicle_raises_no_alarm(model):
     assert checks["score"].max() < CFG.sigma
 
 
-def test_a_thrust_loss_alarms_and_the_swapped_model_scores_better(model):
-    log = recorded(1500, 6, thrust=0.6)
-    checks, events, final = run(model, log)
+def test_a_thrust_loss_alarms_and_the_swapped_model_scores_better(model, thrust_loss):
+    log, (checks, events, final) = thrust_loss
     before = checks[checks["t"] <= CHANGE_AT]
     assert not before["alarm"].any()
     alarms = checks[checks["alarm"]]
@@ -85,9 +91,9 @@ def test_a_thrust_loss_alarms_and_the_swapped_model_scores_better(model):
     )
 
 
-def test_the_change_point_is_where_the_one_step_error_rose(model):
+def test_the_change_point_is_where_the_one_step_error_rose(model, thrust_loss):
     """Within a few seconds after the change, where the window's start is 8-12 s before it."""
-    log = recorded(1500, 6, thrust=0.6)
+    log = thrust_loss[0]
     table, _ = clean_log(log, PARAMS.prepare)
     t0 = log["t"].min()
     for before, after in [(12.0, 8.0), (8.0, 12.0)]:
@@ -95,14 +101,13 @@ def test_the_change_point_is_where_the_one_step_error_rose(model):
         assert CHANGE_AT - 1.0 <= found - t0 <= CHANGE_AT + 5.0
 
 
-def test_no_decision_reads_the_future(model):
-    log = recorded(1500, 6, thrust=0.6)
+def test_no_decision_reads_the_future(model, thrust_loss):
+    log, (checks, events, _) = thrust_loss
     cut = 95.0
     corrupted = log.copy()
     future = corrupted["t"] > cut
     corrupted.loc[future, ["u", "v", "r"]] *= 1.5  # still valid readings, nonsense dynamics
     corrupted.loc[future, "n"] = 700.0
-    checks, events, _ = run(model, log)
     checks_c, events_c, _ = run(model, corrupted)
     past = checks["t"] <= cut
     pd.testing.assert_frame_equal(checks[past], checks_c[past])
@@ -114,10 +119,9 @@ def test_no_decision_reads_the_future(model):
     assert not checks[~past].equals(checks_c[~past])  # the corruption is seen once it arrives
 
 
-def test_the_fixed_lag_cleaning_takes_the_whole_logs_decisions(model):
-    log = recorded(1500, 6, thrust=0.6)
+def test_the_fixed_lag_cleaning_takes_the_whole_logs_decisions(model, thrust_loss):
+    log, lagged = thrust_loss
     network, original = model
-    lagged = replay(log, network, original, CFG, PARAMS.prepare, 0)
     whole = replay(log, network, original, CFG, PARAMS.prepare, 0, fixed_lag=False)
     assert lagged[0]["alarm"].any() and [e["event"] for e in lagged[1]].count("swap")
     pd.testing.assert_frame_equal(lagged[0], whole[0], rtol=1e-9)
@@ -138,10 +142,9 @@ def test_the_receiver_carries_the_headings_unwrapping_over():
         np.testing.assert_array_equal(part["u"], same["u"])  # the same grid, bit for bit
 
 
-def test_the_scores_of_all_checks_at_once_are_the_replays(model):
-    log = recorded(1500, 6, thrust=0.6)
-    network, original = model
-    checks, _, _ = replay(log, network, original, CFG, PARAMS.prepare, 0)
+def test_the_scores_of_all_checks_at_once_are_the_replays(model, thrust_loss):
+    log, (checks, _, _) = thrust_loss
+    network, _ = model
     at_once = unretrained_scores(network, log, CFG, PARAMS.prepare)
     np.testing.assert_allclose(at_once["t"], checks["t"])
     np.testing.assert_allclose(at_once["score"], checks["score_never_retrained"], rtol=1e-9)

@@ -41,6 +41,15 @@ stages:
           - read
           - graybox
           - lstm
+      - params.yaml:       # the project's: the search agent's settings (its budget is lstm's)
+          - search.actions
+          - search.start
+          - search.alpha
+          - search.gamma
+          - search.epsilon
+          - search.steps_per_episode
+          - search.max_episodes
+          - search.replay
     outs:
       - reports/kvlcc2/identify:
           cache: false

@@ -21,8 +21,12 @@ any step and resume exactly.
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:  # the settings' source; the agent itself reads no params
+    from auvid.params import Search
 
 STAY = 0
 
@@ -40,6 +44,23 @@ class AgentSettings:
     max_trainings: int  # budget: distinct configurations evaluated
     max_episodes: int  # also caps the steps of an agent that only revisits
     replay: int  # stored transitions replayed after every step
+
+
+def agent_settings(search: "Search") -> AgentSettings:
+    """The agent's settings from a params `search` section (params.yaml's), by keyword."""
+    return AgentSettings(
+        actions=search.actions,
+        start=search.start,
+        alpha=search.alpha,
+        gamma=search.gamma,
+        epsilon_start=search.epsilon.start,
+        epsilon_end=search.epsilon.end,
+        epsilon_decay=search.epsilon.decay,
+        steps_per_episode=search.steps_per_episode,
+        max_trainings=search.max_trainings,
+        max_episodes=search.max_episodes,
+        replay=search.replay,
+    )
 
 
 class Grid:

@@ -22,11 +22,11 @@ from tqdm import tqdm
 
 from auvid.data.scaling import MinMaxScaler
 from auvid.errors import AuvidError
-from auvid.hpo.qlearning import AgentSettings, Grid, QSearch, Step, config_label, run
+from auvid.hpo.qlearning import Grid, QSearch, Step, agent_settings, config_label, run
 from auvid.hpo.trialcache import Trial, TrialCache, digest, state_folder
 from auvid.hpo.trials import TRIALS, GrayboxTrials, LstmTrials, objective
 from auvid.outputs import write_json
-from auvid.params import Params, Search
+from auvid.params import Params
 from auvid.tracking import add_artifacts, close_parent, log_step, log_training, open_parent
 
 
@@ -40,23 +40,6 @@ class SearchOutcome:
     parent_run_id: str
     seconds: float  # wall time over every execution of this search
     trained_now: int  # trainings done by this execution
-
-
-def agent_settings(search: Search) -> AgentSettings:
-    """The agent's settings from params.yaml's `search` section, by keyword."""
-    return AgentSettings(
-        actions=search.actions,
-        start=search.start,
-        alpha=search.alpha,
-        gamma=search.gamma,
-        epsilon_start=search.epsilon.start,
-        epsilon_end=search.epsilon.end,
-        epsilon_decay=search.epsilon.decay,
-        steps_per_episode=search.steps_per_episode,
-        max_trainings=search.max_trainings,
-        max_episodes=search.max_episodes,
-        replay=search.replay,
-    )
 
 
 def run_search(

@@ -1,10 +1,11 @@
 """The paper's Q-learning search for a vessel's LSTM (vessels/identify.py): the agent of the main
-pipeline's search (`qlearning`, with params.yaml's `search` settings) over the vessel's
-`lstm.space`, each configuration trained on the `ident` trials and scored by its best one-step
-MSE on the `val` trials (the paper's objective); one MLflow parent run per search, a nested run
-per training."""
+pipeline's search (`qlearning`, with the settings of params.yaml's `search`, but the vessel's
+budget) over the vessel's `lstm.space`, each configuration trained on the `ident` trials and
+scored by its best one-step MSE on the `val` trials (the paper's objective); one MLflow parent
+run per search, a nested run per training."""
 
 import time
+from dataclasses import asdict, replace
 
 import pandas as pd
 
@@ -15,20 +16,22 @@ from auvid.models.surface import Lstm
 from auvid.tracking import close_parent, log_training, open_parent
 from auvid.vesselparams import Lstm as LstmParams
 
-# params.yaml's `search` defaults, but the budget: one hyperparameter one grid step per move,
-# every episode after the first from the best so far (the paper's improvement)
-AGENT = dict(actions="neighbour", start="best", alpha=0.5, gamma=0.5, epsilon_start=1.0)
-AGENT |= dict(epsilon_end=0.1, epsilon_decay=0.7, steps_per_episode=3, max_episodes=100, replay=0)
-
 
 def search_lstm(
-    ident: list[Trial], val: list[Trial], cfg: LstmParams, seed: int, name: str
+    ident: list[Trial],
+    val: list[Trial],
+    cfg: LstmParams,
+    agent: AgentSettings,
+    seed: int,
+    name: str,
 ) -> tuple[Lstm, pd.DataFrame]:
     """The best configuration's network and one row per search step (the configuration, its val
-    MSE, whether it was trained then, the best so far)."""
+    MSE, whether it was trained then, the best so far). `agent`: the main search's settings;
+    its budget is the vessel's `lstm.max_trainings`."""
     grid = Grid(cfg.space.model_dump())
-    agent = QSearch(grid, AgentSettings(max_trainings=cfg.max_trainings, **AGENT), seed)
-    parent = open_parent(f"{name} lstm search", cfg.space.model_dump() | AGENT)
+    settings = replace(agent, max_trainings=cfg.max_trainings)
+    searcher = QSearch(grid, settings, seed)
+    parent = open_parent(f"{name} lstm search", cfg.space.model_dump() | asdict(settings))
     fitted: dict[int, Lstm] = {}
 
     def evaluate(state: int) -> float:
@@ -52,7 +55,7 @@ def search_lstm(
         print(f"identify: {model.label} val MSE {val_mse:.4g}", flush=True)
         return val_mse
 
-    steps = run(agent, evaluate)
+    steps = run(searcher, evaluate)
     close_parent(parent, [])
     rows = [
         {"episode": s.episode, "step": s.step}
@@ -60,4 +63,4 @@ def search_lstm(
         | {"val_mse": s.mse, "trained": s.new, "best": grid.label(s.best_state)}
         for s in steps
     ]
-    return fitted[agent.best], pd.DataFrame(rows)
+    return fitted[searcher.best], pd.DataFrame(rows)
