@@ -149,12 +149,12 @@ monitor:                   # online check and re-identification (README "Monitor
                            # error rose, monitor.scoring): seeds 1-3, benchmarks/monitor_start.csv
   min_data_s: 40.0         # a re-identification trains on at least this many seconds
   holdout_s: 10.0          # the newest seconds, held back: the new model is kept if better there
-  follow_s: 160.0          # after a swap, re-identify on all the data since the change each time
+  follow_s: 320.0          # after a swap, re-identify on all the data since the change each time
                            # it has doubled, until it spans this many seconds (0: only when alarmed)
-  max_data_s: 160.0        # a re-identification trains on at most the newest this many seconds
+  max_data_s: 320.0        # a re-identification trains on at most the newest this many seconds;
+                           # it and follow_s: seeds 1-3 (benchmarks/monitor_follow_choice.csv)
   ridge_alpha: 0.001       # penalty of the closed-form refit (the gray-box's factors, the hybrid's
-                           # linear part; null: none); it, follow_s, max_data_s: seeds 1-3
-                           # (benchmarks/monitor_graybox_choice.csv)
+                           # linear part; null: none): seeds 1-3 (monitor_graybox_choice.csv)
   epochs: 0                # then this many epochs of the network, from its current weights
                            # (the hybrid; epochs: seeds 1-3 too, monitor_tuning.json)
   learning_rate: 0.001
