@@ -2,16 +2,18 @@
 training seeds, scored on the held-out trials as vessels/evaluate.py scores them.
 
     python benchmarks/vessel_seed_spread.py [--params vessels/kvlcc2/params.yaml]
-        [--identified reports/kvlcc2/identify] [--seeds 2022 1 2]
+        [--identified reports/kvlcc2/identify] [--seeds 2022 2025 2028]
         [--out benchmarks/vessel_seed_spread.csv]
 
-Each seed trains the configuration the search chose (IDENTIFIED/lstm.pt) as vessels/identify.py
-does: the LSTM on the `ident` trials, the hybrid on what the chosen gray-box (models.json)
-leaves, each stopped on the `val` trials. Every `test` trial is simulated whole, with the
-measured rudder and under the zigzag rule. Writes OUT (a row per family, seed, trial and rudder:
-heading and track RMSE, the first two overshoots) and prints the mean and range per family.
-Torch's default threads, as the stage trains: with another thread count the same seed trains
-a slightly different network, and a whole-trial simulation magnifies the difference.
+Each seed s trains the configuration the search chose (IDENTIFIED/lstm.pt) as
+vessels/identify.py does with `seed: s`: the LSTM on the `ident` trials, the hybrid
+(`hybrid.seeds` trainings from seeds s, s + 1, ..., their mean) on what the chosen gray-box
+(models.json) leaves, each stopped on the `val` trials. The default seeds' hybrids share no
+training. Every `test` trial is simulated whole, with the measured rudder and under the zigzag
+rule. Writes OUT (a row per family, seed, trial and rudder: heading and track RMSE, the first
+two overshoots) and prints the mean and range per family. Torch's default threads, as the stage
+trains: with another thread count the same seed trains a slightly different network, and a
+whole-trial simulation magnifies the difference.
 """
 
 import argparse
@@ -23,7 +25,7 @@ import torch
 
 from auvid.data.runs import read_trials
 from auvid.evaluation.zigzag import simulate_both
-from auvid.models.surface import Graybox, Lstm
+from auvid.models.surface import Ensemble, Graybox, Lstm
 from auvid.vesselparams import load_vessel_params
 
 COLUMNS = ["heading_rmse_deg", "track_rmse_m", "predicted_overshoot_1_deg"]
@@ -34,7 +36,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--params", default="vessels/kvlcc2/params.yaml")
     parser.add_argument("--identified", default="reports/kvlcc2/identify")
-    parser.add_argument("--seeds", type=int, nargs="+", default=[2022, 1, 2])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[2022, 2025, 2028])
     parser.add_argument("--out", default="benchmarks/vessel_seed_spread.csv")
     args = parser.parse_args()
     params, identified = load_vessel_params(args.params), Path(args.identified)
@@ -46,8 +48,13 @@ def main() -> None:
     config, cfg = chosen.network.config, params.lstm
     rows = []
     for seed in args.seeds:
-        for family, on in (("hybrid", base), ("lstm", None)):
-            model, _ = Lstm.fit(ident, val, config, cfg.epochs, cfg.learning_rate, seed, on)
+        members = [
+            Lstm.fit(ident, val, config, cfg.epochs, cfg.learning_rate, seed + i, base)[0]
+            for i in range(params.hybrid.seeds)
+        ]
+        hybrid = members[0] if len(members) == 1 else Ensemble(members)
+        lstm = Lstm.fit(ident, val, config, cfg.epochs, cfg.learning_rate, seed)[0]
+        for family, model in (("hybrid", hybrid), ("lstm", lstm)):
             for trial in (t for t in trials if t.role == "test"):
                 for rudder, (_, scores) in simulate_both(model, trial).items():
                     rows.append({"family": family, "seed": seed, "trial": trial.name})

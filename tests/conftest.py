@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 import stage_scripts
 import torch
-from helpers import write_params
+from helpers import work_in, write_params
 from pydantic import BaseModel
 from stage_scripts import STAGE_ARGS
 
@@ -93,8 +93,7 @@ def pipeline(tmp_path_factory, mlflow_template: Path) -> tuple[Path, dict[str, s
     shutil.copy(mlflow_template, folder / "mlflow-test.db")
     seen_by: dict[str, set[str]] = {}
     with pytest.MonkeyPatch.context() as patch:
-        patch.chdir(folder)
-        patch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{folder}/mlflow-test.db")
+        work_in(folder, patch)
         for name, args in STAGE_ARGS.items():
             module, seen = getattr(stage_scripts, name), set()
             patch.setattr(

@@ -63,6 +63,13 @@ def write_params(path: Path, **changes) -> Path:
     return path
 
 
+def work_in(folder: Path, patch) -> None:
+    """Make `folder` the working directory and its own `mlflow-test.db` the MLflow store, through
+    `patch` (a pytest MonkeyPatch), as the stages run in a project folder."""
+    patch.chdir(folder)
+    patch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{folder}/mlflow-test.db")
+
+
 def snapshot(*folders: Path) -> dict[str, bytes]:
     """Every file below the folders, by path: to check that a failed stage changed nothing."""
     return {str(p): p.read_bytes() for f in folders for p in Path(f).rglob("*") if p.is_file()}

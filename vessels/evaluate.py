@@ -21,7 +21,7 @@ import torch
 from auvid.data.runs import read_trials
 from auvid.errors import stage_cli
 from auvid.evaluation.zigzag import simulate_both
-from auvid.models.surface import DeadReckoning, Graybox, Lstm
+from auvid.models.surface import DeadReckoning, Ensemble, Graybox
 from auvid.outputs import staged_dir, write_json
 from auvid.report.vessel import document, trial_figure
 from auvid.vesselparams import load_vessel_params
@@ -32,8 +32,9 @@ def main(params_path: str, identify_dir: str, out_dir: str) -> None:
     identified = Path(identify_dir)
     stored = json.loads((identified / "models.json").read_text())
     families = {name: Graybox.from_dict(stored[name]) for name in ("graybox", "linear")}
-    for name in ("hybrid", "lstm"):
-        families[name] = Lstm.from_dict(torch.load(identified / f"{name}.pt", weights_only=True))
+    for name in ("hybrid", "lstm"):  # the hybrid may be the mean of several trainings
+        stored_model = torch.load(identified / f"{name}.pt", weights_only=True)
+        families[name] = Ensemble.from_dict(stored_model)
     families["dead_reckoning"] = DeadReckoning()
     details = json.loads((identified / "details.json").read_text())
     details["vessel"] = Path(params_path).parent.name.upper()

@@ -1,71 +1,39 @@
 """Identify a vessel's manoeuvring models on its trials; choose every setting on trials left out.
 
-Reads the vessel's params file (runs, read, graybox, lstm; e.g. vessels/kvlcc2/params.yaml) and the
-trials it lists. Every candidate term library, ridge penalty, intercept (one, or one per trial)
-and K of `graybox` is scored by whole-trial simulations of trials it was not fitted on:
-`graybox.selection: val` fits it on the `ident` trials and simulates each `val` trial;
-`leave_one_out` fits it on all but one of the `ident` and `val` trials and simulates that one,
-each in turn. The candidate whose heading follows best (the lowest mean heading RMSE, under the
-measured rudder and under the zigzag rule) is the gray-box, the best with the linear terms alone
-the linear model, each then fitted on every trial its folds fitted on. The paper's LSTM: its
-configuration found by the paper's Q-learning search (the agent of params.yaml's `search`)
-over `lstm.space` (`max_trainings` of them trained on the `ident` trials, each scored by, and
-its epoch chosen on, the `val` trials' one-step MSE; every training an MLflow run). The
-hybrid: that configuration trained on what the gray-box leaves of the rates. Writes OUT_DIR:
-models.json (graybox, linear), lstm.pt, hybrid.pt, coefficients.csv (term, rate, value,
-standard error), selection.csv (every candidate's scores), lstm_search.csv (every search step)
-and details.json (the trials by role, what was chosen, the fitting times).
+Reads the vessel's params file (runs, read, graybox, lstm, hybrid; e.g.
+vessels/kvlcc2/params.yaml) and the trials it lists. Every candidate term library, ridge
+penalty, intercept (one, or one per trial) and K of `graybox` is scored by whole-trial
+simulations of trials it was not fitted on: `graybox.selection: val` fits it on the `ident`
+trials and simulates each `val` trial; `leave_one_out` fits it on all but one of the `ident` and
+`val` trials and simulates that one, each in turn. The candidate whose heading follows best (the
+lowest mean heading RMSE, under the measured rudder and under the zigzag rule) is the gray-box,
+the best with the linear terms alone the linear model, each then fitted on every trial its folds
+fitted on. The paper's LSTM: its configuration found by the paper's Q-learning search (the agent
+of params.yaml's `search`) over `lstm.space` (`max_trainings` of them trained on the `ident`
+trials, each scored by, and its epoch chosen on, the `val` trials' one-step MSE; every training
+an MLflow run). The hybrid: that configuration trained on what the gray-box leaves of the rates,
+from `hybrid.seeds` seeds, the mean of their rates. Writes OUT_DIR: models.json (graybox,
+linear), lstm.pt, hybrid.pt, coefficients.csv (term, rate, value, standard error), selection.csv
+(every candidate's scores), lstm_search.csv (every search step) and details.json (the trials by
+role, what was chosen, the fitting times).
 """
 
 import time
 from itertools import product
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 import torch
 
-from auvid.data.runs import Trial, read_trials
+from auvid.data.runs import read_trials
 from auvid.errors import stage_cli
-from auvid.evaluation.zigzag import simulate_both
+from auvid.evaluation.trialfolds import fold_scores
 from auvid.hpo.qlearning import agent_settings
 from auvid.hpo.vesselsearch import search_lstm
-from auvid.models.surface import Graybox, Lstm
+from auvid.models.surface import Ensemble, Graybox, Lstm
 from auvid.outputs import staged_dir, write_json
 from auvid.params import load_params
 from auvid.vesselparams import load_vessel_params
-
-
-def folds(trials: list[Trial], selection: str) -> list[tuple[list[Trial], list[Trial]]]:
-    """(fitted on, scored on) per fold: the ident trials and the val trials, or each ident and
-    val trial left out of them in turn."""
-    ident = [t for t in trials if t.role == "ident"]
-    val = [t for t in trials if t.role == "val"]
-    if selection == "val":
-        return [(ident, val)]
-    pool = ident + val
-    return [([t for t in pool if t is not held], [held]) for held in pool]
-
-
-def fold_scores(trials: list[Trial], candidate: tuple, selection: str) -> dict[str, float]:
-    """A candidate's mean heading RMSE over the trials its folds score, under the measured rudder
-    and under the zigzag rule, the mean of the two (`score`, what is minimised: the replayed
-    rudder alone leaves a nearly course-unstable ship's heading at the mercy of its yaw balance),
-    and the track RMSE; a simulation that diverges scores inf."""
-    scores = []
-    for fitted_on, scored_on in folds(trials, selection):
-        model = Graybox.fit(fitted_on, *candidate)
-        for trial in scored_on:
-            with np.errstate(all="ignore"):
-                (_, replay), (_, ruled) = simulate_both(model, trial).values()
-            scores.append(
-                {"heading_rmse_deg": replay["heading_rmse_deg"]}
-                | {"heading_rmse_deg_zigzag_rule": ruled["heading_rmse_deg"]}
-                | {"track_rmse_m": replay["track_rmse_m"]}
-            )
-    means = pd.DataFrame(scores).mean().fillna(np.inf)
-    score = (means["heading_rmse_deg"] + means["heading_rmse_deg_zigzag_rule"]) / 2
-    return means.to_dict() | {"score": score}
 
 
 def main(params_path: str, out_dir: str) -> None:
@@ -107,7 +75,11 @@ def main(params_path: str, out_dir: str) -> None:
     print(f"identify: the search chose {lstm.label} in {lstm_seconds:.0f} s")
     cfg = params.lstm  # the hybrid: the search's configuration on what the gray-box leaves
     config, base = lstm.network.config, fitted[best]
-    hybrid, _ = Lstm.fit(ident, val, config, cfg.epochs, cfg.learning_rate, params.seed, base)
+    members = [
+        Lstm.fit(ident, val, config, cfg.epochs, cfg.learning_rate, params.seed + i, base)[0]
+        for i in range(params.hybrid.seeds)
+    ]
+    hybrid = members[0] if len(members) == 1 else Ensemble(members)
 
     with staged_dir(out_dir) as tmp:
         models = {"graybox": fitted[best].to_dict(), "linear": fitted[linear].to_dict()}

@@ -53,12 +53,17 @@ class Lstm(Section):
     learning_rate: Annotated[float, Field(gt=0)]
 
 
+class Hybrid(Section):
+    seeds: Annotated[int, Field(ge=1)]  # trainings from seeds seed, seed + 1, ...: their mean
+
+
 class VesselParams(Section):
     seed: int
     runs: Annotated[list[Run], Field(min_length=3)]
     read: Read
     graybox: Graybox
     lstm: Lstm
+    hybrid: Hybrid
 
     @model_validator(mode="after")
     def _every_role(self) -> "VesselParams":

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import stage_scripts
-from helpers import snapshot, write_params
+from helpers import snapshot, work_in, write_params
 from stage_scripts import STAGE_ARGS, compare, monitor, prepare, report, window
 
 from auvid.errors import AuvidError, run_stage
@@ -39,8 +39,7 @@ FIGURES = {
 def reported(pipeline, tmp_path, monkeypatch):
     """A copy of every stage's outputs on the tiny params, with its MLflow store, to change."""
     shutil.copytree(pipeline[0], tmp_path, dirs_exist_ok=True)
-    monkeypatch.chdir(tmp_path)
-    monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{tmp_path}/mlflow-test.db")
+    work_in(tmp_path, monkeypatch)
     return tmp_path
 
 

@@ -9,7 +9,7 @@ import shutil
 import pandas as pd
 import pytest
 import yaml
-from helpers import REPO, params_dict, snapshot
+from helpers import REPO, params_dict, snapshot, work_in
 from mlflow import MlflowClient
 
 from auvid.errors import run_stage
@@ -49,6 +49,7 @@ def vessel_folder(folder) -> None:
     raw["graybox"]["selection"] = "leave_one_out"
     space = {"n_n1": [8], "n_n2": [8], "batch_size": [64], "time_step": [3, 5]}
     raw["lstm"] = {"space": space, "max_trainings": 2, "epochs": 1, "learning_rate": 0.001}
+    raw["hybrid"] = {"seeds": 2}
     (folder / "vessel.yaml").write_text(yaml.safe_dump(raw))
     (folder / "params.yaml").write_text(yaml.safe_dump(params_dict(**{"search.alpha": 0.3})))
 
@@ -67,8 +68,7 @@ def vessel_run(tmp_path_factory, mlflow_template):
     vessel_folder(folder)
     shutil.copy(mlflow_template, folder / "mlflow-test.db")
     with pytest.MonkeyPatch.context() as patch:
-        patch.chdir(folder)
-        patch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{folder}/mlflow-test.db")
+        work_in(folder, patch)
         run_both()
     return folder
 
@@ -79,7 +79,7 @@ def run_both() -> None:
 
 
 def test_the_stages_score_every_family_on_the_held_out_trials(vessel_run, monkeypatch):
-    monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{vessel_run}/mlflow-test.db")
+    work_in(vessel_run, monkeypatch)
     scored_the_held_out_trials(vessel_run, "leave_one_out")
 
 
@@ -117,7 +117,7 @@ def scored_the_held_out_trials(vessel, selection: str) -> None:
     assert sorted(trained["time_step"]) == [3, 5]
     chosen = trained.loc[trained["val_mse"].idxmin(), "time_step"]
     assert details["lstm"] == f"LSTM (8, 8, 64, {chosen})"
-    assert details["hybrid"] == f"LSTM (8, 8, 64, {chosen}) on the gray-box"
+    assert details["hybrid"] == f"LSTM (8, 8, 64, {chosen}) on the gray-box, the mean of 2 seeds"
     # with the agent of the project's params.yaml (search.alpha 0.3 there) and lstm's budget
     client = MlflowClient(tracking_uri())
     (parent,) = client.search_runs([experiment_id()], "params.alpha = '0.3'")
@@ -137,8 +137,7 @@ def test_a_further_trial_needs_only_its_line_in_the_runs(vessel):
 def test_bad_params_stop_the_stages_and_change_nothing(vessel_run, tmp_path, monkeypatch, capsys):
     vessel = tmp_path / "vessel"
     shutil.copytree(vessel_run, vessel)
-    monkeypatch.chdir(vessel)
-    monkeypatch.setenv("MLFLOW_TRACKING_URI", f"sqlite:///{vessel}/mlflow-test.db")
+    work_in(vessel, monkeypatch)
     before = snapshot(vessel / "out")
     raw = yaml.safe_load((vessel / "vessel.yaml").read_text())
     raw["read"]["format"] = "xlsx"

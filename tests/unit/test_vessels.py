@@ -9,7 +9,16 @@ from auvid.data.hsva import read_hsva
 from auvid.data.runs import Trial, read_trial
 from auvid.errors import AuvidError
 from auvid.evaluation.zigzag import ZigzagRule, reversals, trial_scores, zigzag_marks
-from auvid.models.surface import GROUPS, Graybox, one_step_pairs, simulate, terms
+from auvid.models.network import LSTMConfig
+from auvid.models.surface import (
+    GROUPS,
+    Ensemble,
+    Graybox,
+    Lstm,
+    one_step_pairs,
+    simulate,
+    terms,
+)
 from auvid.vesselparams import Read, VesselParams, load_vessel_params
 
 TRIAL = REPO / "data/external/kvlcc2_hsva/HSVA_CPMC_KVLCC2_Z_20_05.dat"
@@ -123,6 +132,7 @@ def test_a_trial_in_degrees_is_refused_by_its_kinematics(tmp_path):
         ({"runs": "twice"}, "a trial is listed twice"),
         ({"runs": "outside"}, "outside data/external/"),
         ({"lstm": {"epochs": 0}}, "lstm.epochs"),
+        ({"hybrid": {"seeds": 0}}, "hybrid.seeds"),
         ({"graybox": {"terms": [["quartic"]]}}, "graybox.terms.0.0"),
         ({"colour": "red"}, "colour: unknown key"),
     ],
@@ -171,3 +181,24 @@ def test_the_zigzag_rule_read_from_a_trial_reverses_the_rudder_at_the_switching_
     # it starts back in the step after the heading passed the switching angle
     assert 0.1 * back == pytest.approx(np.degrees(rule.switch), abs=0.15)
     assert np.sign(angles[-1]) == -first
+
+
+def test_an_ensemble_simulates_with_the_mean_of_its_members_rates_and_reads_back():
+    coefficients = np.array([[-0.05, 0, 0], [0, -0.4, 0], [0, 0, -0.3], [-0.01, 0.03, -0.02]])
+    truth = Graybox(["linear"], 0.0, coefficients, np.zeros(3), np.zeros((4, 3)))
+    base = Graybox(["linear"], 0.0, coefficients / 2, np.zeros(3), np.zeros((4, 3)))  # half off
+    table = zigzag_trial(30.0)
+    simulated = simulate(truth, Trial("z", "ident", table))
+    trial = Trial("z", "ident", table.assign(**{c: simulated[c] for c in simulated}))
+    config = LSTMConfig(n_n1=4, n_n2=4, batch_size=64, time_step=3)
+    members = [Lstm.fit([trial], [trial], config, 1, 1e-3, seed, base)[0] for seed in (1, 2)]
+    ensemble = Ensemble(members)
+    window = one_step_pairs([trial], 3)[0][100]
+    mean = (members[0].rates(window) + members[1].rates(window)) / 2
+    np.testing.assert_allclose(ensemble.rates(window), mean, rtol=1e-6)
+    assert not np.allclose(members[0].rates(window), members[1].rates(window), rtol=1e-3)
+    stored = Ensemble.from_dict(ensemble.to_dict())
+    np.testing.assert_allclose(stored.rates(window), ensemble.rates(window), rtol=1e-6)
+    assert stored.label == "LSTM (4, 4, 64, 3) on the gray-box, the mean of 2 seeds"
+    single = Ensemble.from_dict(members[0].to_dict())  # a checkpoint of one network
+    assert isinstance(single, Lstm)

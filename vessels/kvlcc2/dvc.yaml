@@ -13,6 +13,7 @@ stages:
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
+      - src/auvid/evaluation/trialfolds.py
       - src/auvid/evaluation/zigzag.py
       - src/auvid/hpo/qlearning.py
       - src/auvid/hpo/vesselsearch.py
@@ -41,6 +42,7 @@ stages:
           - read
           - graybox
           - lstm
+          - hybrid
       - params.yaml:       # the project's: the search agent's settings (its budget is lstm's)
           - search.actions
           - search.start

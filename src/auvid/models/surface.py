@@ -245,6 +245,29 @@ class Lstm:
         return cls(network, np.asarray(data["bounds"]), np.asarray(data["rate_scale"]), base)
 
 
+class Ensemble:
+    """The mean rates of several trainings of one configuration from different seeds: an
+    open-loop simulation over a whole trial magnifies any one training's quirks, and the mean
+    cancels part of them."""
+
+    def __init__(self, members: list[Lstm]):
+        self.members, self.history = members, max(m.history for m in members)
+        self.label = f"{members[0].label}, the mean of {len(members)} seeds"
+
+    def rates(self, window: np.ndarray) -> np.ndarray:
+        return np.mean([m.rates(window[-m.history :]) for m in self.members], axis=0)
+
+    def to_dict(self) -> dict:
+        return {"members": [m.to_dict() for m in self.members]}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Ensemble | Lstm":
+        """An ensemble, or a single network (a checkpoint with no `members`)."""
+        if "members" not in data:
+            return Lstm.from_dict(data)
+        return cls([Lstm.from_dict(member) for member in data["members"]])
+
+
 def simulate(model, trial: Trial, rudder: Rudder | None = None) -> pd.DataFrame:
     """The trial simulated open-loop: from its first state (after the model's window of measured
     rows, `model.history`), the measured propeller, the measured rudder or, given `rudder`, the
