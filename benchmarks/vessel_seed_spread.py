@@ -48,11 +48,8 @@ def main() -> None:
     config, cfg = chosen.network.config, params.lstm
     rows = []
     for seed in args.seeds:
-        members = [
-            Lstm.fit(ident, val, config, cfg.epochs, cfg.learning_rate, seed + i, base)[0]
-            for i in range(params.hybrid.seeds)
-        ]
-        hybrid = members[0] if len(members) == 1 else Ensemble(members)
+        seeds = [seed + i for i in range(params.hybrid.seeds)]
+        hybrid = Ensemble.fit(ident, val, config, cfg.epochs, cfg.learning_rate, seeds, base)
         lstm = Lstm.fit(ident, val, config, cfg.epochs, cfg.learning_rate, seed)[0]
         for family, model in (("hybrid", hybrid), ("lstm", lstm)):
             for trial in (t for t in trials if t.role == "test"):

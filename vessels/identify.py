@@ -30,7 +30,7 @@ from auvid.errors import stage_cli
 from auvid.evaluation.trialfolds import fold_scores
 from auvid.hpo.qlearning import agent_settings
 from auvid.hpo.vesselsearch import search_lstm
-from auvid.models.surface import Ensemble, Graybox, Lstm
+from auvid.models.surface import Ensemble, Graybox
 from auvid.outputs import staged_dir, write_json
 from auvid.params import load_params
 from auvid.vesselparams import load_vessel_params
@@ -75,11 +75,8 @@ def main(params_path: str, out_dir: str) -> None:
     print(f"identify: the search chose {lstm.label} in {lstm_seconds:.0f} s")
     cfg = params.lstm  # the hybrid: the search's configuration on what the gray-box leaves
     config, base = lstm.network.config, fitted[best]
-    members = [
-        Lstm.fit(ident, val, config, cfg.epochs, cfg.learning_rate, params.seed + i, base)[0]
-        for i in range(params.hybrid.seeds)
-    ]
-    hybrid = members[0] if len(members) == 1 else Ensemble(members)
+    seeds = [params.seed + i for i in range(params.hybrid.seeds)]
+    hybrid = Ensemble.fit(ident, val, config, cfg.epochs, cfg.learning_rate, seeds, base)
 
     with staged_dir(out_dir) as tmp:
         models = {"graybox": fitted[best].to_dict(), "linear": fitted[linear].to_dict()}

@@ -261,6 +261,21 @@ class Ensemble:
         return {"members": [m.to_dict() for m in self.members]}
 
     @classmethod
+    def fit(
+        cls,
+        ident: list[Trial],
+        val: list[Trial],
+        config: LSTMConfig,
+        epochs: int,
+        lr: float,
+        seeds: list[int],
+        base: Graybox | None = None,
+    ) -> "Ensemble | Lstm":
+        """`Lstm.fit` from each seed; one seed gives the network itself."""
+        members = [Lstm.fit(ident, val, config, epochs, lr, seed, base)[0] for seed in seeds]
+        return members[0] if len(members) == 1 else cls(members)
+
+    @classmethod
     def from_dict(cls, data: dict) -> "Ensemble | Lstm":
         """An ensemble, or a single network (a checkpoint with no `members`)."""
         if "members" not in data:
