@@ -30,6 +30,7 @@ stages:
       - src/auvid/data/cleaning.py
       - src/auvid/data/consistency.py
       - src/auvid/data/logformat.py
+      - src/auvid/data/profiles.py
       - src/auvid/errors.py
       - src/auvid/outputs.py
       - src/auvid/params.py
@@ -54,6 +55,7 @@ stages:
     deps:
       - stages/window.py
       - data/prepared
+      - src/auvid/data/profiles.py
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
@@ -63,6 +65,7 @@ stages:
       - src/auvid/physics/vehicle.py
       - src/auvid/schema.py
     params:
+      - prepare.profile
       - window
     outs:
       - data/windows:
@@ -430,6 +433,7 @@ stages:
       - src/auvid/data/cleaning.py
       - src/auvid/data/consistency.py
       - src/auvid/data/logformat.py
+      - src/auvid/data/profiles.py
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
@@ -510,6 +514,7 @@ stages:
       - reports/monitor/checks.csv
       - reports/monitor/events.csv
       - reports/monitor/details.json
+      - src/auvid/data/profiles.py
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py
       - src/auvid/errors.py

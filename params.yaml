@@ -50,6 +50,9 @@ simulate:
 
 prepare:
   source: simulated        # `simulated`, or a field log under data/external/, e.g. data/external/trial.csv
+  profile: auv6            # the channels the log records: auv6 (all 12 states and 3 commands) |
+                           # surface (x y psi u v r n delta_r: a ship in the horizontal plane) |
+                           # a list of them; the others are taken as 0 and never scored
   dt: 0.1                  # s, every log is resampled to this fixed interval
   time_unit: s             # s | ms: unit of a numeric `t` (ISO timestamps are read as such)
   test_source: null        # field logs: a second log for the test split; null: the tail is

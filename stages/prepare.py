@@ -19,7 +19,8 @@ import pandas as pd
 from auvid.data.cleaning import clean_log, read_source, split_tail, truth_at
 from auvid.data.consistency import check_kinematics
 from auvid.data.logformat import read_log, write_log
-from auvid.errors import stage_cli
+from auvid.data.profiles import PROFILES, declared
+from auvid.errors import AuvidError, stage_cli
 from auvid.outputs import staged_dir, write_json
 from auvid.params import Prepare, load_params
 
@@ -30,12 +31,12 @@ HEADLINE += ["test_rows_in", "test_rows_out", "test_segments"]
 def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "params.yaml") -> None:
     cfg = load_params(params_path).prepare
     logs, sources, split = raw_logs(raw_dir, cfg)
+    channels = declared(cfg.profile)
     tables, metrics = {}, {"test_split": split}
     for name, log in logs.items():  # each split cleaned on its own rows only
         tables[name], counts = clean_log(log, cfg, sources[name])
-        misfit = check_kinematics(
-            tables[name], sources[name]
-        )  # stops a log that contradicts itself
+        # stops a log that contradicts itself; judged on the channels it records
+        misfit = check_kinematics(tables[name][["t", "segment", *channels]], sources[name])
         counts |= {f"kinematic_misfit_{channel}": round(e, 4) for channel, e in misfit.items()}
         metrics |= {f"{name}_{reason}": n for reason, n in counts.items()}
     if split == "independent":
@@ -46,7 +47,8 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
     with staged_dir(out_dir) as tmp:
         for name, table in tables.items():
             write_log(table, tmp / f"{name}.csv")
-    write_json(Path(metrics_path).with_name("details.json"), metrics)
+    absent = [c for c in PROFILES["auv6"] if c not in channels]
+    write_json(Path(metrics_path).with_name("details.json"), metrics | {"absent_channels": absent})
     write_json(metrics_path, {k: metrics[k] for k in HEADLINE})
     print(
         f"prepare: ident {metrics['ident_rows_in']} -> {metrics['ident_rows_out']} rows "
@@ -61,6 +63,11 @@ def raw_logs(raw_dir: str, cfg: Prepare) -> tuple[dict[str, pd.DataFrame], dict[
     trajectory), `second_log` (prepare.test_source) or `tail` (the last prepare.test_fraction of
     the identification log)."""
     if cfg.source == "simulated":
+        if declared(cfg.profile) != PROFILES["auv6"]:
+            raise AuvidError(
+                f"prepare.profile = {cfg.profile}, but the simulated AUV records every channel; "
+                "set prepare.profile: auv6, or give a field log as prepare.source"
+            )
         paths = {name: str(Path(raw_dir) / f"{name}_recorded.csv") for name in ("ident", "test")}
         return {n: read_source(p, cfg, field=False) for n, p in paths.items()}, paths, "independent"
     if cfg.test_source is not None:

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from auvid.data.profiles import declared
 from auvid.errors import stage_cli
 from auvid.hpo.grayboxgrid import replay_candidates
 from auvid.hpo.qlearning import Grid, agent_settings
@@ -92,6 +93,7 @@ def main(
             dt=params.prepare.dt,
             monitor=params.monitor,
             split=split.short,
+            recorded=declared(params.prepare.profile),
             operating=None if characteristic is None else characteristic["summary"],
         )
         report.write_text("\n".join(lines))

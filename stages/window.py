@@ -5,7 +5,8 @@ Reads params.yaml (window: its length and the training share) and PREPARED_DIR
 the rows the training windows touch, so nothing of validation or test leaks into it), train.npz
 and val.npz (the chronological window.n_train / rest split of the identification log) and
 test.npz (the test log), each with `inputs` (n, T_max, 12), `targets` (n, 12), `t` and the
-feature and target names.
+feature and target names, and, where prepare.profile leaves states out, `present` (which of the
+12 targets the log records: the only ones scored).
 """
 
 from pathlib import Path
@@ -13,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from auvid.data.profiles import present_states
 from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import (
     FEATURE_NAMES,
@@ -48,6 +50,9 @@ def main(prepared_dir: str, out_dir: str, params_path: str = "params.yaml") -> N
     test = make_windows(test_log, scaler, longest)
 
     names = {"feature_names": np.array(FEATURE_NAMES), "target_names": np.array(TARGET_NAMES)}
+    present = present_states(params.prepare.profile)
+    if not present.all():  # an AUV's windows stay as they were
+        names["present"] = present
     with staged_dir(out_dir) as tmp:
         scaler.save(tmp / "scaler.json")
         for name, windows in [("train", train), ("val", val), ("test", test)]:

@@ -104,6 +104,7 @@ SpikeFloor = Noise  # the same four sensor groups, SI units: m, rad, m/s, rad/s
 
 class Prepare(Section):
     source: str
+    profile: str | list[str]  # auv6 | surface | a list of channels (data/profiles.py checks)
     dt: Positive
     time_unit: Literal["s", "ms"]
     test_source: str | None
@@ -316,10 +317,8 @@ class Params(Section):
                 f"prepare.dt = {self.prepare.dt}; checks fall on whole samples, e.g. "
                 f"{max(1, round(steps)) * self.prepare.dt:g}"
             )
-        for key, config in [
-            ("train_baseline", self.train_baseline.config),
-            ("hybrid", self.hybrid.config),
-        ]:
+        configs = {"train_baseline": self.train_baseline.config, "hybrid": self.hybrid.config}
+        for key, config in configs.items():
             if isinstance(config, list) and config[3] > longest:
                 raise ValueError(
                     f"{key}.config has time step {config[3]}, longer than the windows "

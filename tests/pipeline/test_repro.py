@@ -12,6 +12,8 @@ import pandas as pd
 import pytest
 from helpers import REPO, write_params
 
+from auvid.data.hsva import read_hsva
+
 
 def sh(*cmd: str, cwd: Path) -> str:
     env = os.environ | {
@@ -34,7 +36,13 @@ def flatten(data: dict) -> dict:
     return out
 
 
-def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
+STAGES = ["simulate", "prepare", "window", "train_baseline", "search", "train_hybrid"]
+STAGES += ["train_graybox", "evaluate", "compare", "monitor", "report"]
+
+
+def new_project(tmp_path: Path) -> Path:
+    """A git and DVC repository with the pipeline, its code, data/external and the benchmark
+    tables the report reads."""
     project = tmp_path / "project"
     project.mkdir()
     for name in ["stages", "src", "data/external"]:
@@ -47,24 +55,17 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
         (project / folder).mkdir(parents=True)
         for name in names:
             shutil.copy(REPO / folder / name, project / folder)
-    write_params(project / "params.yaml")
     sh("git", "init", "-q", cwd=project)
     sh("dvc", "init", "-q", cwd=project)
+    return project
+
+
+def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
+    project = new_project(tmp_path)
+    write_params(project / "params.yaml")
 
     first = sh("dvc", "repro", cwd=project)
-    for stage in [
-        "simulate",
-        "prepare",
-        "window",
-        "train_baseline",
-        "search",
-        "train_hybrid",
-        "train_graybox",
-        "evaluate",
-        "compare",
-        "monitor",
-        "report",
-    ]:
+    for stage in STAGES:
         assert f"Running stage '{stage}'" in first
     for name in ["ident_truth", "ident_recorded", "test_truth", "test_recorded", "ident_faulty"]:
         assert (project / "data/raw" / f"{name}.csv").is_file()
@@ -118,3 +119,45 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     details = json.loads((project / "reports/evaluate/details.json").read_text())
     assert "terms, trapezoidal, lags" in details["optimized"]["configuration"]  # gray-box label
     assert "## Table 5." in (project / "reports/REPORT.md").read_text()
+
+
+def test_a_ship_that_records_the_horizontal_plane_runs_through_on_its_channels(
+    tmp_path, mlflow_store
+):
+    """A KVLCC2 tank trial (data/external/kvlcc2_hsva) as a logger would write it, with only
+    the surface channels (and a roll column the profile leaves out): every stage runs, and
+    nothing is predicted, trained or scored on the states the log does not record."""
+    project = new_project(tmp_path)
+    trials = project / "data/external/kvlcc2_hsva"
+    for name, trial, seconds in [("ident", "Z_10_01", 60.0), ("test", "Z_15_05", 30.0)]:
+        table = read_hsva(trials / f"HSVA_CPMC_KVLCC2_{trial}.dat")
+        table = table[table["t"] <= seconds].rename(columns={"phi": "roll"})
+        table[["t", "x", "y", "psi", "u", "v", "r", "roll", "n", "delta_r"]].to_csv(
+            project / f"data/external/ship_{name}.csv", index=False
+        )
+    ship = {"prepare.source": "data/external/ship_ident.csv", "prepare.profile": "surface"}
+    ship |= {"prepare.test_source": "data/external/ship_test.csv", "prepare.propeller_unit": "rps"}
+    ship |= {"monitor.source": "data/external/ship_test.csv"}  # the monitor on a log of the ship
+    write_params(project / "params.yaml", **ship)
+
+    first = sh("dvc", "repro", cwd=project)
+    for stage in STAGES:
+        assert f"Running stage '{stage}'" in first
+    absent = ["z", "phi", "theta", "w", "p", "q", "delta_s"]
+    details = json.loads((project / "reports/prepare/details.json").read_text())
+    assert details["absent_channels"] == absent
+    with np.load(project / "data/windows/val.npz") as val:
+        assert val["present"].sum() == 6
+    scores = json.loads((project / "reports/evaluate/details.json").read_text())
+    for method in ["optimized", "hybrid", "graybox"]:
+        assert "test_rmse_r" in scores[method]
+        assert not [k for k in scores[method] if k.split("_")[-1] in absent]
+    series = pd.read_csv(project / "reports/evaluate/series.csv")
+    unrecorded = [c for c in series if c.split("_")[0] in absent]
+    assert unrecorded and (series[unrecorded] == 0).all().all()  # predicted as exactly 0
+    text = (project / "reports/REPORT.md").read_text()
+    assert "over the 6 state changes the log records (x, y, psi, u, v, r" in text
+    assert "| term | u | v | r |" in text
+    checks = pd.read_csv(project / "reports/monitor/checks.csv")
+    assert len(checks) and checks["score"].notna().all()
+    assert not checks["worst_channel"].isin(absent).any()

@@ -59,7 +59,8 @@ def test_a_build_under_another_key_keeps_every_row(built, mlflow_store, tmp_path
     kept = both[both["key"].isin(under_a["key"])].reset_index(drop=True)
     assert kept.equals(under_a)  # every row of key A as it was, B's beside them
     assert set(both["code"]) == {under_a["code"][0], "edited model.py"}
-    rows, line = auvid.hpo.hpobench.one_provenance(both, both["provenance"].iloc[-1][:6])
+    edited = both.loc[both["code"] == "edited model.py", "provenance"].iloc[0]
+    rows, line = auvid.hpo.hpobench.one_provenance(both, edited[:6])
     assert len(rows) == 2 and (rows["code"] == "edited model.py").all() and "2 rows" in line
     with pytest.raises(AuvidError, match="equal size"):
         auvid.hpo.hpobench.one_provenance(both)  # two complete provenances: no silent choice

@@ -23,6 +23,7 @@ import pandas as pd
 
 from auvid.data.consistency import INTEGRATED, implied_rates
 from auvid.data.logformat import LOG_COLUMNS, read_log
+from auvid.data.profiles import declared
 from auvid.errors import AuvidError
 from auvid.params import Prepare
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_GROUPS, STATE_NAMES
@@ -35,11 +36,11 @@ MAX_BLANKED = 0.05  # more spikes than this in one channel is an error, not a re
 
 def read_source(path: str | Path, cfg: Prepare, field: bool = True) -> pd.DataFrame:
     """A log read and validated with the `prepare` settings; a field log (not the simulator's)
-    also with its column names and units."""
+    also with its column names, units and channels (`prepare.profile`)."""
     options = {}
     if field:
         options = {"columns": cfg.columns, "angle_unit": cfg.angle_unit}
-        options["propeller_unit"] = cfg.propeller_unit
+        options |= {"propeller_unit": cfg.propeller_unit, "channels": declared(cfg.profile)}
     return read_log(path, min_rows=cfg.min_rows, time_unit=cfg.time_unit, dt=cfg.dt, **options)
 
 

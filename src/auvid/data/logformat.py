@@ -3,7 +3,8 @@
 Columns (SI units): t [s]; x y z [m, NED, z down]; phi theta psi [rad, psi unwrapped];
 u v w [m/s, body]; p q r [rad/s, body]; n [rpm]; delta_r delta_s [rad].
 A field log with other names or units is read through `prepare.columns`, `prepare.angle_unit`
-and `prepare.propeller_unit`.
+and `prepare.propeller_unit`; one that records only some channels declares them with
+`prepare.profile` (auvid.data.profiles), and the others are set to 0.
 """
 
 import difflib
@@ -67,10 +68,12 @@ def read_log(
     min_rows: int = 2,
     time_unit: str = "s",
     dt: float | None = None,
+    channels: tuple[str, ...] = STATE_NAMES + CONTROL_NAMES,
 ) -> pd.DataFrame:
     """Read a log into the log format (float columns in LOG_COLUMNS order, SI units). The
     delimiter (comma, semicolon, tab or bar) is taken from the header; `t` may be seconds,
-    milliseconds (`time_unit: ms`) or timestamps (ISO 8601: seconds from the first).
+    milliseconds (`time_unit: ms`) or timestamps (ISO 8601: seconds from the first). Only the
+    declared `channels` are read; the other states and commands are 0 (not recorded).
 
     Raises AuvidError with the file, the column or row, and the fix for: an unreadable or empty
     file, too few rows, a missing column, a non-numeric value, a time column that cannot order
@@ -87,7 +90,8 @@ def read_log(
     except pd.errors.ParserError as exc:
         raise AuvidError(f"{path}: not a readable CSV table ({exc})") from None
     raw = raw.rename(columns=lambda c: str(c).strip()).rename(columns=columns or {})
-    _require_columns(path, raw)
+    _require_columns(path, raw, ("t", *channels))
+    raw = raw.assign(**{c: 0.0 for c in LOG_COLUMNS[1:] if c not in channels})
     if len(raw) < min_rows:
         raise AuvidError(
             f"{path}: {len(raw)} data rows; at least {min_rows} are needed (prepare.min_rows)"
@@ -98,7 +102,7 @@ def read_log(
     except pa.errors.SchemaErrors as exc:
         raise AuvidError(_first_bad_value(path, exc.failure_cases)) from None
     _require_orderable_time(path, table["t"], dt)
-    empty = [c for c in LOG_COLUMNS if table[c].isna().all()]
+    empty = [c for c in ("t", *channels) if table[c].isna().all()]
     if empty:
         raise AuvidError(f"{path}: column '{empty[0]}' holds no values; fill it or drop the log")
     if angle_unit == "deg":
@@ -113,8 +117,8 @@ def read_log(
     return table
 
 
-def _require_columns(path: Path, raw: pd.DataFrame) -> None:
-    missing = [c for c in LOG_COLUMNS if c not in raw.columns]
+def _require_columns(path: Path, raw: pd.DataFrame, needed: tuple[str, ...]) -> None:
+    missing = [c for c in needed if c not in raw.columns]
     if not missing:
         return
     spare = [c for c in raw.columns if c not in LOG_COLUMNS]
@@ -125,7 +129,8 @@ def _require_columns(path: Path, raw: pd.DataFrame) -> None:
     mapping = f"{{{close[0] if close else 'your_name'}: {name}}}"
     raise AuvidError(
         f"{path}: column '{name}' is missing{seen} (missing: {', '.join(missing)}); rename it or "
-        f"map it with prepare.columns: {mapping}"
+        f"map it with prepare.columns: {mapping}; a vehicle that does not record it declares "
+        "the channels it has with prepare.profile (surface: x y psi u v r n delta_r, or a list)"
     )
 
 

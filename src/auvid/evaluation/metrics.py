@@ -1,8 +1,9 @@
 """Error measures (paper Eq. 24, 26), defined once and used by every stage.
 
-Overall metrics are over all 12 targets in normalised units, the paper's scale. Group metrics
-split them by kind of state, because one group (the earth-frame position changes) can hide the
-others. Per-state metrics are in physical units (m, rad, m/s, rad/s per step).
+Overall metrics are over all 12 targets in normalised units, the paper's scale, or over the
+states the log records (`present`, from prepare.profile). Group metrics split them by kind of
+state, because one group (the earth-frame position changes) can hide the others. Per-state
+metrics are in physical units (m, rad, m/s, rad/s per step).
 Keys: `<split>_<metric>[_<group or state>]`, e.g. `val_mse`, `val_mse_attitude`, `test_rmse_u`.
 """
 
@@ -11,24 +12,38 @@ import numpy as np
 from auvid.physics.vehicle import STATE_GROUPS, STATE_NAMES
 
 
-def error_metrics(pred: np.ndarray, target: np.ndarray) -> dict[str, float]:
-    """MAE, MSE and RMSE over every element."""
+def error_metrics(
+    pred: np.ndarray, target: np.ndarray, present: np.ndarray | None = None
+) -> dict[str, float]:
+    """MAE, MSE and RMSE over every element (of the `present` columns, when given)."""
     error = np.asarray(pred, dtype=np.float64) - np.asarray(target, dtype=np.float64)
+    if present is not None:
+        error = error[:, np.asarray(present, dtype=bool)]
     mse = float(np.mean(error**2))
     return {"mae": float(np.mean(np.abs(error))), "mse": mse, "rmse": float(np.sqrt(mse))}
 
 
-def summarize(split: str, pred: np.ndarray, target: np.ndarray, span: np.ndarray) -> dict:
+def summarize(
+    split: str,
+    pred: np.ndarray,
+    target: np.ndarray,
+    span: np.ndarray,
+    present: np.ndarray | None = None,
+) -> dict:
     """Overall and per-group metrics in normalised units, per-state RMSE in physical units.
     `span` is the scaler's max - min of each of the 12 states (a change in normalised units times
-    its span is the physical change)."""
-    out = {f"{split}_{k}": v for k, v in error_metrics(pred, target).items()}
+    its span is the physical change). `present`: which states the log records (all when None);
+    the others are not scored, and a group with none of them has no key."""
+    kept = np.ones(len(STATE_NAMES), bool) if present is None else np.asarray(present, bool)
+    out = {f"{split}_{k}": v for k, v in error_metrics(pred, target, present).items()}
     for group, names in STATE_GROUPS.items():
-        idx = [STATE_NAMES.index(n) for n in names]
-        out[f"{split}_mse_{group}"] = error_metrics(pred[:, idx], target[:, idx])["mse"]
+        idx = [STATE_NAMES.index(n) for n in names if kept[STATE_NAMES.index(n)]]
+        if idx:
+            out[f"{split}_mse_{group}"] = error_metrics(pred[:, idx], target[:, idx])["mse"]
     physical = (np.asarray(pred, np.float64) - target) * span
     for j, name in enumerate(STATE_NAMES):
-        out[f"{split}_rmse_{name}"] = float(np.sqrt(np.mean(physical[:, j] ** 2)))
+        if kept[j]:
+            out[f"{split}_rmse_{name}"] = float(np.sqrt(np.mean(physical[:, j] ** 2)))
     return out
 
 

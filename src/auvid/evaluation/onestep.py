@@ -22,7 +22,8 @@ def split_scores(
     for name in ("val", "test"):
         if name in splits:
             predictions = predict_windows(model, family, splits[name])
-            out |= summarize(name, predictions, splits[name]["targets"], span)
+            windows = splits[name]
+            out |= summarize(name, predictions, windows["targets"], span, windows.get("present"))
     return out
 
 
@@ -43,6 +44,6 @@ def reference_metrics(
             "linear": ridge.predict(windows["inputs"][:, -time_step:]),
         }
         for name, pred in predictions.items():
-            scores = summarize(split, pred, windows["targets"], span)
+            scores = summarize(split, pred, windows["targets"], span, windows.get("present"))
             out |= {f"{k}_{name}": v for k, v in scores.items() if "_rmse_" not in k}
     return out

@@ -99,7 +99,8 @@ def score(
     for split, win in windows.items():
         last = current_states(win["inputs"], scaler)
         pred = predict(win["inputs"][:, -time_step:].astype(float), last)
-        details |= summarize(split, pred, win["targets"], span)
+        present = win.get("present")  # the states the log records: the only ones scored
+        details |= summarize(split, pred, win["targets"], span, present)
         longest, window_length = max(horizons), win["inputs"].shape[1]
         ends = start_rows(tables[split], win["t"], 0, window_length)
         if len(ends) != len(win["t"]):
@@ -118,10 +119,13 @@ def score(
         if split in truths:
             truth = truths[split][list(STATE_NAMES)].to_numpy(dtype=float)
             true_changes = scaler.select(TARGET_NAMES).scale_change(state_changes(truth))
-            details |= summarize(f"{split}_truth", pred, true_changes[ends], span)
+            details |= summarize(f"{split}_truth", pred, true_changes[ends], span, present)
             references["truth"] = truths[split]
         for target, reference in references.items():
-            for row in multistep_errors(path, changes, reference, scaler, starts, horizons):
+            per_horizon = multistep_errors(
+                path, changes, reference, scaler, starts, horizons, present
+            )
+            for row in per_horizon:
                 rows.append({"method": name, "split": split, "target": target, **row})
         if split == "test":
             paths = test_paths(name, path, starts, tables["test"])

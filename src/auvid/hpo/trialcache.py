@@ -183,7 +183,8 @@ def store_training(
     nested under the search's or the table's, with the training's own start and end)."""
     save_checkpoint(cache.model_path(config), result.model, family)
     scores = split_scores(result.model, family, splits)
-    objective = error_metrics(result.val_predictions, splits["val"]["targets"])
+    val = splits["val"]
+    objective = error_metrics(result.val_predictions, val["targets"], val.get("present"))
     run_id = log_training(
         config.label,
         config.as_dict() | cache.context,

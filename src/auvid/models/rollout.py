@@ -67,8 +67,10 @@ def multistep_errors(
     scaler: MinMaxScaler,
     starts: np.ndarray,
     horizons: list[int],
+    present: np.ndarray | None = None,
 ) -> list[dict[str, float]]:
-    """Per horizon H: m_h (Eq. 25), state_mse_at_h (normalised) and position_error_m at H."""
+    """Per horizon H: m_h (Eq. 25), state_mse_at_h (normalised) and position_error_m at H, over
+    the `present` states (the ones the log records; all when None)."""
     targets = scaler.select(TARGET_NAMES)
     recorded = table[list(STATE_NAMES)].to_numpy(dtype=float)
     steps = starts[:, None] + np.arange(states.shape[1])
@@ -76,6 +78,10 @@ def multistep_errors(
     true_changes = targets.scale_change(state_changes(recorded))[steps[:, :-1]]
     half_sq = 0.5 * ((changes - true_changes) ** 2).sum(axis=-1)  # (n, H)
     state_error = targets.scale_change(states - true_states)
+    if present is not None:
+        kept = np.asarray(present, dtype=bool)
+        half_sq = 0.5 * ((changes - true_changes)[..., kept] ** 2).sum(axis=-1)
+        state_error = state_error[..., kept]
     position = np.linalg.norm(states[:, :, :3] - true_states[:, :, :3], axis=-1)
     return [
         {

@@ -141,6 +141,20 @@ def make_optimiser(model: IdentificationLSTM, learning_rate: float) -> torch.opt
     return torch.optim.Adam(model.parameters(), lr=learning_rate, fused=True)
 
 
+def silence_unrecorded(model: IdentificationLSTM, targets: np.ndarray) -> None:
+    """Hold at exactly 0 every output whose training targets are all 0 (a state the log does not
+    record, prepare.profile): its head row zeroed and its gradient masked, so that no capacity
+    and no loss go to it. A log that records every state trains as before."""
+    silent = torch.from_numpy(np.all(targets == 0, axis=0)).to(model.head.weight.device)
+    if not silent.any():
+        return
+    keep = (~silent).to(model.head.weight.dtype)
+    with torch.no_grad():
+        model.head.weight[silent], model.head.bias[silent] = 0.0, 0.0
+    model.head.weight.register_hook(lambda grad: grad * keep[:, None])
+    model.head.bias.register_hook(lambda grad: grad * keep)
+
+
 def train_model(
     family: Family,
     config: LSTMConfig,
@@ -155,6 +169,7 @@ def train_model(
     device = pick_device(settings.device)
     torch.manual_seed(settings.seed)
     model = family.build(config).to(device)
+    silence_unrecorded(model, family.targets(train))
     optimiser = make_optimiser(model, settings.learning_rate)
     x_train, y_train = as_tensors(family, train, config.time_step, device)
     x_val, y_val = as_tensors(family, val, config.time_step, device)

@@ -49,7 +49,12 @@ from auvid.data.windowing import load_windows
 from auvid.models.base import Family
 from auvid.models.checkpoint import load_checkpoint
 from auvid.models.network import IdentificationLSTM
-from auvid.models.training import make_optimiser, predict_windows, train_epoch
+from auvid.models.training import (
+    make_optimiser,
+    predict_windows,
+    silence_unrecorded,
+    train_epoch,
+)
 from auvid.monitor.detection import Detector
 from auvid.monitor.receiver import CLEAN_MARGIN_S, Receiver
 from auvid.monitor.scoring import (
@@ -78,6 +83,8 @@ def calibrate(
     """The model with its validation errors (the validation windows, and rollouts from them on
     the prepared identification log they come from)."""
     channel_mse = ((predict_windows(network, family, val) - val["targets"]) ** 2).mean(axis=0)
+    if "present" in val:  # a state the log does not record is never scored (prepare.profile)
+        channel_mse[~val["present"]] = np.inf
     time_step = val["inputs"].shape[1] if network is None else network.config.time_step
     model = Model(network, family, channel_mse, 1.0, time_step)
     model.drift_m = drift(model, ident, val["t"][::DRIFT_START_EVERY], drift_s)
@@ -131,6 +138,7 @@ def fine_tune(
     if network is None:  # the gray-box: its refit is the re-identification
         return Model(None, family, model.channel_mse, model.drift_m, model.time_step), [], 0
     x_new, y_new = family.training_arrays(windows, model.time_step)
+    silence_unrecorded(network, family.targets(windows))  # a copy does not keep the masks
     rng = np.random.default_rng(seed)
     count = min(len(original[0]), round(cfg.original_share * len(x_new)))
     pick = rng.choice(len(original[0]), size=count, replace=False)

@@ -26,7 +26,7 @@ class Model:
 
     network: IdentificationLSTM | None  # None: a family identified in closed form (gray-box)
     family: Family
-    channel_mse: np.ndarray  # (12,) one-step validation MSE per normalised change
+    channel_mse: np.ndarray  # (12,) one-step validation MSE per normalised change; inf: unrecorded
     drift_m: float  # mean position error of a drift_s rollout on the validation data
     time_step: int  # rows a prediction reads: the network's, or the whole window
 
@@ -83,7 +83,7 @@ def change_point(model: Model, table: pd.DataFrame, since: float, until: float) 
 
 def score(model: Model, table: pd.DataFrame, since: float, until: float, drift_s: float) -> dict:
     """The score of the rows since < t <= until (see monitor.online), its two parts, the worst
-    channel and the plain one-step MSE over all 12 changes."""
+    channel and the plain one-step MSE over all 12 changes (the recorded ones)."""
     return check_scores(model, table, np.array([since]), np.array([until]), drift_s)[0]
 
 
@@ -131,7 +131,7 @@ def _chunk_scores(
                 "score": float(np.nanmax([ratio[worst], drift_ratio])),
                 "one_step": float(ratio[worst]),
                 "drift": float(drift_ratio),
-                "mse": float(errors[span].mean()),
+                "mse": float(errors[span][:, np.isfinite(model.channel_mse)].mean()),
                 "worst_channel": TARGET_NAMES[worst],
             }
         )

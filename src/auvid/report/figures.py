@@ -92,10 +92,17 @@ def stage_error_figure(path: Path, stages: pd.DataFrame) -> None:
 
 
 def state_figure(
-    path: Path, number: int, series: pd.DataFrame, methods: list[str], split: str
+    path: Path,
+    number: int,
+    series: pd.DataFrame,
+    methods: list[str],
+    split: str,
+    recorded: Sequence[str],
 ) -> None:
-    """Figure `number` over the test split, named `split` (SplitName.short)."""
+    """Figure `number` over the test split, named `split` (SplitName.short), its states that
+    the log `recorded` (prepare.profile) only."""
     title, states, unit = STATE_FIGURES[number]
+    states = [s for s in states if s in recorded]
 
     def draw(fig):
         for j, state in enumerate(states, start=1):
@@ -277,17 +284,20 @@ def draw_all(
     dt: float,
     monitor: Monitor,
     split: str,
+    recorded: Sequence[str],
     operating: pd.DataFrame | None = None,
 ) -> None:
     """Every figure of the report into `folder`, under the names figure_links and the
-    monitor section link to; `split` names the test split (SplitName.short)."""
+    monitor section link to; `split` names the test split (SplitName.short), `recorded` the
+    channels the log has (the state figures show those)."""
     title = f"Baseline {baseline_label} loss (paper Fig. 7)"
     loss_figure(folder / "fig07_baseline_loss.png", baseline_loss, title)
     stage_loss_figure(folder / "fig08_stage_losses.png", stages, stage_losses)
     stage_error_figure(folder / "fig09_stage_errors.png", stages)
     for number in STATE_FIGURES:
         methods = ["unoptimized", "optimized", "dr", "hybrid", "graybox"]
-        state_figure(folder / state_figure_name(number), number, stretch, methods, split)
+        path = folder / state_figure_name(number)
+        state_figure(path, number, stretch, methods, split, recorded)
     multistep_figure(folder / "multistep.png", multistep, "test")
     open_loop_figure(folder / "open_loop.png", paths, multistep, dt, split)
     monitor_figure(folder / "monitor.png", checks, events, monitor, change_at)

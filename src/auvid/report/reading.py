@@ -7,9 +7,11 @@ from pathlib import Path
 
 import pandas as pd
 
+from auvid.data.profiles import declared
 from auvid.errors import AuvidError
 from auvid.hpo.hpobench import regrets
 from auvid.params import Monitor, Params
+from auvid.physics.vehicle import STATE_NAMES
 from auvid.report.tables import METRICS, fmt, sides
 
 RESIDUALS = {  # hybrid.residual: what the report says the network corrects
@@ -38,9 +40,13 @@ def intro(params: Params, field: bool) -> str:
         if field
         else "the simulated Sailfish-210 (6-DOF model, sensor noise)"
     )
+    states = [s for s in declared(params.prepare.profile) if s in STATE_NAMES]
+    scored = f"the {len(states)} state changes the log records ({', '.join(states)}; prepare."
+    scored += "profile: the others are taken as 0 and not scored)"
+    scored = "all 12 state changes" if len(states) == len(STATE_NAMES) else scored
     return (
         f"Reproduction of Tables 4-6 and Figures 7-13 of the paper on {data}. Errors are in the "
-        "normalised units of Eq. 23-24 (the paper's scale), over all 12 state changes. The "
+        f"normalised units of Eq. 23-24 (the paper's scale), over {scored}. The "
         "paper's numbers come from its own vehicle data and noise, so their size is not "
         "comparable one to one; the trends and ratios are."
     )

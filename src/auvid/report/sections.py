@@ -8,6 +8,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
+from auvid.data.profiles import declared
 from auvid.errors import AuvidError
 from auvid.hpo.hpobench import median_differences, regrets
 from auvid.params import Monitor, Params
@@ -81,7 +82,7 @@ def document(
     if field:
         lines += table6_section(details, params.prepare.source)
     lines += accuracy_sections(details, multistep, split.short)
-    lines += graybox_section(graybox, coefficients, graybox_replay)
+    lines += graybox_section(graybox, coefficients, graybox_replay, params.prepare.profile)
     lines += monitor_section(params.monitor, monitor)
     lines += operating_section(operating)
     lines += search_worth_section(hpo, search_run(details, best, baseline, search, field))
@@ -120,11 +121,15 @@ def fit_method(instruments: int) -> str:
     return f"ridge instrumental variables (the terms {instruments} windows earlier as instruments)"
 
 
-def graybox_section(graybox: dict, coefficients: pd.DataFrame, replayed: pd.DataFrame) -> list[str]:
-    """The identified gray-box model: its actuator lags, its K, every coefficient, and beside
-    the simulator's own values where a term maps one to one; then the optimizers replayed on its
-    exhaustive table of candidates (`replayed`: grayboxgrid.replay_candidates)."""
-    sums = ", ".join(f"{d} {k}" for d, k in zip("uvwpqr", graybox["sum_steps"], strict=True))
+def graybox_section(
+    graybox: dict, coefficients: pd.DataFrame, replayed: pd.DataFrame, profile: str | list[str]
+) -> list[str]:
+    """The identified gray-box model: its actuator lags, its K, every coefficient (of the degrees
+    of freedom the log records, `profile`), and beside the simulator's own values where a term
+    maps one to one; then the optimizers replayed on its exhaustive table of candidates
+    (`replayed`: grayboxgrid.replay_candidates)."""
+    dofs = zip(("u", "v", "w", "p", "q", "r"), graybox["sum_steps"], strict=True)
+    sums = ", ".join(f"{d} {k}" for d, k in dofs if d in declared(profile))
     lines = ["## The gray-box model's coefficients", ""]
     lines += [
         f"{graybox['terms']} terms of the equations of motion (docs/graybox.md), fitted by "
@@ -137,7 +142,7 @@ def graybox_section(graybox: dict, coefficients: pd.DataFrame, replayed: pd.Data
         "of the term (SI units, n in rev/s), with its standard error in brackets.",
         "",
     ]
-    lines += [coefficient_table(coefficients), ""]
+    lines += [coefficient_table(coefficients, declared(profile)), ""]
     if "implied" in coefficients:
         lines += [
             "Beside the values the simulated vehicle's own equations of motion imply "

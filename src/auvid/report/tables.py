@@ -2,6 +2,7 @@
 optimizer-difference tables) and the paper's published numbers they are shown beside."""
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
@@ -217,9 +218,15 @@ def differences_table(differences: pd.DataFrame) -> str:
     return markdown(pd.DataFrame(rows, columns=columns))
 
 
-def coefficient_table(coefficients: pd.DataFrame) -> str:
+def coefficient_table(coefficients: pd.DataFrame, recorded: Sequence[str]) -> str:
     """The gray-box model's coefficients (coefficients.csv): a row per term, a column per degree
-    of freedom, each value with its standard error."""
+    of freedom the log `recorded` (prepare.profile), each value with its standard error; where
+    the log lacks some, a term that is 0 for every one of them (it holds a missing channel) is
+    left out."""
+    if not coefficients["dof"].isin(recorded).all():
+        coefficients = coefficients[coefficients["dof"].isin(recorded)]
+        used = coefficients.groupby("term")["value"].transform(lambda v: (v != 0).any())
+        coefficients = coefficients[used]
     cells = coefficients.assign(
         cell=[
             fmt(v) if pd.isna(e) else f"{fmt(v)} ({fmt(e)})"
