@@ -188,7 +188,10 @@ def monitor_table(metrics: dict) -> str:
             )
             mse, never_mse = metrics[f"{span}_mse"], metrics[f"{span}_mse_never_retrained"]
             rows.append(
-                (f"mean one-step MSE {title} (12 changes)", f"{fmt(mse)} / {fmt(never_mse)}")
+                (
+                    f"mean one-step MSE {title} (every recorded change)",
+                    f"{fmt(mse)} / {fmt(never_mse)}",
+                )
             )
     if metrics["reidentifications"]:
         rows += [
