@@ -35,15 +35,13 @@ RIVALS = {"random search": "random search", "TPE": "TPE (Optuna)"}
 
 
 def intro(params: Params, field: bool) -> str:
-    data = (
-        f"the field log `{params.prepare.source}`"
-        if field
-        else "the simulated Sailfish-210 (6-DOF model, sensor noise)"
-    )
+    simulated = "the simulated Sailfish-210 (6-DOF model, sensor noise)"
+    data = f"the field log `{params.prepare.source}`" if field else simulated
     states = [s for s in declared(params.prepare.profile) if s in STATE_NAMES]
-    scored = f"the {len(states)} state changes the log records ({', '.join(states)}; prepare."
-    scored += "profile: the others are taken as 0 and not scored)"
-    scored = "all 12 state changes" if len(states) == len(STATE_NAMES) else scored
+    scored = "all 12 state changes"
+    if len(states) < len(STATE_NAMES):
+        scored = f"the {len(states)} state changes the log records ({', '.join(states)}; "
+        scored += "prepare.profile: the others are taken as 0 and not scored)"
     return (
         f"Reproduction of Tables 4-6 and Figures 7-13 of the paper on {data}. Errors are in the "
         f"normalised units of Eq. 23-24 (the paper's scale), over {scored}. The "

@@ -128,8 +128,9 @@ def graybox_section(
     of freedom the log records, `profile`), and beside the simulator's own values where a term
     maps one to one; then the optimizers replayed on its exhaustive table of candidates
     (`replayed`: grayboxgrid.replay_candidates)."""
+    recorded = declared(profile)
     dofs = zip(("u", "v", "w", "p", "q", "r"), graybox["sum_steps"], strict=True)
-    sums = ", ".join(f"{d} {k}" for d, k in dofs if d in declared(profile))
+    sums = ", ".join(f"{d} {k}" for d, k in dofs if d in recorded)
     lines = ["## The gray-box model's coefficients", ""]
     lines += [
         f"{graybox['terms']} terms of the equations of motion (docs/graybox.md), fitted by "
@@ -142,7 +143,7 @@ def graybox_section(
         "of the term (SI units, n in rev/s), with its standard error in brackets.",
         "",
     ]
-    lines += [coefficient_table(coefficients, declared(profile)), ""]
+    lines += [coefficient_table(coefficients, recorded), ""]
     if "implied" in coefficients:
         lines += [
             "Beside the values the simulated vehicle's own equations of motion imply "
