@@ -350,6 +350,7 @@ stages:
       - src/auvid/schema.py
     params:
       - common
+      - prepare.source
       - search.family
       - simulate.substeps
     outs:

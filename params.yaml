@@ -57,6 +57,9 @@ prepare:
   time_unit: s             # s | ms: unit of a numeric `t` (ISO timestamps are read as such)
   test_source: null        # field logs: a second log for the test split; null: the tail is
                            # the test split, cut off before cleaning
+  test_truth: null         # field logs: the test log's true states at its times, in its format
+                           # (a simulator's noise-free log, a post-processed navigation), so
+                           # that the test scores are also taken against them; null: none
   test_fraction: 0.2       # share of a field log held out as test when test_source is null
   columns: {}              # field-log column -> log-format column, e.g. {roll: phi, rpm: n}
   angle_unit: rad          # rad | deg: unit of phi theta psi p q r delta_r delta_s in the log

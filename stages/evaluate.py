@@ -1,8 +1,10 @@
 """Score every identified model one step and many steps ahead (paper Eq. 24-25).
 
-Reads params.yaml (common.horizons, common.ridge_alpha, search.family, simulate.substeps),
+Reads params.yaml (common.horizons, common.ridge_alpha, search.family, simulate.substeps,
+prepare.source),
 WINDOWS_DIR ({train,val,test}.npz, scaler.json), PREPARED_DIR ({ident,test}.csv and, for
-simulated logs, their *_truth.csv), BASELINE, BEST, HYBRID and GRAYBOX (models/*.pt). Methods:
+simulated logs, their *_truth.csv; for a field log, test_truth.csv with prepare.test_truth),
+BASELINE, BEST, HYBRID and GRAYBOX (models/*.pt). Methods:
 the unoptimised paper LSTM, the optimised one (the search's best, of search.family), the
 hybrid, the gray-box and two ridge references fitted here at the hybrid's time step: `ridge`
 (the paper's formulation) and `ridge_structured` (the hybrid's); on simulated logs the
@@ -89,7 +91,7 @@ def main(
             f"{one_step['test_mse']:.3g}, position error after {longest['horizon']} steps "
             f"{longest['position_error_m']:.2f} m (test)"
         )
-    if truths:  # a simulated log: its own vehicle model is the limit, from the same starts
+    if params.prepare.source == "simulated":  # its own vehicle model is the limit
         horizons = params.common.horizons
         starts = {s: start_rows(tables[s], windows[s]["t"], max(horizons), length) for s in tables}
         limit, states = limit_rows(

@@ -7,9 +7,10 @@ whose positions and angles do not move as its own velocities and rates say stops
 the channel and the likely fix (auvid.data.consistency).
 Writes OUT_DIR (data/prepared/): ident.csv, test.csv (cleaned, resampled, with a `segment`
 column), for simulated logs {ident,test}_truth.csv (the noise-free states at the same rows, for
-the scores against the truth); METRICS (how the test split was made, `test_split`: independent,
-second_log or tail; rows in and out, per split) and beside it details.json (rows and cells per
-cleaning reason and the kinematic misfit per channel, per split).
+the scores against the truth), for a field log with prepare.test_truth test_truth.csv; METRICS
+(how the test split was made, `test_split`: independent, second_log or tail; rows in and out,
+per split) and beside it details.json (rows and cells per cleaning reason and the kinematic
+misfit per channel, per split).
 """
 
 from pathlib import Path
@@ -43,6 +44,9 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
         for name in list(tables):
             path = Path(raw_dir) / f"{name}_truth.csv"
             tables[f"{name}_truth"] = truth_at(tables[name], read_log(path), cfg.dt, str(path))
+    elif cfg.test_truth is not None:  # read as the test log is, never cleaned: a reference
+        truth = read_source(cfg.test_truth, cfg)
+        tables["test_truth"] = truth_at(tables["test"], truth, cfg.dt, cfg.test_truth)
 
     with staged_dir(out_dir) as tmp:
         for name, table in tables.items():

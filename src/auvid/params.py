@@ -108,6 +108,7 @@ class Prepare(Section):
     dt: Positive
     time_unit: Literal["s", "ms"]
     test_source: str | None
+    test_truth: str | None  # the test log's reference states (noise-free, or a better navigation)
     test_fraction: Annotated[float, Field(gt=0, lt=1)]
     columns: dict[str, str]
     angle_unit: Literal["rad", "deg"]
@@ -119,7 +120,7 @@ class Prepare(Section):
     spike_floor: SpikeFloor
     frozen_samples: Annotated[int, Field(ge=0)]
 
-    _check = field_validator("source", "test_source")(tracked)
+    _check = field_validator("source", "test_source", "test_truth")(tracked)
 
 
 class Common(Section):

@@ -83,6 +83,22 @@ def test_evaluate_and_compare_score_the_same_targets(reported):
     assert list(dr["t"]) == list(series["t"])
 
 
+def test_a_field_log_with_a_reference_is_scored_against_it_without_the_limit(reported):
+    """prepare.test_truth gives a field log's test states a reference: the scores are also
+    taken against it; the simulator's own model is no limit of another vehicle's log."""
+    field = {"prepare.source": "data/raw/ident_faulty.csv"}
+    field |= {"prepare.test_source": "data/raw/test_recorded.csv"}
+    write_params(
+        reported / "params.yaml", **field, **{"prepare.test_truth": "data/raw/test_truth.csv"}
+    )
+    for name in ("prepare", "window", "evaluate"):
+        assert run_stage(getattr(stage_scripts, name).main, *STAGE_ARGS[name]) == 0, name
+    multi = pd.read_csv(reported / "reports/evaluate/multistep.csv")
+    assert set(multi["target"]) == {"recorded", "truth"} and "limit" not in set(multi["method"])
+    details = json.loads((reported / "reports/evaluate/details.json").read_text())
+    assert "test_truth_mse" in details["graybox"] and "val_truth_mse" not in details["graybox"]
+
+
 def test_report_renders_the_paper_tables_and_every_figure(reported):
     text = (reported / "reports/REPORT.md").read_text()
     assert {p.name for p in (reported / "reports/figures").glob("*.png")} == FIGURES

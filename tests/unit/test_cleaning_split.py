@@ -146,3 +146,33 @@ def test_prepare_names_the_test_split_and_counts_both(project, changes, split, r
         assert metrics[f"{name}_rows_in"] == metrics[f"{name}_rows_out"] == len(prepared) == n
         assert metrics[f"{name}_segments"] == 1
         assert details[f"{name}_spike_cells"] == details[f"{name}_frozen_cells"] == 0
+
+
+@pytest.mark.parametrize("test_source", [None, "data/external/second.csv"])
+def test_a_field_log_is_scored_against_its_reference_at_the_test_rows(project, trial, test_source):
+    """prepare.test_truth: the reference of the test log (the tail or a second log), read as
+    that log is and aligned to its cleaned rows; without one, no truth is written."""
+    truth = trial[0]
+    write_log(truth, project / "data/external/trial_truth.csv")
+    field = {"prepare.source": "data/external/trial.csv", "prepare.test_source": test_source}
+    run_prepare(project, **field)
+    assert not (project / "data/prepared/test_truth.csv").exists()
+    run_prepare(project, **field, **{"prepare.test_truth": "data/external/trial_truth.csv"})
+    test = pd.read_csv(project / "data/prepared/test.csv")
+    reference = pd.read_csv(project / "data/prepared/test_truth.csv")
+    assert not (project / "data/prepared/ident_truth.csv").exists()
+    np.testing.assert_array_equal(reference["t"], test["t"])
+    rows = np.rint(test["t"].to_numpy() / CFG.dt).astype(int)
+    np.testing.assert_allclose(reference[list(STATE_NAMES)], truth.iloc[rows][list(STATE_NAMES)])
+
+
+def test_a_reference_without_a_state_at_a_test_time_is_refused(project, trial):
+    truth = trial[0].copy()
+    truth.loc[1400, "r"] = np.nan
+    write_log(truth, project / "data/external/trial_truth.csv")
+    field = {"prepare.source": "data/external/trial.csv", "prepare.test_truth": None}
+    run_prepare(project, **field)  # an earlier run's outputs, which the refusal leaves alone
+    before = (project / "data/prepared/test.csv").read_bytes()
+    with pytest.raises(AuvidError, match=r"trial_truth.csv: r is missing at t = 140 s"):
+        run_prepare(project, **field | {"prepare.test_truth": "data/external/trial_truth.csv"})
+    assert (project / "data/prepared/test.csv").read_bytes() == before

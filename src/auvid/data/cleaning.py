@@ -275,17 +275,25 @@ def split_tail(
 
 
 def truth_at(table: pd.DataFrame, truth: pd.DataFrame, dt: float, path: str) -> pd.DataFrame:
-    """The noise-free states of a simulated log (`truth`, read from `path`) at the rows of its
-    prepared table: the same t and segment, so that every score can be taken against either."""
+    """The true states of a log (`truth`, read from `path`: a simulated log's noise-free one, or
+    a field log's reference) at the rows of its prepared table: the same t and segment, so that
+    every score can be taken against either."""
     by_step = truth.set_index(np.rint(truth["t"].to_numpy() / dt).astype(np.int64))
     steps = np.rint(table["t"].to_numpy() / dt).astype(np.int64)
     missing = ~np.isin(steps, by_step.index)
     if missing.any():
         raise AuvidError(
             f"{path}: has no row at t = {table['t'].to_numpy()[missing][0]:g} s of the recorded "
-            "log; the truth and recorded logs of one run share their times (dvc repro simulate)"
+            "log; a reference has a row at every time of its log (the simulator's: dvc repro "
+            "simulate)"
         )
     aligned = by_step.loc[steps, list(STATE_NAMES)].reset_index(drop=True)
+    if aligned.isna().any(axis=None):
+        row, channel = np.argwhere(aligned.isna().to_numpy())[0]
+        raise AuvidError(
+            f"{path}: {STATE_NAMES[channel]} is missing at t = {table['t'].to_numpy()[row]:g} s "
+            "of the test log; a reference needs every state at every time the log is scored"
+        )
     aligned.insert(0, "t", table["t"].to_numpy())
     aligned["segment"] = table["segment"].to_numpy()
     return aligned

@@ -22,9 +22,10 @@ RESIDUALS = {  # hybrid.residual: what the report says the network corrects
 
 GROUPS_NOTE = (
     "The paper's tables score the recorded (noisy) state changes, on which a one-step model "
-    "gains by predicting the noise of the current reading. Where the log is simulated, the same "
-    "predictions are also scored against the noise-free truth: the measure of a model of the "
-    "dynamics. The ridge references use the hybrid's time step."
+    "gains by predicting the noise of the current reading. Where the log is simulated (or a field "
+    "log's reference is given, prepare.test_truth), the same predictions are also scored "
+    "against the truth: the measure of a model of the dynamics. The ridge references use the "
+    "hybrid's time step."
 )
 
 # The search's hyperparameters in the replay's column order; the improved agent's name there
