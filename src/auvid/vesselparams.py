@@ -11,7 +11,8 @@ from auvid.schema import Section, tracked
 
 Channel = Literal["t", "x", "y", "psi", "u", "v", "x_dot", "y_dot", "r", "phi", "delta_r", "n"]
 Unit = Literal["s", "ms", "m", "m/s", "kn", "rad", "deg", "rad/s", "deg/s", "rps", "rpm"]
-Library = Annotated[list[Literal["linear", "second", "cubic", "rudder"]], Field(min_length=1)]
+Group = Literal["linear", "second", "cubic", "rudder", "asymmetric"]  # models/surface.py GROUPS
+Library = Annotated[list[Group], Field(min_length=1)]
 
 
 class Run(Section):

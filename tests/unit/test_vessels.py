@@ -1,5 +1,7 @@
 """A vessel's trials: reading them through params, the gray-box's fit, the zigzag marks."""
 
+import typing
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -19,7 +21,7 @@ from auvid.models.surface import (
     simulate,
     terms,
 )
-from auvid.vesselparams import Read, VesselParams, load_vessel_params
+from auvid.vesselparams import Group, Read, VesselParams, load_vessel_params
 
 TRIAL = REPO / "data/external/kvlcc2_hsva/HSVA_CPMC_KVLCC2_Z_20_05.dat"
 HSVA = Read(format="hsva", columns={}, units={})
@@ -162,6 +164,7 @@ def test_the_kvlcc2_params_are_valid_and_name_every_role():
     params = load_vessel_params(REPO / "vessels/kvlcc2/params.yaml")
     assert isinstance(params, VesselParams)
     assert {r.role for r in params.runs} == {"ident", "val", "test"}
+    assert set(typing.get_args(Group)) == set(GROUPS)  # every term group can be asked for
 
 
 def test_the_zigzag_rule_read_from_a_trial_reverses_the_rudder_at_the_switching_angle():

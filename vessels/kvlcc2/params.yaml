@@ -25,6 +25,7 @@ graybox:                   # the manoeuvring model from the equations of motion 
     - [linear, second]
     - [linear, second, cubic]
     - [linear, second, cubic, rudder]
+    - [linear, second, asymmetric]
   ridge_alpha: [1.0e-6, 1.0e-4]  # ridge penalty per sample, on standardised terms
   trial_offsets: [false, true]  # true: every ident trial its own intercept (its own asymmetry:
                            # the neutral rudder angle differs from trial to trial); a held-out

@@ -32,6 +32,7 @@ GROUPS = {  # term group -> the terms' names (MMG: Yasukawa & Yoshimura 2015; Ab
     "second": ["u^2", "v^2", "r^2", "v*r", "u*v", "u*r", "delta^2"],  # X_vv, X_vr, X_rr, speed
     "cubic": ["v^3", "v^2*r", "v*r^2", "r^3"],  # the hull's nonlinear sway and yaw forces
     "rudder": ["u^2*delta", "u^2*delta^3", "u*v*delta", "u*r*delta", "u^2*delta^2"],  # inflow
+    "asymmetric": ["u*|v|", "u*|r|"],  # a single screw's side-dependent flow straightening
 }
 
 
@@ -43,6 +44,7 @@ def terms(inputs: np.ndarray, groups: list[str]) -> np.ndarray:
         "second": lambda: [u * u, v * v, r * r, v * r, u * v, u * r, d * d],
         "cubic": lambda: [v**3, v * v * r, v * r * r, r**3],
         "rudder": lambda: [u * u * d, u * u * d**3, u * v * d, u * r * d, u * u * d * d],
+        "asymmetric": lambda: [u * np.abs(v), u * np.abs(r)],
     }
     return np.stack([c for g in groups for c in columns[g]()], axis=1)
 
