@@ -21,8 +21,8 @@ def split_scores(
     out = {}
     for name in ("val", "test"):
         if name in splits:
-            predictions = predict_windows(model, family, splits[name])
             windows = splits[name]
+            predictions = predict_windows(model, family, windows)
             out |= summarize(name, predictions, windows["targets"], span, windows.get("present"))
     return out
 

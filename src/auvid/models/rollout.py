@@ -76,12 +76,9 @@ def multistep_errors(
     steps = starts[:, None] + np.arange(states.shape[1])
     true_states = recorded[steps]
     true_changes = targets.scale_change(state_changes(recorded))[steps[:, :-1]]
-    half_sq = 0.5 * ((changes - true_changes) ** 2).sum(axis=-1)  # (n, H)
-    state_error = targets.scale_change(states - true_states)
-    if present is not None:
-        kept = np.asarray(present, dtype=bool)
-        half_sq = 0.5 * ((changes - true_changes)[..., kept] ** 2).sum(axis=-1)
-        state_error = state_error[..., kept]
+    kept = slice(None) if present is None else np.asarray(present, dtype=bool)
+    half_sq = 0.5 * ((changes - true_changes)[..., kept] ** 2).sum(axis=-1)  # (n, H)
+    state_error = targets.scale_change(states - true_states)[..., kept]
     position = np.linalg.norm(states[:, :, :3] - true_states[:, :, :3], axis=-1)
     return [
         {
