@@ -80,6 +80,9 @@ prepare:
 window:
   length: 20               # steps a window holds: the longest time step any model reads (every
                            # search.space.lstm.time_step and configuration must fit)
+  history: 40              # rows before those that only the gray-box reads: its actuator lags,
+                           # started at the first command, must forget it (5 propeller time
+                           # constants; README "Model families"); before a log, its first row
   n_train: paper           # training windows, the first of the identification log (the rest
                            # validate): a count, a share (e.g. 0.8) or `paper`, the paper's
                            # share 4000/4990 (4000 windows on the simulated log)

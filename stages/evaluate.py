@@ -93,7 +93,7 @@ def main(
         )
     if params.prepare.source == "simulated":  # its own vehicle model is the limit
         horizons = params.common.horizons
-        starts = {s: start_rows(tables[s], windows[s]["t"], max(horizons), length) for s in tables}
+        starts = {s: start_rows(tables[s], windows[s]["t"], max(horizons)) for s in tables}
         limit, states = limit_rows(
             tables, truths, starts, scaler, horizons, dt, params.simulate.substeps
         )

@@ -1,10 +1,10 @@
 """Fit the scaler on the training part and cut the prepared logs into windows.
 
-Reads params.yaml (window: its length and the training share) and PREPARED_DIR
+Reads params.yaml (window: its length, history and the training share) and PREPARED_DIR
 (ident.csv, test.csv). Writes OUT_DIR (data/windows/): scaler.json (min-max, Eq. 23, fitted on
 the rows the training windows touch, so nothing of validation or test leaks into it), train.npz
 and val.npz (the chronological window.n_train / rest split of the identification log) and
-test.npz (the test log), each with `inputs` (n, T_max, 12), `targets` (n, 12), `t` and the
+test.npz (the test log), each with `inputs` (n, history + T_max, 12), `targets` (n, 12), `t` and the
 feature and target names, and, where prepare.profile leaves states out, `present` (which of the
 12 targets the log records: the only ones scored).
 """
@@ -46,8 +46,9 @@ def main(prepared_dir: str, out_dir: str, params_path: str = "params.yaml") -> N
     n_train = train_count(len(window_ends(segment, longest)), params.window.n_train, longest)
     rows = training_rows(segment, longest, n_train)
     scaler = MinMaxScaler.fit(ident.iloc[:rows], STATE_NAMES + CONTROL_NAMES)
-    train, val = split(make_windows(ident, scaler, longest), n_train)
-    test = make_windows(test_log, scaler, longest)
+    history = params.window.history
+    train, val = split(make_windows(ident, scaler, longest, history), n_train)
+    test = make_windows(test_log, scaler, longest, history)
 
     names = {"feature_names": np.array(FEATURE_NAMES), "target_names": np.array(TARGET_NAMES)}
     present = present_states(params.prepare.profile)
@@ -59,7 +60,8 @@ def main(prepared_dir: str, out_dir: str, params_path: str = "params.yaml") -> N
             np.savez(tmp / f"{name}.npz", **windows, **names)
     print(
         f"window: scaler fitted on {rows} rows; train {len(train['targets'])}, val "
-        f"{len(val['targets'])}, test {len(test['targets'])} windows of {longest} steps -> "
+        f"{len(val['targets'])}, test {len(test['targets'])} windows of {longest} steps after "
+        f"{history} of history -> "
         f"{out_dir}"
     )
 

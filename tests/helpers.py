@@ -31,6 +31,7 @@ TINY = {
     "simulate.ident_samples": 400,
     "simulate.test_samples": 120,
     "window.length": 10,
+    "window.history": 10,
     "window.n_train": 250,
     "search.space.lstm.n_n1": [8, 16],
     "search.space.lstm.n_n2": [8, 16],

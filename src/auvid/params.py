@@ -137,6 +137,7 @@ class Common(Section):
 
 class Window(Section):
     length: Annotated[int, Field(ge=1)]  # steps a window holds: the longest time step a model reads
+    history: Annotated[int, Field(ge=0)]  # rows before them, for the gray-box's actuator lags
     n_train: int | float | str  # a count, a share, or `paper` (windowing.train_count)
 
     @field_validator("n_train")
@@ -144,10 +145,8 @@ class Window(Section):
     def _count_or_share(cls, value: int | float | str) -> int | float | str:
         count = isinstance(value, int) and value >= 1
         if not (count or value == "paper" or (isinstance(value, float) and 0 < value < 1)):
-            raise ValueError(
-                "must be a number of windows (at least 1), a share between 0 and 1 (e.g. 0.8), "
-                "or `paper` (the paper's share, 4000 of 4990)"
-            )
+            share = "a share in (0, 1), e.g. 0.8, or `paper` (the paper's, 4000 of 4990)"
+            raise ValueError(f"must be a number of windows (at least 1), {share}")
         return value
 
 

@@ -73,7 +73,7 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     metrics = json.loads((project / "reports/prepare/metrics.json").read_text())
     assert metrics["ident_rows_out"] == 400
     with np.load(project / "data/windows/val.npz") as val:
-        assert val["inputs"].shape == (140, 10, 12)
+        assert val["inputs"].shape == (140, 10 + 10, 12)  # history + length
     assert (project / "models/baseline.pt").is_file()
     assert "val_mse_x1e6" in json.loads(
         (project / "reports/train_baseline/metrics.json").read_text()

@@ -34,7 +34,7 @@ def test_the_three_stages_write_their_outputs(built):
     sizes = {"train": 250, "val": 400 - 10 - 250, "test": 120 - 10}
     for split, n in sizes.items():
         with np.load(built / f"data/windows/{split}.npz") as data:
-            assert data["inputs"].shape == (n, 10, 12)
+            assert data["inputs"].shape == (n, 10 + 10, 12)  # history + length
             assert data["targets"].shape == (n, 12)
             assert list(data["target_names"])[:3] == ["x", "y", "z"]
 

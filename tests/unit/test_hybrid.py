@@ -74,7 +74,7 @@ def test_an_oracle_velocity_predictor_reproduces_the_trajectory(run):
     family = HybridFamily(scaler, DT, np.zeros(6), np.ones(6))  # outputs are physical changes
     recorded = table[list(STATE_NAMES)].to_numpy()
     true = state_changes(recorded)[:, 6:]
-    starts = start_rows(table, table["t"].to_numpy(), 50, 10)
+    starts = start_rows(table, table["t"].to_numpy(), 50)
     h = {"step": 0}
 
     def oracle(inputs):  # the true velocity change of every start at step h

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from helpers import DT, prepared, turning_run
 
-from auvid.data.windowing import TARGET_NAMES, state_changes
+from auvid.data.windowing import TARGET_NAMES, make_windows, state_changes
 from auvid.models.deadreckoning import dr_predictor
 from auvid.models.rollout import multistep_errors, rollout, start_rows
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
@@ -14,7 +14,7 @@ from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
 
 def test_an_oracle_rollout_reproduces_the_trajectory():
     table, scaler = turning_run()
-    starts = start_rows(table, table["t"].to_numpy(), 50, 10)
+    starts = start_rows(table, table["t"].to_numpy(), 50)
     true = scaler.select(TARGET_NAMES).scale_change(
         state_changes(table[list(STATE_NAMES)].to_numpy())
     )
@@ -32,9 +32,23 @@ def test_an_oracle_rollout_reproduces_the_trajectory():
     assert all(e["m_h"] < 1e-20 and e["position_error_m"] < 1e-9 for e in errors)
 
 
+def test_a_rollout_reads_the_windows_the_window_stage_cuts_history_included():
+    table, scaler = turning_run()
+    windows = make_windows(table, scaler, 20, history=40)
+    starts = start_rows(table, windows["t"], 5)
+    seen = []
+
+    def record(window, states):
+        seen.append(window)
+        return np.zeros((len(window), 12))
+
+    rollout(record, table, scaler, starts, 1, 60)
+    np.testing.assert_allclose(seen[0], windows["inputs"][: len(starts)], atol=1e-6)
+
+
 def test_horizon_one_is_the_one_step_error():
     table, scaler = turning_run()
-    starts = start_rows(table, table["t"].to_numpy(), 1, 10)
+    starts = start_rows(table, table["t"].to_numpy(), 1)
     rng = np.random.default_rng(0)
     weights = rng.normal(size=(12, 12)) * 1e-3
 
@@ -68,7 +82,7 @@ def test_dead_reckoning_is_exact_on_a_constant_velocity_straight_run():
     )
     states[:, :3] = np.array([0.0, 0.0, 50.0]) + np.arange(n)[:, None] * DT * velocity_ned
     table, scaler = prepared(states, np.tile([900.0, 0.0, 0.0], (n, 1)))
-    starts = start_rows(table, table["t"].to_numpy(), 100, 1)
+    starts = start_rows(table, table["t"].to_numpy(), 100)
     path, changes = rollout(dr_predictor(scaler, DT), table, scaler, starts, 100, 1)
     errors = multistep_errors(path, changes, table, scaler, starts, [1, 10, 100])
     assert max(e["position_error_m"] for e in errors) < 1e-9
@@ -77,7 +91,7 @@ def test_dead_reckoning_is_exact_on_a_constant_velocity_straight_run():
 
 def test_dead_reckoning_error_grows_with_horizon_on_a_turn():
     table, scaler = turning_run()
-    starts = start_rows(table, table["t"].to_numpy(), 100, 1)
+    starts = start_rows(table, table["t"].to_numpy(), 100)
     path, changes = rollout(dr_predictor(scaler, DT), table, scaler, starts, 100, 1)
     errors = multistep_errors(path, changes, table, scaler, starts, [1, 5, 20, 50, 100])
     position = [e["position_error_m"] for e in errors]

@@ -68,6 +68,20 @@ def test_a_shorter_time_step_is_a_slice_of_the_longest():
     np.testing.assert_array_equal(short["targets"][same], long["targets"])
 
 
+def test_history_rows_precede_the_same_windows_and_repeat_a_segments_first_row():
+    segments = np.repeat([0, 1], [100, 200])
+    data = table(segments=segments)
+    scaler = MinMaxScaler.fit(data, COLUMNS)
+    plain, long = make_windows(data, scaler, 20), make_windows(data, scaler, 20, history=30)
+    assert long["inputs"].shape == (len(plain["t"]), 50, 12)  # the same window ends
+    np.testing.assert_array_equal(long["inputs"][:, -20:], plain["inputs"])
+    np.testing.assert_array_equal(long["targets"], plain["targets"])
+    features = scaler.select(FEATURE_NAMES).transform(data[list(FEATURE_NAMES)].to_numpy(float))
+    first = int(np.flatnonzero(np.isclose(long["t"], data["t"][119]))[0])  # segment 1's first
+    np.testing.assert_allclose(long["inputs"][first, :31], np.tile(features[100], (31, 1)))
+    np.testing.assert_allclose(long["inputs"][first, 31:], features[101:120], rtol=1e-6)
+
+
 def test_windows_never_cross_a_segment():
     segments = np.repeat([0, 1, 2], [100, 15, 185])  # the middle one is too short for a window
     ends = window_ends(segments, 20)

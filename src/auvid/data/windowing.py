@@ -4,14 +4,14 @@ A window ending at row k holds the normalised inputs of rows k-T+1 .. k (the 9 n
 states phi..r and the 3 commands) and targets the normalised change of all 12 states from row k
 to row k+1, the heading change wrapped. Windows never cross a segment boundary. They are built at
 the longest time step of the search space; a shorter time step T is the slice [:, -T:], so every
-configuration is scored on the same targets.
+configuration is scored on the same targets. Rows of history before that (`window.history`) are
+for the gray-box's actuator lags, which must forget where they started.
 """
 
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from numpy.lib.stride_tricks import sliding_window_view
 
 from auvid.data.scaling import MinMaxScaler
 from auvid.errors import AuvidError
@@ -36,17 +36,29 @@ def state_changes(states: np.ndarray) -> np.ndarray:
     return change
 
 
-def make_windows(table: pd.DataFrame, scaler: MinMaxScaler, length: int) -> dict[str, np.ndarray]:
-    """Inputs (n, length, 12), targets (n, 12) (float32) and the time of each window's last row."""
-    ends = window_ends(table["segment"].to_numpy(), length)
+def segment_first_rows(segment: np.ndarray) -> np.ndarray:
+    """For each row, the index of the first row of its segment (segments are contiguous)."""
+    first = np.r_[True, segment[1:] != segment[:-1]]
+    return np.maximum.accumulate(np.where(first, np.arange(len(segment)), 0))
+
+
+def make_windows(
+    table: pd.DataFrame, scaler: MinMaxScaler, length: int, history: int = 0
+) -> dict[str, np.ndarray]:
+    """Inputs (n, history + length, 12), targets (n, 12) (float32) and the time of each window's
+    last row. Windows end where `length` rows and the next fit in a segment; the `history` rows
+    before them (what the gray-box's actuator lags read) repeat the segment's first row where
+    they would reach before it."""
+    segment = table["segment"].to_numpy()
+    ends = window_ends(segment, length)
     features = scaler.select(FEATURE_NAMES).transform(table[list(FEATURE_NAMES)].to_numpy())
     changes = scaler.select(TARGET_NAMES).scale_change(
         state_changes(table[list(TARGET_NAMES)].to_numpy())
     )
-    # sliding_window_view gives (rows, features, length); window j ends at row j + length - 1.
-    inputs = sliding_window_view(features, length, axis=0)[ends - length + 1].transpose(0, 2, 1)
+    rows = ends[:, None] + np.arange(1 - length - history, 1)
+    rows = np.maximum(rows, segment_first_rows(segment)[ends][:, None])
     return {
-        "inputs": np.ascontiguousarray(inputs, dtype=np.float32),
+        "inputs": np.ascontiguousarray(features[rows], dtype=np.float32),
         "targets": changes[ends].astype(np.float32),
         "t": table["t"].to_numpy()[ends],
     }

@@ -101,14 +101,14 @@ def score(
         pred = predict(win["inputs"][:, -time_step:].astype(float), last)
         present = win.get("present")  # the states the log records: the only ones scored
         details |= summarize(split, pred, win["targets"], span, present)
-        longest, window_length = max(horizons), win["inputs"].shape[1]
-        ends = start_rows(tables[split], win["t"], 0, window_length)
+        longest = max(horizons)
+        ends = start_rows(tables[split], win["t"], 0)
         if len(ends) != len(win["t"]):
             raise AuvidError(
                 f"the {split} windows do not match the prepared log they should come from; "
                 "rebuild both (dvc repro)"
             )
-        starts = start_rows(tables[split], win["t"], longest, window_length)
+        starts = start_rows(tables[split], win["t"], longest)
         if len(starts) == 0:
             raise AuvidError(
                 f"common.horizons: no {split} window leaves room for {longest} steps ahead "
@@ -130,7 +130,7 @@ def score(
         if split == "test":
             paths = test_paths(name, path, starts, tables["test"])
     test = tables["test"]
-    starts = start_rows(test, windows["test"]["t"], 1, windows["test"]["inputs"].shape[1])
+    starts = start_rows(test, windows["test"]["t"], 1)
     path, _ = rollout(predict, test, scaler, starts, 1, time_step)
     series = pd.DataFrame(path[:, 1], columns=[f"{s}_{name}" for s in STATE_NAMES])
     series.insert(0, "t", test["t"].to_numpy()[starts + 1])
@@ -148,7 +148,7 @@ def open_loop_errors(
     """Open-loop errors after `horizon` steps from a split's window ends, against the log it was
     cut from (recorded states): the mean position error (m) and the rms error of each of u..r
     (6,): what a choice among settings is made on."""
-    starts = start_rows(table, windows["t"], horizon, windows["inputs"].shape[1])
+    starts = start_rows(table, windows["t"], horizon)
     if len(starts) == 0:
         raise AuvidError(f"no window leaves room for {horizon} steps ahead; shorten it")
     with np.errstate(over="ignore", invalid="ignore"):  # a diverged rollout scores inf or nan

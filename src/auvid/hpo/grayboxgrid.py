@@ -47,10 +47,11 @@ def identify(
     For each pair of lags of `grid` (propeller_lag_s x fin_lag_s) the terms are fitted at every
     K of grid["sum_steps"], and once more with each degree of freedom at the K whose val
     rollouts end with the smallest error in it (fast modes such as roll want few steps, slow
-    ones such as surge many), each in the step's form `integration`, with `instruments`. The
-    candidate whose val rollouts (from `splits["val"]`, cut from `val_log`) end nearest in
-    position after `horizon` steps is kept (the first of equals; a diverged rollout counts as
-    the worst); test is never looked at."""
+    ones such as surge many), each in the step's form `integration`, with `instruments`. Of
+    those (of the one-K fits when the grid has one K), the candidate whose val rollouts (from
+    `splits["val"]`, cut from `val_log`) end nearest in position after `horizon` steps is kept
+    (the first of equals; a diverged rollout counts as the worst): the position hardly sees
+    roll, so a K that wrecks the roll could win it by a hair. Test is never looked at."""
     train, val = splits["train"], splits["val"]
     time_step, rows, slowest = train["inputs"].shape[1], [], 0.0
     kept, kept_error = None, np.inf
@@ -77,7 +78,8 @@ def identify(
             position, velocity = open_loop_errors(predict, time_step, val, val_log, scaler, horizon)
             if isinstance(steps, int):
                 velocity_errors[steps] = np.nan_to_num(velocity, nan=np.inf)
-            if kept is None or position < kept_error:  # nan never is
+            competes = not per_dof or not isinstance(steps, int)
+            if competes and (kept is None or position < kept_error):  # nan never is
                 kept, kept_error, best = family, position, len(rows)
             rows.append(
                 {

@@ -17,20 +17,21 @@ import numpy as np
 import pandas as pd
 
 from auvid.data.scaling import MinMaxScaler
-from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES, state_changes
+from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES, segment_first_rows, state_changes
 from auvid.physics.vehicle import STATE_NAMES
 
 Predictor = Callable[[np.ndarray, np.ndarray], np.ndarray]
 N_INPUT_STATES = 9  # phi..r: the states among the features
 
 
-def start_rows(table: pd.DataFrame, times: np.ndarray, horizon: int, time_step: int) -> np.ndarray:
-    """Rows k of `table` at the given window-end times whose window and next `horizon` rows all
-    lie in one segment."""
+def start_rows(table: pd.DataFrame, times: np.ndarray, horizon: int) -> np.ndarray:
+    """Rows k of `table` at the given window-end times whose next `horizon` rows lie in k's
+    segment. Where a window would reach before the segment, `rollout` repeats the segment's
+    first row, as `make_windows` does for a window's history."""
     k = np.flatnonzero(np.isin(table["t"].to_numpy(), times))
     segment = table["segment"].to_numpy()
-    k = k[(k - time_step + 1 >= 0) & (k + horizon < len(table))]
-    return k[(segment[k - time_step + 1] == segment[k]) & (segment[k] == segment[k + horizon])]
+    k = k[k + horizon < len(table)]
+    return k[segment[k] == segment[k + horizon]]
 
 
 def rollout(
@@ -45,7 +46,9 @@ def rollout(
     predicted normalised changes (n, horizon, 12)."""
     features, targets = scaler.select(FEATURE_NAMES), scaler.select(TARGET_NAMES)
     raw_features = table[list(FEATURE_NAMES)].to_numpy(dtype=float)
-    window = features.transform(raw_features[starts[:, None] + np.arange(1 - time_step, 1)])
+    rows = starts[:, None] + np.arange(1 - time_step, 1)
+    rows = np.maximum(rows, segment_first_rows(table["segment"].to_numpy())[starts][:, None])
+    window = features.transform(raw_features[rows])
     state = table[list(STATE_NAMES)].to_numpy(dtype=float)[starts]
     states, changes = [state], []
     for h in range(1, horizon + 1):

@@ -48,7 +48,7 @@ def drift_errors(model: Model, table: pd.DataFrame, starts: np.ndarray, steps: i
 def drift(model: Model, table: pd.DataFrame, times: np.ndarray, seconds: float) -> float:
     """Mean position error (m) after `seconds` of open-loop rollout from the rows at `times`."""
     steps = round(seconds / model.family.dt)
-    errors = drift_errors(model, table, start_rows(table, times, steps, model.time_step), steps)
+    errors = drift_errors(model, table, start_rows(table, times, steps), steps)
     return float(errors.mean()) if len(errors) else float("nan")
 
 
@@ -115,7 +115,7 @@ def _chunk_scores(
         for span, until in zip(spans, untils, strict=True)
     ]
     steps = round(drift_s / model.family.dt)
-    rows_of = start_rows(rows, np.unique(np.concatenate(starts)), steps, model.time_step)
+    rows_of = start_rows(rows, np.unique(np.concatenate(starts)), steps)
     at = dict(zip(times[rows_of], drift_errors(model, rows, rows_of, steps), strict=True))
     out = []
     for span, start in zip(spans, starts, strict=True):
