@@ -61,8 +61,7 @@ def main(prepared_dir: str, out_dir: str, params_path: str = "params.yaml") -> N
     print(
         f"window: scaler fitted on {rows} rows; train {len(train['targets'])}, val "
         f"{len(val['targets'])}, test {len(test['targets'])} windows of {longest} steps after "
-        f"{history} of history -> "
-        f"{out_dir}"
+        f"{history} of history -> {out_dir}"
     )
 
 

@@ -36,10 +36,12 @@ def state_changes(states: np.ndarray) -> np.ndarray:
     return change
 
 
-def segment_first_rows(segment: np.ndarray) -> np.ndarray:
-    """For each row, the index of the first row of its segment (segments are contiguous)."""
+def window_rows(segment: np.ndarray, ends: np.ndarray, length: int) -> np.ndarray:
+    """Row indices (n, length) of the windows ending at rows `ends`; a row before its window's
+    segment (contiguous labels) is the segment's first row."""
     first = np.r_[True, segment[1:] != segment[:-1]]
-    return np.maximum.accumulate(np.where(first, np.arange(len(segment)), 0))
+    segment_start = np.maximum.accumulate(np.where(first, np.arange(len(segment)), 0))
+    return np.maximum(ends[:, None] + np.arange(1 - length, 1), segment_start[ends][:, None])
 
 
 def make_windows(
@@ -55,8 +57,7 @@ def make_windows(
     changes = scaler.select(TARGET_NAMES).scale_change(
         state_changes(table[list(TARGET_NAMES)].to_numpy())
     )
-    rows = ends[:, None] + np.arange(1 - length - history, 1)
-    rows = np.maximum(rows, segment_first_rows(segment)[ends][:, None])
+    rows = window_rows(segment, ends, history + length)
     return {
         "inputs": np.ascontiguousarray(features[rows], dtype=np.float32),
         "targets": changes[ends].astype(np.float32),

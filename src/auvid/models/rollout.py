@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from auvid.data.scaling import MinMaxScaler
-from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES, segment_first_rows, state_changes
+from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES, state_changes, window_rows
 from auvid.physics.vehicle import STATE_NAMES
 
 Predictor = Callable[[np.ndarray, np.ndarray], np.ndarray]
@@ -46,8 +46,7 @@ def rollout(
     predicted normalised changes (n, horizon, 12)."""
     features, targets = scaler.select(FEATURE_NAMES), scaler.select(TARGET_NAMES)
     raw_features = table[list(FEATURE_NAMES)].to_numpy(dtype=float)
-    rows = starts[:, None] + np.arange(1 - time_step, 1)
-    rows = np.maximum(rows, segment_first_rows(table["segment"].to_numpy())[starts][:, None])
+    rows = window_rows(table["segment"].to_numpy(), starts, time_step)
     window = features.transform(raw_features[rows])
     state = table[list(STATE_NAMES)].to_numpy(dtype=float)[starts]
     states, changes = [state], []
