@@ -31,7 +31,7 @@ from auvid.data.windowing import load_windows
 from auvid.evaluation.score import load_inputs, score
 from auvid.models.checkpoint import residual_base
 from auvid.models.hybrid import HybridFamily, hybrid_config
-from auvid.models.training import predictor, train_settings, train_with_bar
+from auvid.models.training import predictor, rows_read, train_settings, train_with_bar
 from auvid.params import load_params
 
 
@@ -59,8 +59,9 @@ def main() -> None:
         )
         result = train_with_bar(family, config, splits, settings, f"hybrid K={steps}")
         predict = predictor(result.model, family)
+        read = rows_read(result.model, family, splits["train"]["inputs"].shape[1])
         one_step, multi, _, _ = score(
-            f"hybrid_k{steps}", predict, config.time_step, windows, tables, scaler, horizons, truths
+            f"hybrid_k{steps}", predict, read, windows, tables, scaler, horizons, truths
         )
         for row in multi:
             rows.append(

@@ -26,7 +26,7 @@ from auvid.models.checkpoint import residual_base
 from auvid.models.hybrid import HybridFamily, hybrid_config
 from auvid.models.lstm import LSTMFamily
 from auvid.models.network import LSTMConfig
-from auvid.models.training import predictor, train_settings, train_with_bar
+from auvid.models.training import predictor, rows_read, train_settings, train_with_bar
 from auvid.params import load_params
 
 
@@ -63,7 +63,7 @@ def main() -> None:
             one_step, multi, _, _ = score(
                 name,
                 predictor(result.model, family),
-                config.time_step,
+                rows_read(result.model, family, splits["train"]["inputs"].shape[1]),
                 windows,
                 tables,
                 scaler,

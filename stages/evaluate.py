@@ -37,7 +37,7 @@ from auvid.models.hybrid import HybridFamily
 from auvid.models.lstm import LSTMFamily
 from auvid.models.ridge import ridge_predictor
 from auvid.models.rollout import start_rows
-from auvid.models.training import predictor
+from auvid.models.training import predictor, rows_read
 from auvid.params import load_params
 
 
@@ -62,12 +62,12 @@ def main(
         ("graybox", graybox_path, "graybox"),
     ]:
         model, family = load_checkpoint(path, kind)
-        if model is None:  # no network: it reads the whole window, which its actuator lags run over
-            methods[name] = (predictor(None, family), length, family.label)
-        else:
-            methods[name] = (predictor(model, family), model.config.time_step, model.config.label)
+        label = family.label if model is None else model.config.label
+        methods[name] = (predictor(model, family), rows_read(model, family, length), label)
+        if name == "hybrid":  # the ridge references read the hybrid network's time step
+            time_step = model.config.time_step
     scaler, dt = MinMaxScaler.load(f"{windows_dir}/scaler.json"), family.dt
-    time_step, alpha = methods["hybrid"][1], params.common.ridge_alpha
+    alpha = params.common.ridge_alpha
     for name, family in [
         ("ridge", LSTMFamily(scaler, dt)),
         ("ridge_structured", HybridFamily.fit(train, scaler, dt, time_step)),

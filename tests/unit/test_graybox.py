@@ -273,3 +273,25 @@ def test_the_hybrid_on_the_graybox_starts_from_the_graybox_and_survives_its_chec
     assert loaded.settings() == hybrid.settings() and loaded.graybox.label == graybox.label
     with pytest.raises(Exception, match="hybrid.residual: graybox"):
         HybridFamily.options(SimpleNamespace(hybrid=SimpleNamespace(residual="graybox")))
+
+
+def test_a_hybrid_on_the_graybox_reads_the_whole_window_and_its_network_the_last_rows():
+    """The gray-box's lags run over the whole window (its history); the hybrid's network reads
+    its own time step of it, so the hybrid's one-step prediction is the gray-box's plus a
+    network's that only the last rows move."""
+    rng = np.random.default_rng(4)
+    train = windows(300, rng, length=24)
+    train["targets"] = rng.normal(scale=1e-3, size=(300, 12)).astype(np.float32)
+    graybox = GrayboxFamily.fit(train, SCALER, DT, 24, ["linear", "thrust", "fins"], (1.0, 0.1))
+    hybrid = HybridFamily.fit(train, SCALER, DT, 8, graybox=graybox)
+    assert graybox.rows(8, 24) == hybrid.rows(8, 24) == 24
+    assert HybridFamily.fit(train, SCALER, DT, 8).rows(8, 24) == 8  # no gray-box: its time step
+    model = hybrid.build(LSTMConfig(4, 4, 8, 8))
+    changed = {**train, "inputs": train["inputs"].copy()}
+    changed["inputs"][:, :16, 9] = 0.9  # an earlier propeller command: only the lag sees it
+    inputs = torch.from_numpy(hybrid.inputs(train["inputs"]))
+    with torch.no_grad():
+        np.testing.assert_allclose(model(inputs), model(inputs[:, -8:]), atol=1e-6)
+    assert not np.allclose(
+        predict_windows(model, hybrid, changed), predict_windows(model, hybrid, train)
+    )

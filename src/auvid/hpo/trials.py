@@ -27,7 +27,7 @@ from auvid.models.checkpoint import load_checkpoint, save_checkpoint
 from auvid.models.graybox import Design, GrayboxFamily
 from auvid.models.lstm import LSTMFamily
 from auvid.models.network import LSTMConfig
-from auvid.models.training import predictor, train_model, train_settings
+from auvid.models.training import predictor, rows_read, train_model, train_settings
 from auvid.params import Params
 from auvid.tracking import log_training
 
@@ -126,7 +126,7 @@ def objective(
     if val_log is None:
         raise AuvidError("search.objective = position needs the log the val windows come from")
     model, family = load_checkpoint(cache.model_path(config))
-    time_step = val["inputs"].shape[1] if model is None else model.config.time_step
+    time_step = rows_read(model, family, val["inputs"].shape[1])
     position, _ = open_loop_errors(
         predictor(model, family), time_step, val, val_log, family.scaler, horizon
     )

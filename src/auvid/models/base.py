@@ -76,11 +76,17 @@ class Family(ABC):
     def build(self, config: LSTMConfig) -> IdentificationLSTM:
         return IdentificationLSTM(config, self.n_features, self.n_targets)
 
+    def rows(self, time_step: int, stored: int) -> int:
+        """How many of a window's `stored` rows the family reads when its network reads the
+        last `time_step`: those, unless the family's own terms need more."""
+        return time_step
+
     def training_arrays(
         self, windows: dict[str, np.ndarray], time_step: int
     ) -> tuple[np.ndarray, np.ndarray]:
         """(inputs, targets) that `loss` trains on; by default one step ahead."""
-        return self.inputs(windows["inputs"][:, -time_step:]), self.targets(windows)
+        rows = self.rows(time_step, windows["inputs"].shape[1])
+        return self.inputs(windows["inputs"][:, -rows:]), self.targets(windows)
 
     def loss(self, model: nn.Module, inputs: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
         return one_step_loss(model, inputs, targets)

@@ -205,17 +205,18 @@ class GrayboxFamily(Family):
 
     @classmethod
     def options(cls, params) -> dict:
-        cfg = params.graybox
-        alpha = params.common.ridge_alpha
-        return {"groups": tuple(cfg.terms), "alpha": alpha, "integration": cfg.integration} | {
-            "instruments": cfg.instruments
-        }
+        cfg, alpha = params.graybox, params.common.ridge_alpha
+        options = {"groups": tuple(cfg.terms), "integration": cfg.integration}
+        return options | {"alpha": alpha, "instruments": cfg.instruments}
 
     def build(self, config):
         raise AuvidError(
             "the graybox family has no network to train: it is identified in closed form "
             "(stage train_graybox)"
         )
+
+    def rows(self, time_step: int, stored: int) -> int:
+        return stored  # the whole window: its actuator lags must forget where they started
 
     def inputs(self, windows: np.ndarray) -> np.ndarray:
         """Normalised windows (n, T, 12) -> phi, theta, u..r at their last row and the actuator

@@ -126,6 +126,9 @@ class HybridFamily(Family):
         graybox = graybox if cfg.residual == "graybox" else None
         return {"rollout_steps": cfg.rollout_steps, "base_alpha": base_alpha, "graybox": graybox}
 
+    def rows(self, time_step: int, stored: int) -> int:
+        return time_step if self.graybox is None else self.graybox.rows(time_step, stored)
+
     def inputs(self, windows: np.ndarray) -> np.ndarray:
         lo, span = self.features.minimum[:2], self.features.span[:2]
         roll_pitch = windows[..., :2].astype(np.float64) * span + lo
@@ -185,7 +188,8 @@ class HybridFamily(Family):
         family = copy.copy(self)
         if self.graybox is not None:
             family.graybox = self.graybox.refit(None, windows, time_step, alpha)
-        inputs = self.inputs(windows["inputs"][:, -time_step:])
+        rows = self.rows(time_step, windows["inputs"].shape[1])
+        inputs = self.inputs(windows["inputs"][:, -rows:])
         model.eval()
         residual = self.targets(windows) - family.forward(model, torch.from_numpy(inputs)).numpy()
         fit = RidgeOneStep(alpha).fit(inputs, residual).linear()
@@ -250,7 +254,8 @@ class HybridFamily(Family):
         later = starts[:, None] + np.arange(1, steps + 1)
         velocities = self.features.inverse(last)[:, 3:9]
         future = np.concatenate([last[:, 9:], velocities], axis=1)[later]
-        return self.inputs(windows["inputs"][starts, -time_step:]), future.astype(np.float32)
+        rows = self.rows(time_step, windows["inputs"].shape[1])
+        return self.inputs(windows["inputs"][starts, -rows:]), future.astype(np.float32)
 
     def loss(self, model: nn.Module, inputs: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
         """One step: MSE of the standardised changes. K steps: mean squared velocity error over a

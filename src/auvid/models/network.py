@@ -40,7 +40,8 @@ class IdentificationLSTM(nn.Module):
         self.head = nn.Linear(config.n_n2, n_targets)
 
     def forward(self, windows: torch.Tensor) -> torch.Tensor:
-        """(batch, time_step, features) -> (batch, targets)."""
-        hidden, _ = self.lstm1(windows)
+        """(batch, T, features) -> (batch, targets), reading the last time_step rows (a family
+        may hand it longer windows, for its own terms)."""
+        hidden, _ = self.lstm1(windows[:, -self.config.time_step :])
         hidden, _ = self.lstm2(hidden)
         return self.head(hidden[:, -1])

@@ -87,6 +87,12 @@ def predict(model: IdentificationLSTM, inputs: torch.Tensor) -> torch.Tensor:
     return torch.cat([model(inputs[i : i + EVAL_BATCH]) for i in range(0, len(inputs), EVAL_BATCH)])
 
 
+def rows_read(model: IdentificationLSTM | None, family: Family, stored: int) -> int:
+    """The rows of windows of `stored` rows that a model reads: its network's time step, or more
+    where its family's terms need them (`Family.rows`); no network: the family's."""
+    return family.rows(stored if model is None else model.config.time_step, stored)
+
+
 def predictor(model: IdentificationLSTM | None, family: Family) -> Predictor:
     """The model as a `rollout` predictor: normalised windows (n, T, 12) and states (n, 12) ->
     normalised changes (n, 12). No network (None): a family identified in closed form, which
@@ -104,10 +110,9 @@ def predictor(model: IdentificationLSTM | None, family: Family) -> Predictor:
 def predict_windows(
     model: IdentificationLSTM | None, family: Family, windows: dict[str, np.ndarray]
 ) -> np.ndarray:
-    """One-step normalised changes (n, 12) for a split of windows, at the model's time step (no
-    network: the whole window)."""
-    steps = windows["inputs"].shape[1] if model is None else model.config.time_step
-    inputs = windows["inputs"][:, -steps:]
+    """One-step normalised changes (n, 12) for a split of windows, from the rows the model reads
+    (`rows_read`)."""
+    inputs = windows["inputs"][:, -rows_read(model, family, windows["inputs"].shape[1]) :]
     return predictor(model, family)(inputs, current_states(inputs, family.scaler))
 
 

@@ -52,6 +52,7 @@ from auvid.models.network import IdentificationLSTM
 from auvid.models.training import (
     make_optimiser,
     predict_windows,
+    rows_read,
     silence_unrecorded,
     train_epoch,
 )
@@ -85,7 +86,7 @@ def calibrate(
     channel_mse = ((predict_windows(network, family, val) - val["targets"]) ** 2).mean(axis=0)
     if "present" in val:  # a state the log does not record is never scored (prepare.profile)
         channel_mse[~val["present"]] = np.inf
-    time_step = val["inputs"].shape[1] if network is None else network.config.time_step
+    time_step = rows_read(network, family, val["inputs"].shape[1])
     model = Model(network, family, channel_mse, 1.0, time_step)
     model.drift_m = drift(model, ident, val["t"][::DRIFT_START_EVERY], drift_s)
     return model
