@@ -81,12 +81,15 @@ class Family(ABC):
         last `time_step`: those, unless the family's own terms need more."""
         return time_step
 
+    def read(self, windows: np.ndarray, time_step: int) -> np.ndarray:
+        """What the family reads of normalised windows (n, T, 12): `inputs` of its `rows`."""
+        return self.inputs(windows[:, -self.rows(time_step, windows.shape[1]) :])
+
     def training_arrays(
         self, windows: dict[str, np.ndarray], time_step: int
     ) -> tuple[np.ndarray, np.ndarray]:
         """(inputs, targets) that `loss` trains on; by default one step ahead."""
-        rows = self.rows(time_step, windows["inputs"].shape[1])
-        return self.inputs(windows["inputs"][:, -rows:]), self.targets(windows)
+        return self.read(windows["inputs"], time_step), self.targets(windows)
 
     def loss(self, model: nn.Module, inputs: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
         return one_step_loss(model, inputs, targets)

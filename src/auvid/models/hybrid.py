@@ -188,8 +188,7 @@ class HybridFamily(Family):
         family = copy.copy(self)
         if self.graybox is not None:
             family.graybox = self.graybox.refit(None, windows, time_step, alpha)
-        rows = self.rows(time_step, windows["inputs"].shape[1])
-        inputs = self.inputs(windows["inputs"][:, -rows:])
+        inputs = self.read(windows["inputs"], time_step)
         model.eval()
         residual = self.targets(windows) - family.forward(model, torch.from_numpy(inputs)).numpy()
         fit = RidgeOneStep(alpha).fit(inputs, residual).linear()
@@ -254,8 +253,7 @@ class HybridFamily(Family):
         later = starts[:, None] + np.arange(1, steps + 1)
         velocities = self.features.inverse(last)[:, 3:9]
         future = np.concatenate([last[:, 9:], velocities], axis=1)[later]
-        rows = self.rows(time_step, windows["inputs"].shape[1])
-        return self.inputs(windows["inputs"][starts, -rows:]), future.astype(np.float32)
+        return self.read(windows["inputs"][starts], time_step), future.astype(np.float32)
 
     def loss(self, model: nn.Module, inputs: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
         """One step: MSE of the standardised changes. K steps: mean squared velocity error over a
