@@ -167,7 +167,7 @@ stages:
       - prepare.dt
       - common.horizons
       - common.ridge_alpha
-      - graybox.terms
+      - graybox
     outs:
       - models/best.pt:
           persist: true

@@ -139,6 +139,9 @@ graybox:                   # the gray-box family from the equations of motion (d
   instruments: 2           # L > 0: instrumental variables, the terms L windows earlier, so that
                            # the readings' noise does not shrink the coefficients; 0: least squares
                            # (2 of {0, 1, 2, 3} on val: benchmarks/graybox_instruments.csv)
+  hull_m: [-1.1, 1.1]      # the hull's extent along the body x axis, aft and fore of the origin
+                           # (m): the stations the cross-flow integral runs over (the Sailfish
+                           # 210: 2.2 m, the origin at mid-length; docs/vehicle.md)
 
 monitor:                   # online check and re-identification (README "Monitoring")
   source: simulated        # simulated: data/raw/changed_recorded.csv | a log under data/external/

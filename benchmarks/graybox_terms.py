@@ -61,6 +61,7 @@ def main() -> None:
             chosen["sum_steps"],
             params.graybox.integration,
             params.graybox.instruments,
+            params.graybox.hull_m,
         )
         with warnings.catch_warnings():  # a rollout without thrust or fins diverges: inf, not noise
             warnings.simplefilter("ignore", RuntimeWarning)

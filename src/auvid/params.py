@@ -9,8 +9,10 @@ from pydantic import BaseModel, Field, ValidationError, field_validator, model_v
 
 from auvid.errors import AuvidError
 from auvid.schema import (
+    Ascending,
     Candidates,
     Grid,
+    Hull,
     Hyperparameters,
     NonNegative,
     Positive,
@@ -173,6 +175,7 @@ class Graybox(Section):
     terms: Annotated[list[TermGroup], Field(min_length=1)]  # docs/graybox.md
     integration: Literal["euler", "trapezoidal"]  # the form of the step (docs/graybox.md)
     instruments: Annotated[int, Field(ge=0)]  # lag of the instrumental variables; 0: least squares
+    hull_m: Hull  # the cross-flow integral's stations (docs/graybox.md)
 
 
 class LstmSpace(Section):
@@ -268,9 +271,7 @@ class Monitor(Section):
 
 
 class Report(Section):
-    stretch_s: Range  # [start, end] of the test trajectory shown in Figures 10-13
-
-    _check = field_validator("stretch_s")(ascending)
+    stretch_s: Ascending  # [start, end] of the test trajectory shown in Figures 10-13
 
 
 class Params(Section):

@@ -37,6 +37,16 @@ def ascending(value: list[float]) -> list[float]:
     return value
 
 
+def lengthwise(value: list[float]) -> list[float]:
+    if value[0] >= value[1]:
+        raise ValueError(f"must be [aft, fore], m along the body x axis, aft < fore; got {value}")
+    return value
+
+
+Ascending = Annotated[Range, AfterValidator(ascending)]
+Hull = Annotated[Range, AfterValidator(lengthwise)]  # the hull's extent, aft and fore
+
+
 def tracked(value: str | None) -> str | None:
     """A log DVC tracks: under data/external/ (or the simulator's data/raw/)."""
     if value in (None, "simulated") or Path(value).parts[:2] in TRACKED_LOGS:

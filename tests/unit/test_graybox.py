@@ -11,18 +11,20 @@ from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import FEATURE_NAMES
 from auvid.models.base import current_states
 from auvid.models.checkpoint import load_checkpoint, save_checkpoint
-from auvid.models.graybox import VELOCITIES, GrayboxFamily, lagged_sums, standardised_ridge
+from auvid.models.graybox import VELOCITIES, GrayboxFamily, lagged_sums
 from auvid.models.hybrid import HybridFamily
 from auvid.models.library import (
     DOFS,
     GROUPS,
     advanced,
+    crossflow,
     lagged,
     rigid_body_coriolis,
     term_names,
     terms,
 )
 from auvid.models.network import LSTMConfig
+from auvid.models.ridge import standardised_ridge
 from auvid.models.training import predict_windows
 from auvid.physics.implied import implied_coefficients
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
@@ -31,6 +33,7 @@ from auvid.schema import TermGroup
 DT = 0.1
 LO = np.array([-1, -1, -1, -1, -1, -1, 0.5, -0.3, -0.3, -0.2, -0.2, -0.3, 600, -0.26, -0.17])
 SCALER = MinMaxScaler(STATE_NAMES + CONTROL_NAMES, LO, LO + 2 * np.abs(LO) + 1)
+HULL = (-1.1, 1.1)  # the stations of the cross-flow integral, m
 
 
 def test_the_params_name_every_term_group():
@@ -68,7 +71,7 @@ def library(family: GrayboxFamily, train: dict, ends: bool = False) -> np.ndarra
     is the row after) and this window's actuators, the terms at the end of the step."""
     inputs = family.inputs(train["inputs"])[:, -1]
     states = np.roll(inputs[:, :8], -1, axis=0) if ends else inputs[:, :8]
-    return terms(states, inputs[:, 8:], family.groups)
+    return family.terms(states, inputs[:, 8:])
 
 
 @pytest.mark.parametrize("sum_steps", [1, 5])
@@ -78,10 +81,10 @@ def test_the_fit_recovers_coefficients_that_generated_the_changes(
     sum_steps, integration, instruments
 ):
     rng = np.random.default_rng(0)
-    train, groups = windows(3000, rng), ["linear", "thrust", "fins", "restoring"]
+    train, groups = windows(3000, rng), ["linear", "crossflow", "thrust", "fins", "restoring"]
     if instruments:  # slowly varying readings: earlier windows are instruments of the later
         train["inputs"] = smooth(train["inputs"])
-    family = GrayboxFamily(SCALER, DT, groups, [0.5, 0.1, 0.1])
+    family = GrayboxFamily(SCALER, DT, groups, [0.5, 0.1, 0.1], hull_m=HULL)
     x = library(family, train)
     if integration == "trapezoidal":  # the rows before the gap and the last: dropped
         x = 0.5 * (x + library(family, train, ends=True))
@@ -89,7 +92,7 @@ def test_the_fit_recovers_coefficients_that_generated_the_changes(
     span = SCALER.select(STATE_NAMES).span
     train["targets"][:, VELOCITIES] = (x @ theta + 2e-3) / span[VELOCITIES]
     fitted = GrayboxFamily.fit(
-        train, SCALER, DT, 8, groups, (0.5, 0.1), 0.0, sum_steps, integration, instruments
+        train, SCALER, DT, 8, groups, (0.5, 0.1), 0.0, sum_steps, integration, instruments, HULL
     )
     np.testing.assert_allclose(fitted.coefficients, theta, atol=1e-6)
     np.testing.assert_allclose(fitted.intercept, 2e-3, atol=1e-6)
@@ -122,14 +125,14 @@ def test_the_trapezoidal_step_solves_its_own_equation_in_numpy_and_torch():
     rng = np.random.default_rng(3)
     train, groups = windows(200, rng), list(GROUPS)
     train["targets"] = rng.normal(scale=1e-3, size=(200, 12)).astype(np.float32)
-    family = GrayboxFamily.fit(train, SCALER, DT, 8, groups, integration="trapezoidal")
+    family = GrayboxFamily.fit(train, SCALER, DT, 8, groups, integration="trapezoidal", hull_m=HULL)
     inputs = family.inputs(train["inputs"])[:, -1]
     states, actuators = inputs[:, :8], inputs[:, 8:]
     change = family.step(states, actuators)
-    end = terms(advanced(states, change, DT), actuators, groups)
-    mean = 0.5 * (terms(states, actuators, groups) + end)
+    end = terms(advanced(states, change, DT), actuators, groups, HULL)
+    mean = 0.5 * (terms(states, actuators, groups, HULL) + end)
     implied = mean @ family.coefficients + family.intercept
-    start = terms(states, actuators, groups) @ family.coefficients + family.intercept
+    start = terms(states, actuators, groups, HULL) @ family.coefficients + family.intercept
     # the fixed point's iterations leave a small part of the step from its explicit start
     assert np.abs(change - implied).max() < 0.02 * np.abs(change - start).max()
     in_torch = family.step(torch.from_numpy(states), torch.from_numpy(actuators)).numpy()
@@ -209,14 +212,28 @@ def test_every_term_group_gives_its_named_terms():
     rng = np.random.default_rng(1)
     states, actuators = rng.normal(size=(5, 8)), rng.normal(size=(5, 3))
     for group in GROUPS:
-        assert terms(states, actuators, [group]).shape == (5, len(GROUPS[group]))
+        assert terms(states, actuators, [group], HULL).shape == (5, len(GROUPS[group]))
+
+
+def test_the_crossflow_terms_integrate_the_local_flow_along_the_hull():
+    nu = np.array([[1.0, 0.3, 0.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0, 0.5, 0.2]])
+    (aft, fore), integrals = HULL, crossflow(nu, HULL)
+    length = fore - aft
+    # a pure sway 0.3: |v|v over the hull, no moment about the mid-length origin
+    np.testing.assert_allclose(integrals[0], [length * 0.09, 0.0, 0.0, 0.0], atol=1e-12)
+    # a pure yaw 0.2 and pitch 0.5: int x |x r| (x r) dx = 2 r|r| (L/2)^4 / 4, no net force
+    quartic = 2 * (length / 2) ** 4 / 4
+    np.testing.assert_allclose(integrals[1, [0, 2]], 0.0, atol=1e-12)
+    np.testing.assert_allclose(integrals[1, [1, 3]], [0.04 * quartic, -0.25 * quartic], rtol=2e-3)
+    torch_integrals = crossflow(torch.as_tensor(nu), HULL).numpy()
+    np.testing.assert_allclose(torch_integrals, integrals, atol=1e-12)
 
 
 def test_a_graybox_checkpoint_has_no_network_and_predicts_the_same(tmp_path):
     rng = np.random.default_rng(2)
     train = windows(500, rng)
     train["targets"] = rng.normal(scale=1e-3, size=(500, 12)).astype(np.float32)
-    family = GrayboxFamily.fit(train, SCALER, DT, 8)
+    family = GrayboxFamily.fit(train, SCALER, DT, 8, hull_m=HULL)
     save_checkpoint(tmp_path / "g.pt", None, family)
     model, loaded = load_checkpoint(tmp_path / "g.pt", "graybox")
     assert model is None and loaded.label == family.label

@@ -48,6 +48,7 @@ def test_the_repository_params_are_valid():
         ({"monitor.model": "optimized"}, "monitor: epochs = 0 leaves the paper's LSTM"),
         ({"monitor.model": "graybox", "monitor.ridge_alpha": None}, "graybox is re-identified"),
         ({"monitor.source": "/tmp/log.csv"}, "monitor.source: /tmp/log.csv is outside data/ext"),
+        ({"graybox.hull_m": [1.1, -1.1]}, "graybox.hull_m: must be [aft, fore]"),
         ({"simulate.change.at_s": 900.0}, "change.at_s = 900.0 s is not inside the changed log"),
     ],
 )

@@ -19,9 +19,6 @@ stages:
       - src/auvid/hpo/vesselsearch.py
       - src/auvid/models/base.py
       - src/auvid/models/device.py
-      - src/auvid/models/graybox.py
-      - src/auvid/models/hybrid.py
-      - src/auvid/models/library.py
       - src/auvid/models/network.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
@@ -73,9 +70,6 @@ stages:
       - src/auvid/evaluation/zigzag.py
       - src/auvid/models/base.py
       - src/auvid/models/device.py
-      - src/auvid/models/graybox.py
-      - src/auvid/models/hybrid.py
-      - src/auvid/models/library.py
       - src/auvid/models/network.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py

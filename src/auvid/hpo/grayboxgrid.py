@@ -40,14 +40,16 @@ def identify(
     groups: tuple[str, ...],
     alpha: float,
     integration: str,
-    instruments: int = 0,
+    instruments: int,
+    hull_m: tuple[float, float],
 ) -> Identified:
     """The gray-box kept on validation, beside every candidate's score.
 
     For each pair of lags of `grid` (propeller_lag_s x fin_lag_s) the terms are fitted at every
     K of grid["sum_steps"], and once more with each degree of freedom at the K whose val
     rollouts end with the smallest error in it (fast modes such as roll want few steps, slow
-    ones such as surge many), each in the step's form `integration`, with `instruments`. Of
+    ones such as surge many), each in the step's form `integration`, with `instruments` (and the
+    hull's extent `hull_m`, the cross-flow integral's). Of
     those (of the one-K fits when the grid has one K), the candidate whose val rollouts (from
     `splits["val"]`, cut from `val_log`) end nearest in position after `horizon` steps is kept
     (the first of equals; a diverged rollout counts as the worst): the position hardly sees
@@ -62,7 +64,7 @@ def identify(
         mininterval=5,
     ):
         start = time.perf_counter()
-        design = Design.of(train, scaler, dt, time_step, groups, lags, integration)
+        design = Design.of(train, scaler, dt, time_step, groups, lags, integration, hull_m)
         velocity_errors = {}
         built = time.perf_counter() - start  # a fit is the design and its solve
         for steps in [*grid["sum_steps"], *per_dof]:

@@ -30,6 +30,7 @@ from auvid.models.library import (
     term_names,
     terms,
 )
+from auvid.models.ridge import standardised_ridge
 
 INTEGRATIONS = ("euler", "trapezoidal")
 ITERATIONS = 3  # of the trapezoidal step's fixed point: each shrinks its error about 4-fold
@@ -57,43 +58,6 @@ def lagged_sums(
     return x[rows].sum(axis=1), y[rows].sum(axis=1), x[rows - lag].sum(axis=1)
 
 
-def standardised_ridge(
-    x: np.ndarray,
-    y: np.ndarray,
-    alpha: float,
-    parts: list[tuple[int, int]] | None = None,
-    instruments: np.ndarray | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Ridge least squares of y (n, k) on the terms x (n, p), standardised, penalty `alpha` per
-    sample: coefficients (p, k), intercept (k,) and the coefficients' standard errors,
-    sqrt(diag(A W'W A')) times each column's residual deviation, A = (W'Z + aI)^-1.
-    `parts`: row ranges each centred on its own, i.e. an unpenalised intercept per part (the
-    mean of theirs is returned); by default one. `instruments` W (n, p), e.g. the terms of
-    earlier rows: instrumental variables, W'(y - Z b) = 0, not biased by the terms' noise as
-    least squares (W = Z, the default) is: it shrinks noisy terms' coefficients. The
-    pseudo-inverse: a constant or repeated term leaves the gram matrix singular."""
-    parts = parts or [(0, len(x))]
-    mean, scale = x.mean(axis=0), x.std(axis=0)
-    scale = np.where(scale > 0, scale, 1.0)
-
-    def centred(values: np.ndarray) -> np.ndarray:
-        values = values.copy()
-        for a, b in parts:
-            values[a:b] -= values[a:b].mean(axis=0)
-        return values
-
-    zc, yc = centred((x - mean) / scale), centred(y)
-    wc = zc if instruments is None else centred((instruments - mean) / scale)
-    inverse = np.linalg.pinv(wc.T @ zc + alpha * len(zc) * np.eye(zc.shape[1]))
-    weights = inverse @ wc.T @ yc
-    dof = max(len(zc) - zc.shape[1] - len(parts), 1)
-    variance = ((yc - zc @ weights) ** 2).sum(axis=0) / dof
-    spread = np.sqrt(np.outer(np.diag(inverse @ wc.T @ wc @ inverse.T), variance))
-    coefficients = weights / scale[:, None]
-    offsets = [y[a:b].mean(axis=0) - x[a:b].mean(axis=0) @ coefficients for a, b in parts]
-    return coefficients, np.mean(offsets, axis=0), spread / scale[:, None]
-
-
 class Design(NamedTuple):
     """What a fit regresses, whatever K: the terms x (n, p) of the training windows' steps (at
     their last rows; trapezoidal: the mean of those and of the next rows, where a window's next
@@ -108,15 +72,17 @@ class Design(NamedTuple):
     kept: list[int]
 
     @classmethod
-    def of(cls, train, scaler, dt, time_step, groups, lags_s, integration) -> "Design":
+    def of(cls, train, scaler, dt, time_step, groups, lags_s, integration, hull_m) -> "Design":
         lags = [lags_s[0], lags_s[1], lags_s[1]]
-        family = GrayboxFamily(scaler, dt, list(groups), lags, integration=integration)
+        family = GrayboxFamily(
+            scaler, dt, list(groups), lags, integration=integration, hull_m=hull_m
+        )
         inputs = family.inputs(train["inputs"][:, -time_step:])[:, -1]
         states, actuators = inputs[:, :8], inputs[:, 8:]
-        x, y, t = terms(states, actuators, family.groups), family.targets(train), train["t"]
+        x, y, t = family.terms(states, actuators), family.targets(train), train["t"]
         if integration == "trapezoidal":
             now = np.flatnonzero(np.isclose(np.diff(t), dt))
-            x = 0.5 * (x[now] + terms(states[now + 1], actuators[now], family.groups))
+            x = 0.5 * (x[now] + family.terms(states[now + 1], actuators[now]))
             y, t = y[now], t[now]
         later = range(x.shape[1])
         kept = [i for i in later if not any(np.allclose(x[:, i], x[:, j]) for j in later[i + 1 :])]
@@ -163,11 +129,13 @@ class GrayboxFamily(Family):
         sum_steps: list[int] | None = None,
         integration: str = "euler",
         instruments: int = 0,
+        hull_m: list[float] | None = None,
     ):
         """`coefficients` (terms, 6): physical velocity change per step per unit of each term;
         `lags_s`: the time constants of the propeller and of both fins; `sum_steps`: the K each
         degree of freedom was fitted with and `instruments` the lag of its instruments (0: least
-        squares), records; `integration`: one of INTEGRATIONS."""
+        squares), records; `integration`: one of INTEGRATIONS; `hull_m`: the hull's extent
+        along the body x axis, aft and fore (m), which the cross-flow integral runs over."""
         super().__init__(scaler, dt)
         if integration not in INTEGRATIONS:
             raise AuvidError(f"graybox.integration: {integration!r}; choose one of {INTEGRATIONS}")
@@ -175,6 +143,12 @@ class GrayboxFamily(Family):
         self.sum_steps, self.instruments = list(sum_steps or [1] * len(DOFS)), instruments
         self.coefficients, self.intercept = coefficients, intercept
         self.standard_errors = standard_errors
+        if "crossflow" in groups and hull_m is None:
+            raise AuvidError(
+                "the gray-box's crossflow terms need the hull's extent (graybox.hull_m); a "
+                "checkpoint from before the cross-flow integral: rebuild it (dvc repro)"
+            )
+        self.hull_m = None if hull_m is None else list(hull_m)
         self.features = scaler.select(FEATURE_NAMES)
         self.span = scaler.select(TARGET_NAMES).span
 
@@ -191,6 +165,7 @@ class GrayboxFamily(Family):
         sum_steps: int | list[int] = 1,
         integration: str = "euler",
         instruments: int = 0,
+        hull_m: tuple[float, float] | None = None,
     ) -> "GrayboxFamily":
         """Ridge least squares of the velocity changes on the terms (standardised, penalty
         `alpha` per sample), with the coefficients' standard errors; `lags_s`: (propeller, fins).
@@ -200,13 +175,14 @@ class GrayboxFamily(Family):
         0: instrumental variables, the sums of the terms over the run L windows before
         (`lagged_sums`), so that the noise of the readings in the terms does not shrink their
         coefficients (a measured roll of small amplitude damps and slows the fitted roll)."""
-        design = Design.of(train, scaler, dt, time_step, groups, lags_s, integration)
+        design = Design.of(train, scaler, dt, time_step, groups, lags_s, integration, hull_m)
         return design.fit(alpha, sum_steps, instruments)
 
     @classmethod
     def options(cls, params) -> dict:
         cfg, alpha = params.graybox, params.common.ridge_alpha
         options = {"groups": tuple(cfg.terms), "integration": cfg.integration}
+        options["hull_m"] = tuple(cfg.hull_m)
         return options | {"alpha": alpha, "instruments": cfg.instruments}
 
     def build(self, config):
@@ -230,6 +206,10 @@ class GrayboxFamily(Family):
     def targets(self, windows: dict[str, np.ndarray]) -> np.ndarray:
         return windows["targets"][:, VELOCITIES].astype(np.float64) * self.span[VELOCITIES]
 
+    def terms(self, states, actuators):
+        """The library's terms (n, terms) of this family's groups (`library.terms`)."""
+        return terms(states, actuators, self.groups, self.hull_m)
+
     def velocity_change(self, states, commands):
         """Physical velocity changes (n, 6) from phi, theta, u..r (n, 8) and the window's
         commands (n, T, 3), n in rev/s: numpy arrays or torch tensors (the hybrid's residual)."""
@@ -244,13 +224,13 @@ class GrayboxFamily(Family):
             coefficients, intercept = (
                 torch.as_tensor(a, **like) for a in (coefficients, intercept)
             )
-        start = terms(states, actuators, self.groups)
+        start = self.terms(states, actuators)
         change = start @ coefficients + intercept
         if self.integration == "euler":
             return change
 
         def iterate(change):
-            end = terms(advanced(states, change, self.dt), actuators, self.groups)
+            end = self.terms(advanced(states, change, self.dt), actuators)
             return 0.5 * (start + end) @ coefficients + intercept
 
         with torch.no_grad():  # a gradient through the last iteration only: the hybrid's is
@@ -270,9 +250,8 @@ class GrayboxFamily(Family):
         sums on `windows`: what 30-160 s pin down, where a refit of every term follows collinear
         terms anywhere."""
         lags = (self.lags_s[0], self.lags_s[1])
-        design = Design.of(
-            windows, self.scaler, self.dt, time_step, self.groups, lags, self.integration
-        )
+        settings = self.groups, lags, self.integration, self.hull_m
+        design = Design.of(windows, self.scaler, self.dt, time_step, *settings)
         modelled = design.x @ self.coefficients + self.intercept
         groups, rigid = service_groups(self.groups), rigid_body_coriolis(self.groups)
         family = copy.copy(self)
@@ -331,6 +310,7 @@ class GrayboxFamily(Family):
             "sum_steps": self.sum_steps,
             "integration": self.integration,
             "instruments": self.instruments,
+            "hull_m": self.hull_m,
         }
 
     @classmethod
@@ -338,6 +318,7 @@ class GrayboxFamily(Family):
         arrays = [np.asarray(data[k]) for k in ("coefficients", "intercept", "standard_errors")]
         # checkpoints from before the choices: the explicit step, least squares
         settings = data["sum_steps"], data.get("integration", "euler"), data.get("instruments", 0)
+        settings += (data.get("hull_m"),)
         return cls(scaler, data["dt"], data["groups"], data["lags_s"], *arrays, *settings)
 
     def settings(self) -> dict:
@@ -347,4 +328,5 @@ class GrayboxFamily(Family):
             "sum_steps": self.sum_steps,
             "integration": self.integration,
             "instruments": self.instruments,
+            "hull_m": self.hull_m,
         }

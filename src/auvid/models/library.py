@@ -8,12 +8,18 @@ import torch
 DOFS = ("u", "v", "w", "p", "q", "r")
 PAIRS = [(a, b) for i, a in enumerate(DOFS) for b in DOFS[i:]]
 PAIR_ROWS, PAIR_COLUMNS = ([DOFS.index(pair[k]) for pair in PAIRS] for k in (0, 1))
+STRIPS = 40  # of the cross-flow integral: midpoints of equal strips along the hull
 # term group -> the terms' names; every name is a product of the variables `terms` computes
 GROUPS = {
     "linear": list(DOFS),  # linear damping, and the linear part of every force
     "coriolis": [f"{a}*{b}" for a, b in PAIRS],  # rigid-body and added-mass Coriolis products
     "quadratic": [f"|{a}|{a}" for a in DOFS],  # quadratic damping
-    "crossflow": ["|v|r", "|r|v", "|w|q", "|q|w"],  # cross-flow drag along the hull
+    "crossflow": [  # cross-flow drag integrated along the hull, at its stations x
+        "int|v+xr|(v+xr)",
+        "int x|v+xr|(v+xr)",
+        "int|w-xq|(w-xq)",
+        "int x|w-xq|(w-xq)",
+    ],
     "restoring": ["sin(theta)", "cos(theta)sin(phi)", "cos(theta)cos(phi)"],  # weight, buoyancy
     "thrust": ["n|n|", "n*u", "u|u|"],  # K_T(J) rho n^2 D^4 with J = u (1 - w) / (n D)
     "fins": ["u^2*delta_r", "u^2*delta_s", "u^2*delta_r^2", "u^2*delta_s^2", "v*u*delta_r"],
@@ -48,11 +54,29 @@ def lagged(commands: np.ndarray, dt: float, tau: np.ndarray) -> np.ndarray:
     return command + (position - command) * tau / dt * (1 - keep)
 
 
-def terms(states: np.ndarray, actuators: np.ndarray, groups: list[str]) -> np.ndarray:
+def crossflow(nu: np.ndarray, hull_m: list[float]) -> np.ndarray:
+    """The cross-flow integrals (n, 4) over the hull's stations x from hull_m[0] (aft) to
+    hull_m[1] (fore), m along the body x axis: of the local sway flow v + x r, |.|(.) and x |.|(.)
+    (sway force, yaw moment), and the same of the local heave flow w - x q (heave, pitch)."""
+    xp = torch if isinstance(nu, torch.Tensor) else np
+    aft, fore = hull_m
+    dx = (fore - aft) / STRIPS
+    x = aft + (np.arange(STRIPS) + 0.5) * dx
+    if xp is torch:
+        x = torch.as_tensor(x, dtype=nu.dtype, device=nu.device)
+    sway = nu[:, 1:2] + nu[:, 5:6] * x
+    heave = nu[:, 2:3] - nu[:, 4:5] * x
+    parts = [xp.abs(f) * f * dx for f in (sway, heave)]
+    return xp.stack([a for f in parts for a in (f.sum(1), (f * x).sum(1))], 1)
+
+
+def terms(
+    states: np.ndarray, actuators: np.ndarray, groups: list[str], hull_m: list[float]
+) -> np.ndarray:
     """The library's regressors (n, terms) from physical states phi, theta, u..r (n, 8) and
     actuator positions n (rev/s), delta_r, delta_s (n, 3), in the order of `term_names`; numpy
-    arrays or torch tensors. Whole groups at once: the hybrid's training evaluates them at every
-    step of its rollouts."""
+    arrays or torch tensors. `hull_m`: the hull's extent along x (`crossflow`). Whole groups at
+    once: the hybrid's training evaluates them at every step of its rollouts."""
     xp = torch if isinstance(states, torch.Tensor) else np
     phi, theta, nu = states[:, 0], states[:, 1], states[:, 2:8]
     n, dr, ds = actuators[:, 0], actuators[:, 1], actuators[:, 2]
@@ -61,7 +85,7 @@ def terms(states: np.ndarray, actuators: np.ndarray, groups: list[str]) -> np.nd
         "linear": lambda: nu,
         "coriolis": lambda: nu[:, PAIR_ROWS] * nu[:, PAIR_COLUMNS],
         "quadratic": lambda: xp.abs(nu) * nu,
-        "crossflow": lambda: xp.abs(nu[:, [1, 5, 2, 4]]) * nu[:, [5, 1, 4, 2]],  # |v|r |r|v ...
+        "crossflow": lambda: crossflow(nu, hull_m),
         "restoring": lambda: xp.stack(
             [xp.sin(theta), xp.cos(theta) * xp.sin(phi), xp.cos(theta) * xp.cos(phi)], 1
         ),

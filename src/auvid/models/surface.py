@@ -20,8 +20,8 @@ import torch
 from torch import nn
 
 from auvid.data.runs import Trial
-from auvid.models.graybox import standardised_ridge
 from auvid.models.network import IdentificationLSTM, LSTMConfig
+from auvid.models.ridge import standardised_ridge
 from auvid.models.training import train_epoch
 
 STATES = ("u", "v", "r")
