@@ -225,6 +225,7 @@ stages:
       - src/auvid/models/library.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
+      - src/auvid/models/refine.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
       - src/auvid/models/training.py
@@ -237,6 +238,7 @@ stages:
       - src/auvid/sources.py
       - src/auvid/tracking.py
     params:
+      - seed
       - graybox
       - search.space.graybox
       - common

@@ -142,6 +142,11 @@ graybox:                   # the gray-box family from the equations of motion (d
   hull_m: [-1.1, 1.1]      # the hull's extent along the body x axis, aft and fore of the origin
                            # (m): the stations the cross-flow integral runs over (the Sailfish
                            # 210: 2.2 m, the origin at mid-length; docs/vehicle.md)
+  refine_dofs: [p]         # the degrees of freedom whose coefficients are then refined on
+                           # rollouts (docs/graybox.md); []: the closed-form fit as it is (p of
+                           # none, p, all on val: README "Model families")
+  refine_steps: 40         # K of those rollouts (40 of 10, 20, 40 on val M^H)
+  refine_epochs: 15        # at most; stopped after 3 without a lower val loss
 
 monitor:                   # online check and re-identification (README "Monitoring")
   source: simulated        # simulated: data/raw/changed_recorded.csv | a log under data/external/

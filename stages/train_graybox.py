@@ -1,13 +1,15 @@
 """Identify the gray-box model from the equations of motion (docs/graybox.md).
 
-Reads params.yaml (graybox, search.space.graybox, common.ridge_alpha, common.horizons,
+Reads params.yaml (seed, graybox, search.space.graybox, common.ridge_alpha, common.horizons,
 prepare.dt, prepare.source), WINDOWS_DIR ({train,val,test}.npz, scaler.json) and PREPARED_DIR
 (ident.csv, test.csv: the logs the windows were cut from, for the validation rollouts). Fits
 the terms by ridge least squares for every candidate of search.space.graybox: propeller_lag_s x
 fin_lag_s x sum_steps (and per pair of lags, each degree of freedom at its best K) and keeps the
 one whose validation rollouts drift least after the longest of common.horizons
-(`grayboxgrid.identify`; test is never looked at to choose). Writes MODEL (models/graybox.pt:
-the family with its coefficients, no network) and OUT_DIR (reports/train_graybox/):
+(`grayboxgrid.identify`; test is never looked at to choose), then refines the coefficients of
+graybox.refine_dofs on rollouts (`refine`; seed: the batches' order). Writes MODEL
+(models/graybox.pt: the family with its coefficients, no network) and OUT_DIR
+(reports/train_graybox/):
 coefficients.csv (term, dof, value, standard_error, and for the simulated vehicle `implied`,
 the value its own equations of motion give a term that maps one to one), candidates.csv (every
 candidate and its validation score), details.json (one-step val and test scores, the chosen
@@ -27,10 +29,12 @@ from auvid.data.windowing import load_windows
 from auvid.errors import stage_cli
 from auvid.evaluation.metrics import headline
 from auvid.evaluation.onestep import split_scores
-from auvid.evaluation.score import load_inputs
+from auvid.evaluation.score import load_inputs, open_loop_errors
 from auvid.hpo.grayboxgrid import identify
 from auvid.models.checkpoint import save_checkpoint
 from auvid.models.graybox import GrayboxFamily
+from auvid.models.refine import refine
+from auvid.models.training import predictor
 from auvid.outputs import staged_files
 from auvid.params import load_params
 from auvid.physics.implied import implied_coefficients
@@ -60,6 +64,11 @@ def main(
             "on more data or switch off term groups (graybox.terms)",
             file=sys.stderr,
         )
+    cfg, length = params.graybox, splits["val"]["inputs"].shape[1]
+    refine_args = cfg.refine_dofs, cfg.refine_steps, cfg.refine_epochs, params.seed
+    family, history = refine(family, splits, scaler, *refine_args)
+    predict = predictor(None, family)
+    drift, _ = open_loop_errors(predict, length, splits["val"], tables["val"], scaler, horizon)
 
     metrics = split_scores(None, family, splits)
     metrics |= {
@@ -68,7 +77,9 @@ def main(
         "sum_steps": family.sum_steps,
         "integration": family.integration,
         "instruments": family.instruments,
-        f"val_position_error_m_at_{horizon}": float(best["val_position_error_m"]),
+        f"val_position_error_m_at_{horizon}": drift,  # refined (if refine_dofs)
+        f"val_position_error_m_at_{horizon}_closed_form": float(best["val_position_error_m"]),
+        "refine_epochs": len(history) - 1 if history else 0,
         "fit_seconds": fit_seconds,  # the slowest fit
         "candidates": len(candidates),
         "candidates_seconds": seconds,
@@ -77,13 +88,8 @@ def main(
     names = ["coefficients.csv", "candidates.csv", "details.json", "metrics.json"]
     outputs = [model_path, *(Path(out_dir) / name for name in names)]
     headline_keys = [f"val_position_error_m_at_{horizon}", "fit_seconds"]
-    with staged_files(*outputs) as (
-        model_file,
-        coefficients_file,
-        candidates_file,
-        details_file,
-        metrics_file,
-    ):
+    with staged_files(*outputs) as staged:
+        model_file, coefficients_file, candidates_file, details_file, metrics_file = staged
         save_checkpoint(model_file, None, family)
         coefficients = pd.DataFrame(family.coefficient_table())
         if params.prepare.source == "simulated":  # beside what the simulator's equations imply
@@ -98,12 +104,13 @@ def main(
         words = ("sum_steps", "integration")  # MLflow: numbers only
         scores = {k: v for k, v in metrics.items() if k not in words}
         span, tags = (started, time.time()), {"stage": "train_graybox"}
-        log_training("train_graybox", run_params, {}, scores, [model_file], span, tags=tags)
+        series = {"refine_val_loss": [h["val_loss"] for h in history]}
+        log_training("train_graybox", run_params, series, scores, [model_file], span, tags=tags)
     print(
         f"train_graybox: {metrics['terms']} terms, lags {best['propeller_lag_s']:g} s (propeller), "
         f"{best['fin_lag_s']:g} s (fins), sums of K = {best['sum_steps']} steps, val position "
-        f"error after {horizon} steps {best['val_position_error_m']:.3f} m, "
-        f"{len(candidates)} candidates in {seconds:.1f} s -> {model_path}"
+        f"error after {horizon} steps {best['val_position_error_m']:.4f} m (refined "
+        f"{drift:.4f} m), {len(candidates)} candidates in {seconds:.1f} s -> {model_path}"
     )
 
 

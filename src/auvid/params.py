@@ -16,22 +16,18 @@ from auvid.schema import (
     Hyperparameters,
     NonNegative,
     Positive,
-    Range,
     Rate,
     Section,
     TermGroup,
-    ascending,
     tracked,
 )
 
 
 class Excitation(Section):
-    rpm: Range
-    rudder_deg: Range
-    stern_deg: Range
-    hold_s: Range
-
-    _check = field_validator("rpm", "rudder_deg", "stern_deg", "hold_s")(ascending)
+    rpm: Ascending
+    rudder_deg: Ascending
+    stern_deg: Ascending
+    hold_s: Ascending
 
 
 class Initial(Section):
@@ -176,6 +172,9 @@ class Graybox(Section):
     integration: Literal["euler", "trapezoidal"]  # the form of the step (docs/graybox.md)
     instruments: Annotated[int, Field(ge=0)]  # lag of the instrumental variables; 0: least squares
     hull_m: Hull  # the cross-flow integral's stations (docs/graybox.md)
+    refine_dofs: list[Literal["u", "v", "w", "p", "q", "r"]]  # refined on rollouts; []: none
+    refine_steps: Annotated[int, Field(ge=2)]  # K of the rollouts the refinement's loss runs
+    refine_epochs: Annotated[int, Field(ge=1)]  # at most: stopped on the val loss
 
 
 class LstmSpace(Section):

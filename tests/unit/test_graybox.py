@@ -24,6 +24,7 @@ from auvid.models.library import (
     terms,
 )
 from auvid.models.network import LSTMConfig
+from auvid.models.refine import refine
 from auvid.models.ridge import standardised_ridge
 from auvid.models.training import predict_windows
 from auvid.physics.implied import implied_coefficients
@@ -312,3 +313,23 @@ def test_a_hybrid_on_the_graybox_reads_the_whole_window_and_its_network_the_last
     assert not np.allclose(
         predict_windows(model, hybrid, changed), predict_windows(model, hybrid, train)
     )
+
+
+def test_refining_on_rollouts_moves_only_the_chosen_dofs_keeps_the_best_and_repeats():
+    rng = np.random.default_rng(4)
+    train = windows(120, rng)
+    train["targets"] = rng.normal(scale=1e-3, size=(120, 12)).astype(np.float32)
+    splits = {"train": train, "val": train}  # the same: what lowers one lowers the other
+    groups = ["linear", "restoring", "thrust", "fins"]
+    graybox = GrayboxFamily.fit(splits["train"], SCALER, DT, 8, groups, (0.5, 0.1))
+    assert refine(graybox, splits, SCALER, [], 5, 3, 0) == (graybox, [])
+    refined, history = refine(graybox, splits, SCALER, ["p"], 5, 3, 0)
+    p = DOFS.index("p")
+    others = [d for d in range(len(DOFS)) if d != p]
+    np.testing.assert_array_equal(refined.coefficients[:, others], graybox.coefficients[:, others])
+    assert not np.array_equal(refined.coefficients[:, p], graybox.coefficients[:, p])
+    assert graybox.coefficients is not refined.coefficients  # the closed-form fit is untouched
+    assert [h["epoch"] for h in history] == list(range(len(history)))
+    assert min(h["val_loss"] for h in history[1:]) < history[0]["val_loss"]
+    again, _ = refine(graybox, splits, SCALER, ["p"], 5, 3, 0)
+    np.testing.assert_array_equal(again.coefficients, refined.coefficients)

@@ -43,13 +43,15 @@ def lagged(commands: np.ndarray, dt: float, tau: np.ndarray) -> np.ndarray:
     step, when it moves towards the last command (the force acts over the whole step); tau 0:
     the command. Numpy arrays or torch tensors (the hybrid trains on the gray-box through it)."""
     tau = np.maximum(tau, 1e-9)
-    keep = np.exp(-dt / tau)
+    keep, rows = np.exp(-dt / tau), commands.shape[1]
+    # the lag unrolled: its state at the last row is a weighted sum of the commands before it
+    weights = (1 - keep) * keep ** np.arange(rows - 2, -2, -1)[:, None].clip(0)
+    weights[-1] = 0.0  # the last command acts over the next step only
+    weights[0] += keep ** (rows - 1)
     if isinstance(commands, torch.Tensor):
         like = {"dtype": commands.dtype, "device": commands.device}
-        tau, keep = (torch.as_tensor(a, **like) for a in (tau, keep))
-    position = commands[:, 0]
-    for k in range(1, commands.shape[1]):
-        position = keep * position + (1 - keep) * commands[:, k - 1]
+        tau, keep, weights = (torch.as_tensor(a, **like) for a in (tau, keep, weights))
+    position = (commands * weights).sum(axis=1)
     command = commands[:, -1]
     return command + (position - command) * tau / dt * (1 - keep)
 
