@@ -50,6 +50,8 @@ TINY = {
     "search.space.graybox.propeller_lag_s": [0.8, 1.0],
     "search.space.graybox.fin_lag_s": [0.1],
     "search.space.graybox.sum_steps": [1, 5],  # 2 pairs of lags x (2 K + K per degree of freedom)
+    "graybox.refine_steps": 5,
+    "graybox.refine_epochs": 2,
     "simulate.change.samples": 900,
     "simulate.change.at_s": 45.0,
     "monitor.window_s": 10.0,

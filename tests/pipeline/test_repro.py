@@ -83,10 +83,11 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     assert (project / "models/hybrid.pt").is_file() and (project / "models/graybox.pt").is_file()
     candidates = pd.read_csv(project / "reports/train_graybox/candidates.csv")
     # a candidate whose val rollouts diverge scores nan; the kept one is the best of the rest
-    kept = json.loads((project / "reports/train_graybox/metrics.json").read_text())
+    kept = json.loads((project / "reports/train_graybox/details.json").read_text())
     scores = candidates["val_position_error_m"]
     assert len(candidates) == 6 and scores.notna().sum() >= 3
-    assert kept["val_position_error_m_at_20"] == pytest.approx(scores.min())
+    assert kept["val_position_error_m_at_20_closed_form"] == pytest.approx(scores.min())
+    assert kept["refine_epochs"] >= 1  # then its roll refined on rollouts
     coefficients = pd.read_csv(project / "reports/train_graybox/coefficients.csv")
     assert coefficients["implied"].notna().sum() >= 9  # the simulator's own, where one to one
     text = (project / "reports/REPORT.md").read_text()
