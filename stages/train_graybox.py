@@ -67,8 +67,10 @@ def main(
     cfg, length = params.graybox, splits["val"]["inputs"].shape[1]
     refine_args = cfg.refine_dofs, cfg.refine_steps, cfg.refine_epochs, params.seed
     family, history = refine(family, splits, scaler, *refine_args)
-    predict = predictor(None, family)
-    drift, _ = open_loop_errors(predict, length, splits["val"], tables["val"], scaler, horizon)
+    drift = float(best["val_position_error_m"])  # the closed-form fit's, unless refined
+    if history:
+        predict = predictor(None, family)
+        drift, _ = open_loop_errors(predict, length, splits["val"], tables["val"], scaler, horizon)
 
     metrics = split_scores(None, family, splits)
     metrics |= {
@@ -79,7 +81,7 @@ def main(
         "instruments": family.instruments,
         f"val_position_error_m_at_{horizon}": drift,  # refined (if refine_dofs)
         f"val_position_error_m_at_{horizon}_closed_form": float(best["val_position_error_m"]),
-        "refine_epochs": len(history) - 1 if history else 0,
+        "refine_epochs": max(len(history) - 1, 0),
         "fit_seconds": fit_seconds,  # the slowest fit
         "candidates": len(candidates),
         "candidates_seconds": seconds,

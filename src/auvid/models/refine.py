@@ -60,6 +60,7 @@ def refine(
     if not dofs:
         return graybox, []
     refined = copy.copy(graybox)
+    # the hybrid's rollout loss on the gray-box; its time step only sizes a ridge base: none here
     family = HybridFamily.fit(
         splits["train"], scaler, graybox.dt, 1, rollout_steps=rollout_steps, graybox=refined
     )
