@@ -93,6 +93,7 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     text = (project / "reports/REPORT.md").read_text()
     assert "## Table 5." in text and "## Monitoring" in text
     assert "identified / simulator" in text
+    assert f"refined on the model's own rollouts ({kept['refine_epochs']} epochs" in text
     assert "## Is the search worth it?" in text
     assert "Reading: " in text and "seed-to-seed std" in text
     shown = sh("dvc", "metrics", "show", cwd=project)

@@ -121,6 +121,15 @@ def fit_method(instruments: int) -> str:
     return f"ridge instrumental variables (the terms {instruments} windows earlier as instruments)"
 
 
+def refined_note(epochs: int) -> str:
+    if not epochs:
+        return ""
+    return (
+        f" Then the coefficients of graybox.refine_dofs were refined on the model's own rollouts "
+        f"({epochs} epochs; docs/graybox.md); their standard errors are the closed-form fit's."
+    )
+
+
 def graybox_section(
     graybox: dict, coefficients: pd.DataFrame, replayed: pd.DataFrame, profile: str | list[str]
 ) -> list[str]:
@@ -139,8 +148,9 @@ def graybox_section(
         f"{graybox.get('integration', 'euler')}, for {graybox['candidates']} "
         "candidates of actuator lags and steps summed over; kept on the validation rollouts: "
         f"propeller {graybox['propeller_lag_s']:g} s, fins {graybox['fin_lag_s']:g} s, "
-        f"K = {sums}. Each value is the change of the degree of freedom over one step per unit "
-        "of the term (SI units, n in rev/s), with its standard error in brackets.",
+        f"K = {sums}.{refined_note(graybox.get('refine_epochs', 0))} Each value is the change "
+        "of the degree of freedom over one step per unit of the term (SI units, n in rev/s), "
+        "with its standard error in brackets.",
         "",
     ]
     lines += [coefficient_table(coefficients, recorded), ""]
