@@ -92,6 +92,7 @@ stages:
       - src/auvid/models/library.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
+      - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
       - src/auvid/models/training.py
@@ -150,6 +151,7 @@ stages:
       - src/auvid/models/library.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
+      - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
       - src/auvid/models/training.py
@@ -225,6 +227,7 @@ stages:
       - src/auvid/models/library.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
+      - src/auvid/models/observer.py
       - src/auvid/models/refine.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
@@ -251,6 +254,9 @@ stages:
           cache: false
           persist: true
       - reports/train_graybox/candidates.csv:
+          cache: false
+          persist: true
+      - reports/train_graybox/observers.csv:
           cache: false
           persist: true
       - reports/train_graybox/details.json:
@@ -284,6 +290,7 @@ stages:
       - src/auvid/models/library.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
+      - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
       - src/auvid/models/training.py
@@ -340,6 +347,7 @@ stages:
       - src/auvid/models/library.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
+      - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
       - src/auvid/models/training.py
@@ -450,6 +458,7 @@ stages:
       - src/auvid/models/library.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
+      - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
       - src/auvid/models/training.py
@@ -538,6 +547,7 @@ stages:
       - src/auvid/models/library.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
+      - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
       - src/auvid/models/training.py

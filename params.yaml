@@ -147,6 +147,11 @@ graybox:                   # the gray-box family from the equations of motion (d
                            # none, p, all on val: README "Model families")
   refine_steps: 40         # K of those rollouts (40 of 10, 20, 40 on val M^H)
   refine_epochs: 15        # at most; stopped after 3 without a lower val loss
+  observer:                # a rollout starts from an observer's estimate over the window's last
+    rows: 10               # rows, not from the noisy reading (docs/graybox.md)
+    attitude: [0.1, 0.3, 1.0]  # candidate gains, the pair with the lowest val M^H kept: how far
+    velocity: [0.1, 0.3, 1.0]  # each step's prediction moves towards the reading of roll and
+                           # pitch, and of u..r; 1: the reading itself
 
 monitor:                   # online check and re-identification (README "Monitoring")
   source: simulated        # simulated: data/raw/changed_recorded.csv | a log under data/external/

@@ -7,21 +7,22 @@ the terms by ridge least squares for every candidate of search.space.graybox: pr
 fin_lag_s x sum_steps (and per pair of lags, each degree of freedom at its best K) and keeps the
 one whose validation rollouts drift least after the longest of common.horizons
 (`grayboxgrid.identify`; test is never looked at to choose), then refines the coefficients of
-graybox.refine_dofs on rollouts (`refine`; seed: the batches' order). Writes MODEL
+graybox.refine_dofs on rollouts (`refine`; seed: the batches' order) and picks the gains of
+the observer its rollouts start from (graybox.observer, on val M^H: `choose_observer`).
+Writes MODEL
 (models/graybox.pt: the family with its coefficients, no network) and OUT_DIR
 (reports/train_graybox/):
 coefficients.csv (term, dof, value, standard_error, and for the simulated vehicle `implied`,
 the value its own equations of motion give a term that maps one to one), candidates.csv (every
-candidate and its validation score), details.json (one-step val and test scores, the chosen
-candidate, the slowest fit's seconds) and metrics.json; and one MLflow run.
+candidate and its validation score), observers.csv (every observer's), details.json (one-step
+val and test scores, the chosen candidate, the slowest fit's seconds) and metrics.json; and one
+MLflow run.
 """
 
 import json
-import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from auvid.data.scaling import MinMaxScaler
@@ -29,12 +30,12 @@ from auvid.data.windowing import load_windows
 from auvid.errors import stage_cli
 from auvid.evaluation.metrics import headline
 from auvid.evaluation.onestep import split_scores
-from auvid.evaluation.score import load_inputs, open_loop_errors
+from auvid.evaluation.score import load_inputs
 from auvid.hpo.grayboxgrid import identify
 from auvid.models.checkpoint import save_checkpoint
 from auvid.models.graybox import GrayboxFamily
+from auvid.models.observer import choose_observer
 from auvid.models.refine import refine
-from auvid.models.training import predictor
 from auvid.outputs import staged_files
 from auvid.params import load_params
 from auvid.physics.implied import implied_coefficients
@@ -58,19 +59,14 @@ def main(
         splits, tables["val"], scaler, dt, horizon, grid, **options
     )
     seconds = time.perf_counter() - start
-    if not np.isfinite(best["val_position_error_m"]):
-        print(
-            "train_graybox: warning: every candidate's validation rollouts diverge; identify "
-            "on more data or switch off term groups (graybox.terms)",
-            file=sys.stderr,
-        )
-    cfg, length = params.graybox, splits["val"]["inputs"].shape[1]
+    cfg = params.graybox
     refine_args = cfg.refine_dofs, cfg.refine_steps, cfg.refine_epochs, params.seed
     family, history = refine(family, splits, scaler, *refine_args)
-    drift = float(best["val_position_error_m"])  # the closed-form fit's, unless refined
-    if history:
-        predict = predictor(None, family)
-        drift, _ = open_loop_errors(predict, length, splits["val"], tables["val"], scaler, horizon)
+    observer_args = horizon, cfg.observer.rows, cfg.observer.attitude, cfg.observer.velocity
+    family.observer, observers = choose_observer(
+        family, splits["val"], tables["val"], scaler, *observer_args
+    )
+    drift = float(observers["position_error_m"][observers["m_h"].idxmin()])
 
     metrics = split_scores(None, family, splits)
     metrics |= {
@@ -79,19 +75,21 @@ def main(
         "sum_steps": family.sum_steps,
         "integration": family.integration,
         "instruments": family.instruments,
-        f"val_position_error_m_at_{horizon}": drift,  # refined (if refine_dofs)
+        f"val_position_error_m_at_{horizon}": drift,  # refined, from the observer's estimate
         f"val_position_error_m_at_{horizon}_closed_form": float(best["val_position_error_m"]),
         "refine_epochs": max(len(history) - 1, 0),
+        "observer_gains": family.observer["gains"] if family.observer else [1.0, 1.0],
         "fit_seconds": fit_seconds,  # the slowest fit
         "candidates": len(candidates),
         "candidates_seconds": seconds,
         "terms": len(family.coefficients),
     }
-    names = ["coefficients.csv", "candidates.csv", "details.json", "metrics.json"]
+    names = ["coefficients.csv", "candidates.csv", "observers.csv", "details.json", "metrics.json"]
     outputs = [model_path, *(Path(out_dir) / name for name in names)]
     headline_keys = [f"val_position_error_m_at_{horizon}", "fit_seconds"]
     with staged_files(*outputs) as staged:
-        model_file, coefficients_file, candidates_file, details_file, metrics_file = staged
+        model_file, coefficients_file, candidates_file, observers_file, *json_files = staged
+        details_file, metrics_file = json_files
         save_checkpoint(model_file, None, family)
         coefficients = pd.DataFrame(family.coefficient_table())
         if params.prepare.source == "simulated":  # beside what the simulator's equations imply
@@ -99,11 +97,12 @@ def main(
             coefficients = coefficients.merge(implied, on=["term", "dof"], how="left")
         coefficients.to_csv(coefficients_file, index=False)
         candidates.to_csv(candidates_file, index=False)
+        observers.to_csv(observers_file, index=False)
         details_file.write_text(json.dumps(metrics, indent=2) + "\n")
         metrics_file.write_text(json.dumps(headline(metrics, headline_keys), indent=2) + "\n")
         chosen = {"family": "graybox", "chosen_sum_steps": family.sum_steps}
         run_params = params.graybox.model_dump() | grid | options | chosen
-        words = ("sum_steps", "integration")  # MLflow: numbers only
+        words = ("sum_steps", "integration", "observer_gains")  # MLflow: numbers only
         scores = {k: v for k, v in metrics.items() if k not in words}
         span, tags = (started, time.time()), {"stage": "train_graybox"}
         series = {"refine_val_loss": [h["val_loss"] for h in history]}
@@ -112,7 +111,8 @@ def main(
         f"train_graybox: {metrics['terms']} terms, lags {best['propeller_lag_s']:g} s (propeller), "
         f"{best['fin_lag_s']:g} s (fins), sums of K = {best['sum_steps']} steps, val position "
         f"error after {horizon} steps {best['val_position_error_m']:.4f} m (refined "
-        f"{drift:.4f} m), {len(candidates)} candidates in {seconds:.1f} s -> {model_path}"
+        f"{drift:.4f} m, observer gains {metrics['observer_gains']}), {len(candidates)} "
+        f"candidates in {seconds:.1f} s -> {model_path}"
     )
 
 

@@ -25,6 +25,7 @@ stages:
       - src/auvid/models/hybrid.py
       - src/auvid/models/lstm.py
       - src/auvid/models/network.py
+      - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
       - src/auvid/models/training.py

@@ -15,6 +15,7 @@ from auvid.schema import (
     Hull,
     Hyperparameters,
     NonNegative,
+    Observer,
     Positive,
     Rate,
     Section,
@@ -97,9 +98,6 @@ class Simulate(Section):
         return self
 
 
-SpikeFloor = Noise  # the same four sensor groups, SI units: m, rad, m/s, rad/s
-
-
 class Prepare(Section):
     source: str
     profile: str | list[str]  # auv6 | surface | a list of channels (data/profiles.py checks)
@@ -115,7 +113,7 @@ class Prepare(Section):
     max_gap_s: Positive
     spike_threshold: Positive
     spike_window: Annotated[int, Field(ge=3)]
-    spike_floor: SpikeFloor
+    spike_floor: Noise  # the same four sensor groups, SI units: m, rad, m/s, rad/s
     frozen_samples: Annotated[int, Field(ge=0)]
 
     _check = field_validator("source", "test_source", "test_truth")(tracked)
@@ -175,6 +173,7 @@ class Graybox(Section):
     refine_dofs: list[Literal["u", "v", "w", "p", "q", "r"]]  # refined on rollouts; []: none
     refine_steps: Annotated[int, Field(ge=2)]  # K of the rollouts the refinement's loss runs
     refine_epochs: Annotated[int, Field(ge=1)]  # at most: stopped on the val loss
+    observer: Observer  # of the rollouts' start state (models.observer)
 
 
 class LstmSpace(Section):

@@ -21,6 +21,9 @@ def distinct(value: list) -> list:
 
 Grid = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=1), AfterValidator(distinct)]
 Candidates = Annotated[list[NonNegative], Field(min_length=1), AfterValidator(distinct)]
+Gains = Annotated[
+    list[Annotated[float, Field(gt=0, le=1)]], Field(min_length=1), AfterValidator(distinct)
+]
 TermGroup = Literal["linear", "coriolis", "quadratic", "crossflow", "restoring", "thrust", "fins"]
 Hyperparameters = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=4, max_length=4)]
 
@@ -56,3 +59,9 @@ def tracked(value: str | None) -> str | None:
         "would not re-run the pipeline; move the log under data/external/ and name it "
         "relative to the project, e.g. data/external/trial.csv"
     )
+
+
+class Observer(Section):  # the gray-box's start-state observer (models.observer)
+    rows: Annotated[int, Field(ge=1)]  # the window's last rows it runs over
+    attitude: Gains  # candidate gains of roll and pitch
+    velocity: Gains  # and of u..r; 1: the reading itself

@@ -88,12 +88,18 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     assert len(candidates) == 6 and scores.notna().sum() >= 3
     assert kept["val_position_error_m_at_20_closed_form"] == pytest.approx(scores.min())
     assert kept["refine_epochs"] >= 1  # then its roll refined on rollouts
+    observers = pd.read_csv(project / "reports/train_graybox/observers.csv")  # and its start
+    assert len(observers) == 9  # observed with the pair of gains of the lowest val M^H
+    best = observers.loc[observers["m_h"].idxmin()]
+    assert kept["observer_gains"] == [best["attitude_gain"], best["velocity_gain"]]
+    assert kept["val_position_error_m_at_20"] == pytest.approx(best["position_error_m"])
     coefficients = pd.read_csv(project / "reports/train_graybox/coefficients.csv")
     assert coefficients["implied"].notna().sum() >= 9  # the simulator's own, where one to one
     text = (project / "reports/REPORT.md").read_text()
     assert "## Table 5." in text and "## Monitoring" in text
     assert "identified / simulator" in text
     assert f"refined on the model's own rollouts ({kept['refine_epochs']} epochs" in text
+    assert "Its rollouts start from" in text  # the observer's estimate, or the recorded state
     assert "## Is the search worth it?" in text
     assert "Reading: " in text and "seed-to-seed std" in text
     shown = sh("dvc", "metrics", "show", cwd=project)

@@ -4,6 +4,7 @@ the table of all of them is written (reports/train_graybox/candidates.csv); the 
 replayed on that table as on the LSTM's (`replay_candidates`)."""
 
 import itertools
+import sys
 import time
 from typing import NamedTuple
 
@@ -91,6 +92,12 @@ def identify(
                     "val_position_error_m": position,
                 }
             )
+    if not np.isfinite(kept_error):
+        print(
+            "graybox: warning: every candidate's validation rollouts diverge; identify on more "
+            "data or switch off term groups (graybox.terms)",
+            file=sys.stderr,
+        )
     candidates = pd.DataFrame(rows)
     return Identified(kept, candidates.loc[best], candidates, slowest)
 

@@ -30,6 +30,7 @@ from auvid.models.library import (
     term_names,
     terms,
 )
+from auvid.models.observer import OBSERVED, estimate
 from auvid.models.ridge import standardised_ridge
 
 INTEGRATIONS = ("euler", "trapezoidal")
@@ -130,12 +131,15 @@ class GrayboxFamily(Family):
         integration: str = "euler",
         instruments: int = 0,
         hull_m: list[float] | None = None,
+        observer: dict | None = None,
     ):
         """`coefficients` (terms, 6): physical velocity change per step per unit of each term;
         `lags_s`: the time constants of the propeller and of both fins; `sum_steps`: the K each
         degree of freedom was fitted with and `instruments` the lag of its instruments (0: least
         squares), records; `integration`: one of INTEGRATIONS; `hull_m`: the hull's extent
-        along the body x axis, aft and fore (m), which the cross-flow integral runs over."""
+        along the body x axis, aft and fore (m), which the cross-flow integral runs over;
+        `observer`: {rows, gains} of the start state's observer (`models.observer`; None: a
+        rollout starts from the recorded state)."""
         super().__init__(scaler, dt)
         if integration not in INTEGRATIONS:
             raise AuvidError(f"graybox.integration: {integration!r}; choose one of {INTEGRATIONS}")
@@ -149,6 +153,7 @@ class GrayboxFamily(Family):
                 "checkpoint from before the cross-flow integral: rebuild it (dvc repro)"
             )
         self.hull_m = None if hull_m is None else list(hull_m)
+        self.observer = observer
         self.features = scaler.select(FEATURE_NAMES)
         self.span = scaler.select(TARGET_NAMES).span
 
@@ -194,14 +199,31 @@ class GrayboxFamily(Family):
     def rows(self, time_step: int, stored: int) -> int:
         return stored  # the whole window: its actuator lags must forget where they started
 
+    def readings(self, windows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Normalised windows (n, T, 12) -> phi, theta, u..r (n, T, 8) and the commands (n, T,
+        3), n in rev/s."""
+        physical = self.features.inverse(windows.astype(np.float64))
+        return physical[..., [0, 1, 3, 4, 5, 6, 7, 8]], physical[..., 9:12] * [1 / 60, 1.0, 1.0]
+
     def inputs(self, windows: np.ndarray) -> np.ndarray:
         """Normalised windows (n, T, 12) -> phi, theta, u..r at their last row and the actuator
         positions over the step after it (n, 1, 11)."""
-        physical = self.features.inverse(windows.astype(np.float64))
-        commands = physical[..., 9:12] * np.array([1 / 60, 1.0, 1.0])  # n in rev/s
+        states, commands = self.readings(windows)
         actuators = lagged(commands, self.dt, np.asarray(self.lags_s))
-        states = physical[:, -1, [0, 1, 3, 4, 5, 6, 7, 8]]
-        return np.concatenate([states, actuators], axis=1)[:, None]
+        return np.concatenate([states[:, -1], actuators], axis=1)[:, None]
+
+    def predictor(self, regress):
+        """With an observer: each step from its estimate of the current state, the estimate's
+        distance from the reading added to the step's change (the rollout continues from it)."""
+        if self.observer is None:
+            return super().predictor(regress)
+
+        def predict(windows: np.ndarray, states: np.ndarray) -> np.ndarray:
+            inputs, start = self.inputs(windows), states.copy()
+            inputs[:, -1, :8] = start[:, OBSERVED] = estimate(self, windows, **self.observer)
+            return self.changes(regress(inputs), start) + (start - states) / self.span
+
+        return predict
 
     def targets(self, windows: dict[str, np.ndarray]) -> np.ndarray:
         return windows["targets"][:, VELOCITIES].astype(np.float64) * self.span[VELOCITIES]
@@ -284,7 +306,8 @@ class GrayboxFamily(Family):
     def label(self) -> str:
         lags = f"lags {self.lags_s[0]:g} s (propeller), {self.lags_s[1]:g} s (fins)"
         sums = ", ".join(f"{d} {k}" for d, k in zip(DOFS, self.sum_steps, strict=True))
-        return f"{len(self.coefficients)} terms, {self.integration}, {lags}, sums of K ({sums})"
+        label = f"{len(self.coefficients)} terms, {self.integration}, {lags}, sums of K ({sums})"
+        return label + (f", observer gains {self.observer['gains']}" if self.observer else "")
 
     def coefficient_table(self) -> list[dict]:
         """One row per term and degree of freedom: value and standard error (the velocity change
@@ -301,28 +324,19 @@ class GrayboxFamily(Family):
         ]
 
     def to_dict(self) -> dict:
-        return super().to_dict() | {
-            "groups": self.groups,
-            "lags_s": self.lags_s,
-            "coefficients": self.coefficients.tolist(),
-            "intercept": self.intercept.tolist(),
-            "standard_errors": self.standard_errors.tolist(),
-            "sum_steps": self.sum_steps,
-            "integration": self.integration,
-            "instruments": self.instruments,
-            "hull_m": self.hull_m,
-        }
+        arrays = ("coefficients", "intercept", "standard_errors")
+        return self.settings() | {name: getattr(self, name).tolist() for name in arrays}
 
     @classmethod
     def from_dict(cls, data: dict, scaler: MinMaxScaler) -> "GrayboxFamily":
         arrays = [np.asarray(data[k]) for k in ("coefficients", "intercept", "standard_errors")]
         # checkpoints from before the choices: the explicit step, least squares
         settings = data["sum_steps"], data.get("integration", "euler"), data.get("instruments", 0)
-        settings += (data.get("hull_m"),)
+        settings += (data.get("hull_m"), data.get("observer"))
         return cls(scaler, data["dt"], data["groups"], data["lags_s"], *arrays, *settings)
 
     def settings(self) -> dict:
-        return super().settings() | {
+        settings = super().settings() | {
             "groups": self.groups,
             "lags_s": self.lags_s,
             "sum_steps": self.sum_steps,
@@ -330,3 +344,6 @@ class GrayboxFamily(Family):
             "instruments": self.instruments,
             "hull_m": self.hull_m,
         }
+        if self.observer:  # only then: the trial keys from before the observer still hold
+            settings["observer"] = self.observer
+        return settings

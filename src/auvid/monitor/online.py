@@ -98,6 +98,8 @@ def load_model(
     """A checkpoint calibrated on its validation windows (WINDOWS_DIR/val.npz and the prepared
     identification log), and its original training arrays (WINDOWS_DIR/train.npz)."""
     network, family = load_checkpoint(path, kind)
+    if kind == "graybox":  # the alarm levels were set on its rollouts from the recorded state
+        family.observer = None  # (docs/graybox.md, "The start state"): checked so
     val, train = (load_windows(Path(windows_dir) / f"{s}.npz") for s in ("val", "train"))
     model = calibrate(network, family, val, pd.read_csv(ident_path), drift_s)
     return model, family.training_arrays(train, model.time_step)

@@ -130,6 +130,16 @@ def refined_note(epochs: int) -> str:
     )
 
 
+def observer_note(gains: list[float]) -> str:
+    if gains == [1.0, 1.0]:
+        return " Its rollouts start from the recorded state (the observer's gains 1 won on val)."
+    return (
+        " Its rollouts start from an observer's estimate of the current state along the window "
+        f"(docs/graybox.md; gains {gains[0]:g} for roll and pitch, {gains[1]:g} for u..r, chosen "
+        "on the validation rollouts)."
+    )
+
+
 def graybox_section(
     graybox: dict, coefficients: pd.DataFrame, replayed: pd.DataFrame, profile: str | list[str]
 ) -> list[str]:
@@ -148,7 +158,8 @@ def graybox_section(
         f"{graybox.get('integration', 'euler')}, for {graybox['candidates']} "
         "candidates of actuator lags and steps summed over; kept on the validation rollouts: "
         f"propeller {graybox['propeller_lag_s']:g} s, fins {graybox['fin_lag_s']:g} s, "
-        f"K = {sums}.{refined_note(graybox.get('refine_epochs', 0))} Each value is the change "
+        f"K = {sums}.{refined_note(graybox.get('refine_epochs', 0))}"
+        f"{observer_note(graybox.get('observer_gains', [1.0, 1.0]))} Each value is the change "
         "of the degree of freedom over one step per unit of the term (SI units, n in rev/s), "
         "with its standard error in brackets.",
         "",
@@ -209,8 +220,9 @@ def accuracy_sections(details: dict, multistep: pd.DataFrame, split: str) -> lis
         lines += [
             "`limit` is the simulator's own vehicle model started from the recorded state, with "
             "the actuators from the recorded commands through its own lags: the error of the true "
-            "dynamics from the same noisy start. Each method's position error against the truth, "
-            "as a multiple of it:",
+            "dynamics from the same noisy start (a method that estimates its start from the "
+            "window, the gray-box's observer or a network, can end below it). Each method's "
+            "position error against the truth, as a multiple of it:",
             "",
             limit_table(multistep, "test", horizons),
             "",
