@@ -8,15 +8,13 @@ fin_lag_s x sum_steps (and per pair of lags, each degree of freedom at its best 
 one whose validation rollouts drift least after the longest of common.horizons
 (`grayboxgrid.identify`; test is never looked at to choose), then refines the coefficients of
 graybox.refine_dofs on rollouts (`refine`; seed: the batches' order) and picks the gains of
-the observer its rollouts start from (graybox.observer, on val M^H: `choose_observer`).
-Writes MODEL
-(models/graybox.pt: the family with its coefficients, no network) and OUT_DIR
-(reports/train_graybox/):
-coefficients.csv (term, dof, value, standard_error, and for the simulated vehicle `implied`,
-the value its own equations of motion give a term that maps one to one), candidates.csv (every
-candidate and its validation score), observers.csv (every observer's), details.json (one-step
-val and test scores, the chosen candidate, the slowest fit's seconds) and metrics.json; and one
-MLflow run.
+the observer its rollouts start from (graybox.observer, on val M^H: `choose_observer`). Writes
+MODEL (models/graybox.pt: the family with its coefficients, no network) and OUT_DIR
+(reports/train_graybox/): coefficients.csv (term, dof, value, standard_error, and for the
+simulated vehicle `implied`, the value its own equations of motion give a term that maps one to
+one), candidates.csv (every candidate and its validation score), observers.csv (every
+observer's), details.json (one-step val and test scores, the chosen candidate, the slowest
+fit's seconds) and metrics.json; and one MLflow run.
 """
 
 import json
@@ -66,7 +64,7 @@ def main(
     family.observer, observers = choose_observer(
         family, splits["val"], tables["val"], scaler, *observer_args
     )
-    drift = float(observers["position_error_m"][observers["m_h"].idxmin()])
+    drift = float(observers.loc[observers["chosen"], "position_error_m"].iloc[0])
 
     metrics = split_scores(None, family, splits)
     metrics |= {

@@ -90,7 +90,8 @@ def test_dvc_repro_builds_everything_then_does_nothing(tmp_path, mlflow_store):
     assert kept["refine_epochs"] >= 1  # then its roll refined on rollouts
     observers = pd.read_csv(project / "reports/train_graybox/observers.csv")  # and its start
     assert len(observers) == 9  # observed with the pair of gains of the lowest val M^H
-    best = observers.loc[observers["m_h"].idxmin()]
+    (best,) = [row for _, row in observers.iterrows() if row["chosen"]]
+    assert best["m_h"] == observers["m_h"].min()
     assert kept["observer_gains"] == [best["attitude_gain"], best["velocity_gain"]]
     assert kept["val_position_error_m_at_20"] == pytest.approx(best["position_error_m"])
     coefficients = pd.read_csv(project / "reports/train_graybox/coefficients.csv")

@@ -1,5 +1,5 @@
 """The gray-box's start state: a fixed-gain observer along the window (docs/graybox.md, "The
-observer"). A rollout from the recorded state carries the reading's noise into every step: a roll
+start state"). A rollout from the recorded state carries the reading's noise into every step: a roll
 angle off by its noise excites a roll oscillation the vehicle never had, a velocity off by its
 noise moves the position all along. The observer runs the model over the window's last `rows`
 rows, each step's prediction moved towards the reading by a gain (one for roll and pitch, one
@@ -45,7 +45,7 @@ def choose_observer(
 ) -> tuple[dict | None, pd.DataFrame]:
     """The observer (rows, gains of `attitude` x `velocity`) whose rollouts from the val windows
     have the lowest M^H after `horizon` steps against the recorded states (None: the gains 1,
-    the recorded state), and every candidate's scores."""
+    the recorded state), and every candidate's scores (`chosen` marks the one kept)."""
     starts = start_rows(table, windows["t"], horizon)
     length, scores = windows["inputs"].shape[1], []
     for pair in itertools.product(attitude, velocity):
@@ -56,6 +56,7 @@ def choose_observer(
         (errors,) = multistep_errors(path, changes, table, scaler, starts, [horizon])
         scores.append({"attitude_gain": pair[0], "velocity_gain": pair[1]} | errors)
     scores = pd.DataFrame(scores)
-    best = scores.loc[scores["m_h"].idxmin()]
+    best = scores.loc[scores["m_h"].fillna(np.inf).idxmin()]  # a diverged rollout: the worst
+    scores["chosen"] = scores.index == best.name
     chosen = [float(best["attitude_gain"]), float(best["velocity_gain"])]
     return (None if chosen == [1.0, 1.0] else {"rows": rows, "gains": chosen}), scores
