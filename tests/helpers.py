@@ -12,6 +12,9 @@ from auvid.physics.simulation import simulate, to_log
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
 
 REPO = Path(__file__).resolve().parents[1]
+# a scaler over states and controls of the simulated vehicle's size, for unit tests of families
+LOW = np.array([-1, -1, -1, -1, -1, -1, 0.5, -0.3, -0.3, -0.2, -0.2, -0.3, 600, -0.26, -0.17])
+SCALER = MinMaxScaler(STATE_NAMES + CONTROL_NAMES, LOW, LOW + 2 * np.abs(LOW) + 1)
 
 
 def params_dict(**changes) -> dict:

@@ -6,8 +6,8 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 import torch
+from helpers import SCALER
 
-from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import FEATURE_NAMES
 from auvid.models.base import current_states
 from auvid.models.checkpoint import load_checkpoint, save_checkpoint
@@ -28,12 +28,10 @@ from auvid.models.refine import refine
 from auvid.models.ridge import standardised_ridge
 from auvid.models.training import predict_windows
 from auvid.physics.implied import implied_coefficients
-from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES, VehicleModel
+from auvid.physics.vehicle import STATE_NAMES, VehicleModel
 from auvid.schema import TermGroup
 
 DT = 0.1
-LO = np.array([-1, -1, -1, -1, -1, -1, 0.5, -0.3, -0.3, -0.2, -0.2, -0.3, 600, -0.26, -0.17])
-SCALER = MinMaxScaler(STATE_NAMES + CONTROL_NAMES, LO, LO + 2 * np.abs(LO) + 1)
 HULL = (-1.1, 1.1)  # the stations of the cross-flow integral, m
 
 

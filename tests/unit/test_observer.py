@@ -2,18 +2,16 @@
 along the model, and a rollout continues from the estimate."""
 
 import numpy as np
+from helpers import SCALER
 
-from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import FEATURE_NAMES
 from auvid.models.checkpoint import load_checkpoint, save_checkpoint
 from auvid.models.graybox import GrayboxFamily
 from auvid.models.library import advanced, lagged
 from auvid.models.observer import OBSERVED, estimate
-from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
+from auvid.physics.vehicle import STATE_NAMES
 
 DT, ROWS, N = 0.1, 12, 400
-LOW = np.r_[-np.ones(6), 0.5, -0.3, -0.3, -0.2, -0.2, -0.3, 600, -0.26, -0.17]
-SCALER = MinMaxScaler(STATE_NAMES + CONTROL_NAMES, LOW, LOW + 2 * np.abs(LOW) + 1)
 
 
 def damped() -> GrayboxFamily:

@@ -30,7 +30,7 @@ from auvid.models.library import (
     term_names,
     terms,
 )
-from auvid.models.observer import OBSERVED, estimate
+from auvid.models.observer import OBSERVED, observe
 from auvid.models.ridge import standardised_ridge
 
 INTEGRATIONS = ("euler", "trapezoidal")
@@ -205,12 +205,13 @@ class GrayboxFamily(Family):
         physical = self.features.inverse(windows.astype(np.float64))
         return physical[..., [0, 1, 3, 4, 5, 6, 7, 8]], physical[..., 9:12] * [1 / 60, 1.0, 1.0]
 
-    def inputs(self, windows: np.ndarray) -> np.ndarray:
-        """Normalised windows (n, T, 12) -> phi, theta, u..r at their last row and the actuator
-        positions over the step after it (n, 1, 11)."""
+    def inputs(self, windows: np.ndarray, observed: bool = False) -> np.ndarray:
+        """Normalised windows (n, T, 12) -> phi, theta, u..r at their last row (`observed`: its
+        estimate, `models.observer`), the actuator positions over the step after it (n, 1, 11)."""
         states, commands = self.readings(windows)
+        last = observe(self, states, commands, **self.observer) if observed else states[:, -1]
         actuators = lagged(commands, self.dt, np.asarray(self.lags_s))
-        return np.concatenate([states[:, -1], actuators], axis=1)[:, None]
+        return np.concatenate([last, actuators], axis=1)[:, None]
 
     def predictor(self, regress):
         """With an observer: each step from its estimate of the current state, the estimate's
@@ -219,8 +220,8 @@ class GrayboxFamily(Family):
             return super().predictor(regress)
 
         def predict(windows: np.ndarray, states: np.ndarray) -> np.ndarray:
-            inputs, start = self.inputs(windows), states.copy()
-            inputs[:, -1, :8] = start[:, OBSERVED] = estimate(self, windows, **self.observer)
+            inputs, start = self.inputs(windows, observed=True), states.copy()
+            start[:, OBSERVED] = inputs[:, -1, :8]
             return self.changes(regress(inputs), start) + (start - states) / self.span
 
         return predict

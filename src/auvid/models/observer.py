@@ -22,7 +22,14 @@ OBSERVED = [3, 4, 6, 7, 8, 9, 10, 11]  # phi, theta, u..r among the 12 states
 def estimate(family, windows: np.ndarray, rows: int, gains: list[float]) -> np.ndarray:
     """phi, theta, u..r (n, 8) at the last row of normalised windows (n, T, 12), observed over
     their last `rows` rows with `gains` (attitude, velocities)."""
-    readings, commands = family.readings(windows)
+    return observe(family, *family.readings(windows), rows, gains)
+
+
+def observe(
+    family, readings: np.ndarray, commands: np.ndarray, rows: int, gains: list[float]
+) -> np.ndarray:
+    """`estimate` from the windows' readings (n, T, 8: phi, theta, u..r) and commands (n, T, 3),
+    as `GrayboxFamily.readings` gives them."""
     gain = np.repeat(np.asarray(gains, dtype=float), [2, 6])
     first = readings.shape[1] - min(rows, readings.shape[1])
     state, tau = readings[:, first], np.asarray(family.lags_s)
