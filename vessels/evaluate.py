@@ -6,8 +6,10 @@ selection.csv, details.json). Each trial is simulated open-loop from its first s
 measured propeller by the gray-box, the linear model, the hybrid (the LSTM on the gray-box), the
 paper's LSTM and dead reckoning, twice: with the measured rudder replayed, and under the zigzag
 rule the trial followed (the rudder reversed when the simulated heading reaches the switching
-angle, as SIMMAN simulates a zigzag). Writes OUT_DIR: scores.csv (per trial, rudder and family:
-heading, yaw-rate, track and surge RMSE, the first two overshoot angles and switch times
+angle, as SIMMAN simulates a zigzag). Each but dead reckoning is replayed once more with the
+trial's own yaw balance (fitted on its heading, evaluation/yawbalance.py: the dynamics apart from
+the one number no other trial tells). Writes OUT_DIR: scores.csv (per trial, rudder case and
+family: heading, yaw-rate, track and surge RMSE, the first two overshoot angles and switch times
 measured and predicted), metrics.json (each family's mean over the test trials), a figure per
 trial (<trial>.png) and REPORT.md.
 """
@@ -20,6 +22,7 @@ import torch
 
 from auvid.data.runs import read_trials
 from auvid.errors import stage_cli
+from auvid.evaluation.yawbalance import OWN_BALANCE, own_balance_scores
 from auvid.evaluation.zigzag import simulate_both
 from auvid.models.surface import DeadReckoning, Ensemble, Graybox
 from auvid.outputs import staged_dir, write_json
@@ -38,6 +41,7 @@ def main(params_path: str, identify_dir: str, out_dir: str) -> None:
     families["dead_reckoning"] = DeadReckoning()
     details = json.loads((identified / "details.json").read_text())
     details["vessel"] = Path(params_path).parent.name.upper()
+    details["balance"] = params.graybox.balance
 
     rows, traces = [], {}
     # a leave-one-out selection fitted the chosen models on the val trials too
@@ -49,13 +53,21 @@ def main(params_path: str, identify_dir: str, out_dir: str) -> None:
                 traces[trial.name][rudder][family] = simulated
                 rows.append({"trial": trial.name, "role": trial.role, "rudder": rudder})
                 rows[-1] |= {"family": family} | scores
+            if family != "dead_reckoning":  # no dynamics to judge apart from the balance
+                _, scores = own_balance_scores(model, trial)
+                rows.append({"trial": trial.name, "role": trial.role, "rudder": OWN_BALANCE})
+                rows[-1] |= {"family": family} | scores
         print(f"evaluate: {trial.name} simulated by {len(families)} families")
     scores = pd.DataFrame(rows)
     test = scores[scores["role"] == "test"]
-    metrics = {}
+    metrics, suffix = (
+        {},
+        {"measured": "", "zigzag rule": "_zigzag_rule", OWN_BALANCE: "_own_balance"},
+    )
     for (rudder, family), group in test.groupby(["rudder", "family"], sort=False):
-        key = family if rudder == "measured" else f"{family}_zigzag_rule"
-        metrics[f"{key}_heading_rmse_deg"] = float(group["heading_rmse_deg"].mean())
+        metrics[f"{family}{suffix[rudder]}_heading_rmse_deg"] = float(
+            group["heading_rmse_deg"].mean()
+        )
 
     with staged_dir(out_dir) as tmp:
         scores.to_csv(tmp / "scores.csv", index=False)

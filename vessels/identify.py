@@ -56,7 +56,7 @@ def main(params_path: str, out_dir: str) -> None:
         rows.append(
             {"terms": "+".join(groups), "ridge_alpha": alpha, "trial_offsets": offsets}
             | {"sum_steps": sum_steps, "fit_seconds": seconds}
-            | fold_scores(trials, candidate, grid.selection)
+            | fold_scores(trials, candidate, grid.selection, grid.balance)
         )
         fitted.append(model)
         print(f"identify: {model.label}: score {rows[-1]['score']:.2f} deg")

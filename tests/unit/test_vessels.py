@@ -10,6 +10,7 @@ from helpers import REPO
 from auvid.data.hsva import read_hsva
 from auvid.data.runs import Trial, read_trial
 from auvid.errors import AuvidError
+from auvid.evaluation.yawbalance import YawShifted, own_balance, own_balance_scores
 from auvid.evaluation.zigzag import ZigzagRule, reversals, trial_scores, zigzag_marks
 from auvid.models.network import LSTMConfig
 from auvid.models.surface import (
@@ -205,3 +206,22 @@ def test_an_ensemble_simulates_with_the_mean_of_its_members_rates_and_reads_back
     assert stored.label == "LSTM (4, 4, 64, 3) on the gray-box, the mean of 2 seeds"
     single = Ensemble.from_dict(members[0].to_dict())  # a checkpoint of one network
     assert isinstance(single, Lstm)
+
+
+def test_a_trials_own_yaw_balance_is_the_shift_that_made_its_heading():
+    """A trial made by a model whose yaw acceleration is shifted: the shift is found from the
+    heading, and with it the replay follows the heading exactly."""
+    groups = ["linear", "second"]
+    n_terms = sum(len(GROUPS[g]) for g in groups)
+    model = Graybox(groups, 0.0, np.zeros((n_terms, 3)), np.zeros(3), np.zeros((n_terms, 3)))
+    model.coefficients[:4] = [[-0.05, 0, 0], [0, -0.4, -0.1], [0, -0.2, -0.3], [0, 0.03, -0.02]]
+    table = zigzag_trial(60.0)
+    made = simulate(YawShifted(model, 1.5e-4), Trial("z", "test", table))
+    trial = Trial("z", "test", table.assign(**{c: made[c] for c in made}))
+    assert own_balance(model, trial) == pytest.approx(1.5e-4, rel=1e-6)
+    _, scores = own_balance_scores(model, trial)
+    assert (
+        scores["heading_rmse_deg"]
+        < 1e-6
+        < trial_scores(trial.table, simulate(model, trial))["heading_rmse_deg"]
+    )

@@ -1,6 +1,6 @@
 # The KVLCC2 tank trials (data/external/kvlcc2_hsva) through auvid, outside the default pipeline:
 #   dvc repro vessels/kvlcc2/dvc.yaml
-# 10-18 minutes on 2 cores. Another vessel: copy this folder, list its trials in its params.yaml.
+# 15-30 minutes on 2 cores. Another vessel: copy this folder, list its trials in its params.yaml.
 stages:
   identify:
     wdir: ../..
@@ -14,6 +14,7 @@ stages:
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
       - src/auvid/evaluation/trialfolds.py
+      - src/auvid/evaluation/yawbalance.py
       - src/auvid/evaluation/zigzag.py
       - src/auvid/hpo/qlearning.py
       - src/auvid/hpo/vesselsearch.py
@@ -67,6 +68,7 @@ stages:
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
+      - src/auvid/evaluation/yawbalance.py
       - src/auvid/evaluation/zigzag.py
       - src/auvid/models/base.py
       - src/auvid/models/device.py
@@ -92,6 +94,7 @@ stages:
           - runs
           - read
           - graybox.selection
+          - graybox.balance
     outs:
       - reports/kvlcc2/evaluate:
           cache: false

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from auvid.evaluation.yawbalance import OWN_BALANCE
 from auvid.report.figures import save_figure
 from auvid.report.tables import markdown
 
@@ -18,6 +19,22 @@ FAMILY_STYLE = {  # family: (label, colour, line)
     "hybrid": ("hybrid (LSTM on the gray-box)", "tab:orange", "-"),
     "lstm": ("LSTM (the paper's)", "tab:blue", "--"),
     "dead_reckoning": ("dead reckoning", "tab:green", ":"),
+}
+
+
+CASES = {  # a rudder case of the scores -> what its table shows
+    "measured": "The measured rudder replayed. Overshoots are measured / predicted.",
+    "zigzag rule": "The zigzag rule's rudder. Overshoots are measured / predicted.",
+    OWN_BALANCE: "The measured rudder replayed, each model's yaw acceleration shifted by the "
+    "constant that fits the trial's own heading best (a diagnostic: found on the heading it is "
+    "scored on, it shows what the dynamics are worth apart from the trial's yaw balance, which "
+    "no other trial tells). Overshoots are measured / predicted.",
+}
+
+
+BALANCES = {  # graybox.balance -> the replay the selection scores
+    "own": "each trial's own yaw balance",
+    "fitted": "the mean intercept of the trials the candidate was fitted on",
 }
 
 
@@ -78,7 +95,9 @@ def common_prefix(names: pd.Series) -> str:
 
 
 def selection_table(selection: pd.DataFrame) -> str:
-    """Every gray-box candidate with its mean scores on the trials it was not fitted on."""
+    """Every gray-box candidate with its mean scores on the trials it was not fitted on: the
+    measured rudder replayed with the mean intercept and with each trial's own yaw balance, and
+    the zigzag rule."""
     return markdown(
         pd.DataFrame(
             {
@@ -89,8 +108,9 @@ def selection_table(selection: pd.DataFrame) -> str:
                 "heading RMSE (deg), measured rudder": selection["heading_rmse_deg"].map(
                     "{:.2f}".format
                 ),
+                "own yaw balance": selection["heading_rmse_deg_own_balance"].map("{:.2f}".format),
                 "zigzag rule": selection["heading_rmse_deg_zigzag_rule"].map("{:.2f}".format),
-                "score (deg), their mean": selection["score"].map("{:.2f}".format),
+                "score (deg)": selection["score"].map("{:.2f}".format),
                 "track RMSE (m)": selection["track_rmse_m"].map("{:.2f}".format),
                 "fit (s)": selection["fit_seconds"].map("{:.3f}".format),
                 "chosen as": selection["chosen"].fillna(""),
@@ -137,11 +157,16 @@ def document(
         "",
     ]
     for title, part in (("Test trials", test), ("Validation trial", val)):
-        for rudder in ("measured", "zigzag rule") if len(part) else ():
-            lines += [f"## {title}, {rudder} rudder", "", "Overshoots are measured / predicted."]
+        for rudder in part["rudder"].unique():
+            lines += [f"## {title}, {rudder} rudder", "", CASES[rudder]]
             lines += ["", scores_table(part[part["rudder"] == rudder]), ""]
     lines += [
         "## The gray-box's candidates, scored on trials they were not fitted on",
+        "",
+        "Mean heading RMSE (deg) over the trials each was scored on. The score, the lowest "
+        "kept, is the mean of the zigzag rule's and the measured rudder's, this one with "
+        + BALANCES[details["balance"]]
+        + ".",
         "",
         selection_table(selection),
         "",

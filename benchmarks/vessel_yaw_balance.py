@@ -1,0 +1,92 @@
+"""How much of the gray-box's whole-trial heading error under the measured rudder is the trial's
+own yaw balance: each trial simulated with the intercept it gets (the mean of the trials it was
+fitted on) and with the one constant yaw intercept that fits its own measured heading best (an
+oracle: found on the heading it is scored on, so a diagnostic, not a method).
+
+    python benchmarks/vessel_yaw_balance.py [--params vessels/kvlcc2/params.yaml]
+        [--identified reports/kvlcc2/identify] [--out benchmarks/vessel_yaw_balance.csv]
+
+The gray-box of the chosen settings (IDENTIFIED/models.json) is fitted as vessels/identify.py
+scores it, leaving each `ident` and `val` trial out in turn, and as it is reported: on them all,
+simulating the `test` trials. The oracle shifts only the yaw rate's intercept (rad/s^2), by a
+scan over +-6e-4 then a bounded search. Writes OUT (a row per trial: the shift, the heading RMSE
+and overshoots with either intercept, under the measured rudder and the zigzag rule) and prints
+it with the shifts' spread. A minute on 2 cores.
+"""
+
+import argparse
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy.optimize import minimize_scalar
+
+from auvid.data.runs import Trial, read_trials
+from auvid.evaluation.trialfolds import folds
+from auvid.evaluation.zigzag import simulate_both, trial_scores
+from auvid.models.surface import Graybox, simulate
+from auvid.vesselparams import load_vessel_params
+
+MARKS = ["measured_overshoot_1_deg", "measured_overshoot_2_deg"]
+PREDICTED = ["heading_rmse_deg", "predicted_overshoot_1_deg", "predicted_overshoot_2_deg"]
+
+
+def shifted(model: Graybox, shift: float) -> Graybox:
+    return dataclasses.replace(model, intercept=model.intercept + np.array([0.0, 0.0, shift]))
+
+
+def heading_rmse(model: Graybox, trial: Trial) -> float:
+    with np.errstate(all="ignore"):
+        rmse = trial_scores(trial.table, simulate(model, trial))["heading_rmse_deg"]
+    return rmse if np.isfinite(rmse) else 1e3  # a diverged simulation: the worst
+
+
+def best_shift(model: Graybox, trial: Trial) -> float:
+    """The yaw intercept's shift (rad/s^2) that fits the trial's measured heading best."""
+    grid = np.linspace(-6e-4, 6e-4, 49)
+    start = grid[int(np.argmin([heading_rmse(shifted(model, s), trial) for s in grid]))]
+    bounds = (start - 2.5e-5, start + 2.5e-5)
+    found = minimize_scalar(
+        lambda s: heading_rmse(shifted(model, s), trial), bounds=bounds, method="bounded"
+    )
+    return float(found.x)
+
+
+def scored(model: Graybox, trial: Trial, shift: float, case: str) -> dict:
+    row = {"trial": trial.name, "role": trial.role, "case": case, "shift": shift}
+    for rudder, (_, scores) in simulate_both(shifted(model, shift), trial).items():
+        row |= {f"{key}_{rudder}": scores[key] for key in PREDICTED}
+    return row | {key: scores[key] for key in MARKS}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--params", default="vessels/kvlcc2/params.yaml")
+    parser.add_argument("--identified", default="reports/kvlcc2/identify")
+    parser.add_argument("--out", default="benchmarks/vessel_yaw_balance.csv")
+    args = parser.parse_args()
+    params = load_vessel_params(args.params)
+    trials = read_trials(params)
+    chosen = json.loads((Path(args.identified) / "models.json").read_text())["graybox"]
+    settings = [chosen[k] for k in ("groups", "alpha", "trial_offsets", "sum_steps")]
+    test = [t for t in trials if t.role == "test"]
+    pool = [t for t in trials if t.role in ("ident", "val")]
+    rows = []
+    for fitted_on, scored_on in folds(trials, "leave_one_out") + [(pool, test)]:
+        model = Graybox.fit(fitted_on, *settings)
+        for trial in scored_on:
+            shift = best_shift(model, trial)
+            rows += [scored(model, trial, 0.0, "mean"), scored(model, trial, shift, "oracle")]
+            print(f"{trial.name}: oracle shift {shift:.2e} rad/s^2", flush=True)
+    table = pd.DataFrame(rows)
+    table.to_csv(args.out, index=False)
+    shifts = table[table["case"] == "oracle"]["shift"]
+    print(table.round(2).to_string(index=False))
+    print(f"oracle shifts: sd {shifts.std():.2e}, range {shifts.min():.2e} to {shifts.max():.2e}")
+    print(f"-> {args.out}")
+
+
+if __name__ == "__main__":
+    main()
