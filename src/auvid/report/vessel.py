@@ -145,9 +145,10 @@ def document(
         "",
         f"{identified}; reported on {', '.join(trials['test'])}, which were named "
         "before any model was fitted. Each trial is simulated open-loop over its whole length "
-        "from its first state with the measured propeller, twice: with the measured rudder "
-        "replayed, and under the zigzag rule the trial followed (the rudder reversed when the "
-        "simulated heading reaches the switching angle, as SIMMAN simulates a zigzag).",
+        "from its first state with the measured propeller: with the measured rudder replayed "
+        "(the prediction), under the zigzag rule the trial followed (the rudder reversed when "
+        "the simulated heading reaches the switching angle, as SIMMAN simulates a zigzag) and, "
+        "as a diagnostic, with the measured rudder and the trial's own yaw balance.",
         "",
         f"Lowest mean heading RMSE on the test trials under the measured rudder: "
         f"**{FAMILY_STYLE[best][0]}**. The gray-box is {details['graybox']}; the linear model "
