@@ -53,6 +53,6 @@ lstm:                      # the paper's network on the ship's channels, its con
   epochs: 10               # the epoch with the lowest val MSE is kept
   learning_rate: 0.001
 hybrid:                    # the search's configuration trained on what the gray-box leaves
-  seeds: 3                 # trained from seeds seed, seed + 1, ...; the hybrid is the mean of
+  seeds: 1                 # trained from seeds seed, seed + 1, ...; the hybrid is the mean of
                            # their rates (chosen by leaving each ident and val trial out:
-                           # benchmarks/vessel_ensemble.py)
+                           # benchmarks/vessel_ensemble.py; on this gray-box one training)
