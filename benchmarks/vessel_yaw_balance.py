@@ -15,7 +15,6 @@ it with the shifts' spread. A minute on 2 cores.
 """
 
 import argparse
-import dataclasses
 import json
 from pathlib import Path
 
@@ -25,38 +24,35 @@ from scipy.optimize import minimize_scalar
 
 from auvid.data.runs import Trial, read_trials
 from auvid.evaluation.trialfolds import folds
-from auvid.evaluation.zigzag import simulate_both, trial_scores
-from auvid.models.surface import Graybox, simulate
+from auvid.evaluation.yawbalance import YawShifted, heading_errors
+from auvid.evaluation.zigzag import simulate_both
+from auvid.models.surface import Graybox
 from auvid.vesselparams import load_vessel_params
 
 MARKS = ["measured_overshoot_1_deg", "measured_overshoot_2_deg"]
 PREDICTED = ["heading_rmse_deg", "predicted_overshoot_1_deg", "predicted_overshoot_2_deg"]
 
 
-def shifted(model: Graybox, shift: float) -> Graybox:
-    return dataclasses.replace(model, intercept=model.intercept + np.array([0.0, 0.0, shift]))
-
-
-def heading_rmse(model: Graybox, trial: Trial) -> float:
-    with np.errstate(all="ignore"):
-        rmse = trial_scores(trial.table, simulate(model, trial))["heading_rmse_deg"]
+def heading_rmse(model: Graybox, shift: float, trial: Trial) -> float:
+    errors = heading_errors(YawShifted(model, shift), trial)
+    rmse = np.degrees(np.sqrt(np.mean(errors**2)))
     return rmse if np.isfinite(rmse) else 1e3  # a diverged simulation: the worst
 
 
 def best_shift(model: Graybox, trial: Trial) -> float:
     """The yaw intercept's shift (rad/s^2) that fits the trial's measured heading best."""
     grid = np.linspace(-6e-4, 6e-4, 49)
-    start = grid[int(np.argmin([heading_rmse(shifted(model, s), trial) for s in grid]))]
+    start = grid[int(np.argmin([heading_rmse(model, s, trial) for s in grid]))]
     bounds = (start - 2.5e-5, start + 2.5e-5)
     found = minimize_scalar(
-        lambda s: heading_rmse(shifted(model, s), trial), bounds=bounds, method="bounded"
+        lambda s: heading_rmse(model, s, trial), bounds=bounds, method="bounded"
     )
     return float(found.x)
 
 
 def scored(model: Graybox, trial: Trial, shift: float, case: str) -> dict:
     row = {"trial": trial.name, "role": trial.role, "case": case, "shift": shift}
-    for rudder, (_, scores) in simulate_both(shifted(model, shift), trial).items():
+    for rudder, (_, scores) in simulate_both(YawShifted(model, shift), trial).items():
         row |= {f"{key}_{rudder}": scores[key] for key in PREDICTED}
     return row | {key: scores[key] for key in MARKS}
 

@@ -3,7 +3,8 @@ that, added to a model's, fits the trial's measured heading best under the measu
 
 A nearly course-unstable ship replaying its measured rudder integrates any error of its yaw
 balance into the heading, and that balance differs from run to run by more than any model fitted
-on other runs can know (KVLCC2: a spread of 2e-4 rad/s^2, benchmarks/vessel_yaw_balance.py).
+on other runs can know (KVLCC2: a standard deviation of 2e-4 to 3e-4 rad/s^2 over its trials,
+benchmarks/vessel_yaw_balance.py).
 Scored with its own balance, a simulation shows what the identified dynamics are worth apart from
 that one number; the balance is found on the heading it is scored on, so it is a diagnostic and
 a way to rank candidates, never a prediction."""
@@ -20,7 +21,7 @@ from auvid.physics.kinematics import wrap_angle
 
 PROBE = 1e-4  # rad/s^2: the step of the finite-difference sensitivity
 OWN_BALANCE = "measured, own yaw balance"  # the rudder case of a trial's scores
-LIMIT = 6e-4  # rad/s^2: the largest shift searched, three times the KVLCC2 trials' spread
+LIMIT = 6e-4  # rad/s^2: the largest shift searched, twice the KVLCC2 trials' deviation
 
 
 @dataclass
@@ -49,13 +50,13 @@ def own_balance(model, trial: Trial, iterations: int = 2) -> float:
     """The yaw shift (rad/s^2) minimising the heading's squared error over the trial: Gauss-Newton
     steps on a finite-difference sensitivity (the heading responds to a constant shift almost
     linearly), within +-LIMIT; 0 where the simulation diverges."""
-    shift, errors = 0.0, heading_errors(model, trial)
-    for _ in range(iterations):
+    shift = 0.0
+    for _ in range(iterations):  # the errors after the last step are the caller's to simulate
+        errors = heading_errors(YawShifted(model, shift), trial)
         slope = (heading_errors(YawShifted(model, shift + PROBE), trial) - errors) / PROBE
         if not (np.isfinite(slope).all() and np.isfinite(errors).all()):
             break
         shift = float(np.clip(shift - errors @ slope / (slope @ slope), -LIMIT, LIMIT))
-        errors = heading_errors(YawShifted(model, shift), trial)
     return shift
 
 
