@@ -11,7 +11,8 @@ configuration, IDENTIFIED/lstm.pt) is trained on what it leaves of their rates, 
 stopped on the `val` trial (on the first `ident` trial when the `val` trial is the one held
 out; that trial is then not trained on). The held-out trial, seen by neither, is simulated
 whole by each seed's hybrid and by their mean (`Ensemble`), with the measured rudder and under
-the zigzag rule, and replayed once more with the trial's own yaw balance. Writes OUT (a row
+the zigzag rule, and replayed once more with the trial's yaw balance that `graybox.balance`
+names (evaluation/yawbalance.py). Writes OUT (a row
 per fold, model and rudder case, appended as each fold finishes: an interrupted run resumes at
 the next fold) and prints each model's mean score as identify scores a gray-box candidate (the
 mean heading RMSE under the zigzag rule and the measured rudder, this one with the yaw balance
@@ -25,7 +26,7 @@ import pandas as pd
 import torch
 
 from auvid.data.runs import read_trials
-from auvid.evaluation.yawbalance import OWN_BALANCE, own_balance_scores
+from auvid.evaluation.yawbalance import CASES, balanced_scores
 from auvid.evaluation.zigzag import simulate_both
 from auvid.models.surface import Ensemble, Graybox, Lstm
 from auvid.vesselparams import load_vessel_params
@@ -39,6 +40,7 @@ def main() -> None:
     parser.add_argument("--out", default="benchmarks/vessel_ensemble.csv")
     args = parser.parse_args()
     params, identified, out = load_vessel_params(args.params), Path(args.identified), Path(args.out)
+    balance = params.graybox.balance
     trials = read_trials(params, roles=("ident", "val"))
     pool = [t for t in trials if t.role == "ident"] + [t for t in trials if t.role == "val"]
     selection = pd.read_csv(identified / "selection.csv")
@@ -63,7 +65,9 @@ def main() -> None:
         models = members | {f"mean of {len(members)} seeds": Ensemble(list(members.values()))}
         rows = []
         for name, model in models.items():
-            cases = simulate_both(model, held) | {OWN_BALANCE: own_balance_scores(model, held)}
+            cases = simulate_both(model, held)
+            if balance in CASES:
+                cases[CASES[balance]] = balanced_scores(model, held, balance)
             for rudder, (_, scores) in cases.items():
                 rows.append({"held_out": held.name, "stopped_on": stop.name, "model": name})
                 rows[-1] |= {"rudder": rudder, "heading_rmse_deg": scores["heading_rmse_deg"]}
@@ -71,7 +75,7 @@ def main() -> None:
         pd.DataFrame(rows).to_csv(out, mode="a", header=not out.exists(), index=False)
         print(pd.DataFrame(rows).round(2).to_string(index=False), flush=True)
     table = pd.read_csv(out)
-    replay = OWN_BALANCE if params.graybox.balance == "own" else "measured"
+    replay = CASES.get(balance, "measured")
     table = table[table["rudder"].isin([replay, "zigzag rule"])]
     per_fold = table.groupby(["model", "held_out"])["heading_rmse_deg"].mean()
     print(per_fold.groupby("model").mean().round(2).rename("score (deg)").to_string())

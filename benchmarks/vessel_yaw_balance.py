@@ -1,7 +1,8 @@
 """How much of the gray-box's whole-trial heading error under the measured rudder is the trial's
 own yaw balance: each trial simulated with the intercept it gets (the mean of the trials it was
-fitted on) and with the one constant yaw intercept that fits its own measured heading best (an
-oracle: found on the heading it is scored on, so a diagnostic, not a method).
+fitted on), with the one constant yaw intercept that fits its own measured heading best (an
+oracle: found on the heading it is scored on, so a diagnostic, not a method), and with the one
+found from its rudder's reversals (`yaw_balance(..., "reversals")`, a prediction).
 
     python benchmarks/vessel_yaw_balance.py [--params vessels/kvlcc2/params.yaml]
         [--identified reports/kvlcc2/identify] [--out benchmarks/vessel_yaw_balance.csv]
@@ -9,8 +10,8 @@ oracle: found on the heading it is scored on, so a diagnostic, not a method).
 The gray-box of the chosen settings (IDENTIFIED/models.json) is fitted as vessels/identify.py
 scores it, leaving each `ident` and `val` trial out in turn, and as it is reported: on them all,
 simulating the `test` trials. The oracle shifts only the yaw rate's intercept (rad/s^2), by a
-scan over +-6e-4 then a bounded search. Writes OUT (a row per trial: the shift, the heading RMSE
-and overshoots with either intercept, under the measured rudder and the zigzag rule) and prints
+scan over +-6e-4 then a bounded search. Writes OUT (a row per trial and intercept: the shift, the
+heading RMSE and overshoots, under the measured rudder and the zigzag rule) and prints
 it with the shifts' spread. A minute on 2 cores.
 """
 
@@ -24,7 +25,7 @@ from scipy.optimize import minimize_scalar
 
 from auvid.data.runs import Trial, read_trials
 from auvid.evaluation.trialfolds import folds
-from auvid.evaluation.yawbalance import YawShifted, heading_errors
+from auvid.evaluation.yawbalance import YawShifted, heading_errors, yaw_balance
 from auvid.evaluation.zigzag import simulate_both
 from auvid.models.surface import Graybox
 from auvid.vesselparams import load_vessel_params
@@ -74,8 +75,12 @@ def main() -> None:
         model = Graybox.fit(fitted_on, *settings)
         for trial in scored_on:
             shift = best_shift(model, trial)
+            reversal = yaw_balance(model, trial, "reversals")
             rows += [scored(model, trial, 0.0, "mean"), scored(model, trial, shift, "oracle")]
-            print(f"{trial.name}: oracle shift {shift:.2e} rad/s^2", flush=True)
+            rows += [scored(model, trial, reversal, "reversals")]
+            print(
+                f"{trial.name}: shift {shift:.2e} (oracle), {reversal:.2e} (reversals)", flush=True
+            )
     table = pd.DataFrame(rows)
     table.to_csv(args.out, index=False)
     shifts = table[table["case"] == "oracle"]["shift"]

@@ -6,9 +6,10 @@ selection.csv, details.json). Each trial is simulated open-loop from its first s
 measured propeller by the gray-box, the linear model, the hybrid (the LSTM on the gray-box), the
 paper's LSTM and dead reckoning, twice: with the measured rudder replayed, and under the zigzag
 rule the trial followed (the rudder reversed when the simulated heading reaches the switching
-angle, as SIMMAN simulates a zigzag). Each but dead reckoning is replayed once more with the
-trial's own yaw balance (fitted on its heading, evaluation/yawbalance.py: the dynamics apart from
-the one number no other trial tells). Writes OUT_DIR: scores.csv (per trial, rudder case and
+angle, as SIMMAN simulates a zigzag). Each but dead reckoning replays the measured rudder twice
+more with the trial's yaw balance (evaluation/yawbalance.py): found from the rudder's reversals
+(a prediction) and fitted on the heading (a diagnostic: the dynamics apart from the one number no
+other trial tells). Writes OUT_DIR: scores.csv (per trial, rudder case and
 family: heading, yaw-rate, track and surge RMSE, the first two overshoot angles and switch times
 measured and predicted), metrics.json (each family's mean over the test trials), a figure per
 trial (<trial>.png) and REPORT.md.
@@ -22,11 +23,11 @@ import torch
 
 from auvid.data.runs import read_trials
 from auvid.errors import stage_cli
-from auvid.evaluation.yawbalance import OWN_BALANCE, own_balance_scores
+from auvid.evaluation.yawbalance import CASES, balanced_scores
 from auvid.evaluation.zigzag import simulate_both
 from auvid.models.surface import DeadReckoning, Ensemble, Graybox
 from auvid.outputs import staged_dir, write_json
-from auvid.report.vessel import document, trial_figure
+from auvid.report.vessel import PANELS, document, trial_figure
 from auvid.vesselparams import load_vessel_params
 
 
@@ -47,23 +48,21 @@ def main(params_path: str, identify_dir: str, out_dir: str) -> None:
     # a leave-one-out selection fitted the chosen models on the val trials too
     roles = ("val", "test") if params.graybox.selection == "val" else ("test",)
     for trial in read_trials(params, roles=roles):
-        traces[trial.name] = {"measured": {"measured": trial.table}, "zigzag rule": {}}
+        traces[trial.name] = {case: {} for case in PANELS} | {"measured": {"measured": trial.table}}
         for family, model in families.items():
-            for rudder, (simulated, scores) in simulate_both(model, trial).items():
-                traces[trial.name][rudder][family] = simulated
+            cases = simulate_both(model, trial)
+            if family != "dead_reckoning":  # no dynamics for a yaw balance to shift
+                cases |= {CASES[b]: balanced_scores(model, trial, b) for b in CASES}
+            for rudder, (simulated, scores) in cases.items():
+                if rudder in traces[trial.name]:
+                    traces[trial.name][rudder][family] = simulated
                 rows.append({"trial": trial.name, "role": trial.role, "rudder": rudder})
-                rows[-1] |= {"family": family} | scores
-            if family != "dead_reckoning":  # no dynamics to judge apart from the balance
-                _, scores = own_balance_scores(model, trial)
-                rows.append({"trial": trial.name, "role": trial.role, "rudder": OWN_BALANCE})
                 rows[-1] |= {"family": family} | scores
         print(f"evaluate: {trial.name} simulated by {len(families)} families")
     scores = pd.DataFrame(rows)
     test = scores[scores["role"] == "test"]
-    metrics, suffix = (
-        {},
-        {"measured": "", "zigzag rule": "_zigzag_rule", OWN_BALANCE: "_own_balance"},
-    )
+    metrics, suffix = {}, {"measured": "", "zigzag rule": "_zigzag_rule"}
+    suffix |= {case: f"_{balance}_balance" for balance, case in CASES.items()}
     for (rudder, family), group in test.groupby(["rudder", "family"], sort=False):
         metrics[f"{family}{suffix[rudder]}_heading_rmse_deg"] = float(
             group["heading_rmse_deg"].mean()

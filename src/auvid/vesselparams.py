@@ -35,8 +35,9 @@ class Graybox(Section):
     sum_steps: Annotated[list[Annotated[int, Field(ge=1)]], Field(min_length=1)]  # K rows
     selection: Literal["val", "leave_one_out"]  # on the val trials, or on every ident and val
     # trial left out in turn (the model then fitted on them all)
-    balance: Literal["own", "fitted"]  # the yaw balance a measured-rudder replay is scored with:
-    # the scored trial's own (evaluation/yawbalance.py), or the fitted trials' (their mean)
+    balance: Literal["reversals", "own", "fitted"]  # the yaw balance a measured-rudder replay is
+    # scored with: the scored trial's, from its rudder's reversals or its heading
+    # (evaluation/yawbalance.py), or the fitted trials' (their mean)
 
 
 Values = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=1)]

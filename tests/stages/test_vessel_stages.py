@@ -46,7 +46,7 @@ def vessel_folder(folder) -> None:
     raw["runs"] = [{"path": short_copy(n, ship), "role": r} for n, r in TRIALS.items()]
     raw["graybox"] = {"terms": [["linear", "second"]], "ridge_alpha": [1e-6]}
     raw["graybox"] |= {"trial_offsets": [False, True], "sum_steps": [1, 20]}
-    raw["graybox"] |= {"selection": "leave_one_out", "balance": "own"}
+    raw["graybox"] |= {"selection": "leave_one_out", "balance": "reversals"}
     space = {"n_n1": [8], "n_n2": [8], "batch_size": [64], "time_step": [3, 5]}
     raw["lstm"] = {"space": space, "max_trainings": 2, "epochs": 1, "learning_rate": 0.001}
     raw["hybrid"] = {"seeds": 2}
@@ -98,10 +98,10 @@ def scored_the_held_out_trials(vessel, selection: str) -> None:
     assert details["trials"]["test"] == ["HSVA_CPMC_KVLCC2_Z_15_05"]
     metrics = json.loads((vessel / "out/evaluate/metrics.json").read_text())
     families = ("graybox", "linear", "hybrid", "lstm", "dead_reckoning")
-    rules = ("", "_zigzag_rule", "_own_balance")
-    assert set(metrics) == {f"{f}{rule}_heading_rmse_deg" for f in families for rule in rules} - {
-        "dead_reckoning_own_balance_heading_rmse_deg"
-    }
+    rules = ("", "_zigzag_rule", "_own_balance", "_reversals_balance")
+    balanced = {f"dead_reckoning_{b}_balance_heading_rmse_deg" for b in ("own", "reversals")}
+    expected = {f"{f}{rule}_heading_rmse_deg" for f in families for rule in rules}
+    assert set(metrics) == expected - balanced
     report = (vessel / "out/evaluate/REPORT.md").read_text()
     assert "reported on HSVA_CPMC_KVLCC2_Z_15_05" in report
     assert (vessel / "out/evaluate/HSVA_CPMC_KVLCC2_Z_15_05.png").stat().st_size > 10_000

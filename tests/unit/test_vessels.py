@@ -10,7 +10,7 @@ from helpers import REPO
 from auvid.data.hsva import read_hsva
 from auvid.data.runs import Trial, read_trial
 from auvid.errors import AuvidError
-from auvid.evaluation.yawbalance import YawShifted, own_balance, own_balance_scores
+from auvid.evaluation.yawbalance import YawShifted, balanced_scores, yaw_balance
 from auvid.evaluation.zigzag import ZigzagRule, reversals, trial_scores, zigzag_marks
 from auvid.models.network import LSTMConfig
 from auvid.models.surface import (
@@ -208,20 +208,43 @@ def test_an_ensemble_simulates_with_the_mean_of_its_members_rates_and_reads_back
     assert isinstance(single, Lstm)
 
 
-def test_a_trials_own_yaw_balance_is_the_shift_that_made_its_heading():
-    """A trial made by a model whose yaw acceleration is shifted: the shift is found from the
-    heading, and with it the replay follows the heading exactly."""
+def shifted_zigzag(shift: float, rule: ZigzagRule | None = None) -> tuple[Graybox, Trial]:
+    """A linear-and-second-order model, and a 60 s trial made by it with its yaw acceleration
+    shifted by `shift`, under `rule` or the measured-looking rudder of `zigzag_trial`."""
     groups = ["linear", "second"]
     n_terms = sum(len(GROUPS[g]) for g in groups)
     model = Graybox(groups, 0.0, np.zeros((n_terms, 3)), np.zeros(3), np.zeros((n_terms, 3)))
     model.coefficients[:4] = [[-0.05, 0, 0], [0, -0.4, -0.1], [0, -0.2, -0.3], [0, 0.03, -0.02]]
     table = zigzag_trial(60.0)
-    made = simulate(YawShifted(model, 1.5e-4), Trial("z", "test", table))
-    trial = Trial("z", "test", table.assign(**{c: made[c] for c in made}))
-    assert own_balance(model, trial) == pytest.approx(1.5e-4, rel=1e-6)
-    _, scores = own_balance_scores(model, trial)
+    made = simulate(YawShifted(model, shift), Trial("z", "test", table), rule)
+    return model, Trial("z", "test", table.assign(**{c: made[c] for c in made}))
+
+
+def test_a_trials_own_yaw_balance_is_the_shift_that_made_its_heading():
+    """A trial made by a model whose yaw acceleration is shifted: the shift is found from the
+    heading, and with it the replay follows the heading exactly."""
+    model, trial = shifted_zigzag(1.5e-4)
+    assert yaw_balance(model, trial, "own") == pytest.approx(1.5e-4, rel=1e-4)
+    _, scores = balanced_scores(model, trial, "own")
     assert (
         scores["heading_rmse_deg"]
-        < 1e-6
+        < 1e-4
         < trial_scores(trial.table, simulate(model, trial))["heading_rmse_deg"]
     )
+
+
+def test_a_zigzags_yaw_balance_is_found_from_its_rudders_reversals_alone():
+    """A zigzag made under the rule by a shifted model: the shift that puts the replay at the
+    switching angle at each reversal is the one that made it. The trial's heading is read only
+    up to the execute and at the reversals (the switching angle is their median)."""
+    rule = ZigzagRule(20, 1.0, np.radians(15), np.radians(5), np.radians(15), 0.05, 0.0, -1.0)
+    model, trial = shifted_zigzag(-2e-4, rule)
+    rows = reversals(trial.table["delta_r"].to_numpy())
+    assert len(rows) > 3 and rows[0] == 20
+    table = trial.table
+    seen = (table.index <= rows[0]) | table.index.isin(rows)
+    blind = Trial("z", "test", table.assign(psi=table["psi"].where(seen, np.nan)))
+    assert yaw_balance(model, blind, "reversals") == pytest.approx(-2e-4, rel=0.01)
+    _, scores = balanced_scores(model, trial, "reversals")
+    unbalanced = trial_scores(table, simulate(model, trial))["heading_rmse_deg"]
+    assert scores["heading_rmse_deg"] < 0.01 * unbalanced

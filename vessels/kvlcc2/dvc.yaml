@@ -1,6 +1,7 @@
 # The KVLCC2 tank trials (data/external/kvlcc2_hsva) through auvid, outside the default pipeline:
 #   dvc repro vessels/kvlcc2/dvc.yaml
-# 10-20 minutes on 2 cores. Another vessel: copy this folder, list its trials in its params.yaml.
+# About 20 minutes on 2 cores (up to 40 on a slower machine). Another vessel: copy this folder,
+# list its trials in its params.yaml.
 stages:
   identify:
     wdir: ../..

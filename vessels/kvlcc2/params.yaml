@@ -37,10 +37,11 @@ graybox:                   # the manoeuvring model from the equations of motion 
                            # simulated by the candidate fitted on the others; the chosen one is
                            # then fitted on them all): 7 trials' yaw balances judge the
                            # intercepts, not one
-  balance: own             # the yaw balance a replay of the measured rudder is scored with: own
-                           # (the scored trial's, fitted on its heading: its dynamics judged apart
-                           # from the one number no other trial tells, benchmarks/
-                           # vessel_yaw_balance.py) | fitted (the mean of the fitted trials')
+  balance: reversals       # the yaw balance a replay of the measured rudder is scored with:
+                           # reversals (the scored trial's, from its rudder log: the shift that
+                           # puts the replay's heading at the switching angle at each reversal)
+                           # | own (the scored trial's, fitted on its heading: a diagnostic) |
+                           # fitted (the mean of the fitted trials'); docs/vessels.md
 lstm:                      # the paper's network on the ship's channels, its configuration found
                            # by the paper's Q-learning search (params.yaml `search` settings)
   space:                   # the grid it moves through (N_n1, N_n2, N_b, N_ts)

@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 
 from auvid.data.runs import Trial
-from auvid.evaluation.yawbalance import own_balance_scores
+from auvid.evaluation.yawbalance import balanced_scores
 from auvid.evaluation.zigzag import simulate_both
 from auvid.models.surface import Graybox
 
@@ -25,25 +25,25 @@ def fold_scores(
     trials: list[Trial], candidate: tuple, selection: str, balance: str
 ) -> dict[str, float]:
     """A candidate's mean heading RMSE over the trials its folds score: under the measured rudder
-    with the yaw balance of the trials it was fitted on (`fitted`) and with each scored trial's
-    own (`own`, `own_balance_scores`), and under the zigzag rule; and the track RMSE. `score`,
-    what is minimised, is the mean of the zigzag rule's and the measured rudder's, this one with
-    the `balance` asked for: the replayed rudder leaves a nearly course-unstable ship's heading at
-    the mercy of a yaw balance no other trial tells, and `own` judges the dynamics apart from it.
-    A diverged simulation scores inf."""
-    scores = []
+    with the yaw balance of the trials it was fitted on, and, unless `balance` is `fitted`, with
+    each scored trial's own balance of that kind (`own` or `reversals`, `balanced_scores`); under
+    the zigzag rule; and the track RMSE. `score`, what is minimised, is the mean of the zigzag
+    rule's and the measured rudder's with the `balance` asked for: the replayed rudder leaves a
+    nearly course-unstable ship's heading at the mercy of a yaw balance no other trial tells. A
+    diverged simulation scores inf."""
+    scores, column = [], "heading_rmse_deg" + ("" if balance == "fitted" else f"_{balance}_balance")
     for fitted_on, scored_on in folds(trials, selection):
         model = Graybox.fit(fitted_on, *candidate)
         for trial in scored_on:
             with np.errstate(all="ignore"):
                 (_, replay), (_, ruled) = simulate_both(model, trial).values()
-                own = own_balance_scores(model, trial)[1]
+                balanced = (
+                    replay if balance == "fitted" else balanced_scores(model, trial, balance)[1]
+                )
             scores.append(
-                {"heading_rmse_deg": replay["heading_rmse_deg"]}
-                | {"heading_rmse_deg_own_balance": own["heading_rmse_deg"]}
+                {key: replay[key] for key in ("heading_rmse_deg", "track_rmse_m")}
+                | {column: balanced["heading_rmse_deg"]}
                 | {"heading_rmse_deg_zigzag_rule": ruled["heading_rmse_deg"]}
-                | {"track_rmse_m": replay["track_rmse_m"]}
             )
     means = pd.DataFrame(scores).mean().fillna(np.inf)
-    replayed = means[f"heading_rmse_deg{'_own_balance' if balance == 'own' else ''}"]
-    return means.to_dict() | {"score": (replayed + means["heading_rmse_deg_zigzag_rule"]) / 2}
+    return means.to_dict() | {"score": (means[column] + means["heading_rmse_deg_zigzag_rule"]) / 2}

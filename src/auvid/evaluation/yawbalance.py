@@ -1,27 +1,36 @@
-"""A trial's own yaw balance (docs/vessels.md "The yaw balance"): the constant yaw acceleration
-that, added to a model's, fits the trial's measured heading best under the measured rudder.
+"""A trial's yaw balance (docs/vessels.md "The yaw balance"): the constant yaw acceleration that,
+added to a model's, makes its replay of the measured rudder fit the trial best.
 
 A nearly course-unstable ship replaying its measured rudder integrates any error of its yaw
 balance into the heading, and that balance differs from run to run by more than any model fitted
-on other runs can know (KVLCC2: a standard deviation of 2e-4 to 3e-4 rad/s^2 over its trials,
-benchmarks/vessel_yaw_balance.py).
-Scored with its own balance, a simulation shows what the identified dynamics are worth apart from
-that one number; the balance is found on the heading it is scored on, so it is a diagnostic and
-a way to rank candidates, never a prediction."""
+on other runs can know (KVLCC2: a standard deviation of 3e-4 rad/s^2 over its trials,
+benchmarks/vessel_yaw_balance.py). Two ways to find a trial's:
+- `own`: the shift that fits the trial's measured heading best. Found on the heading it is then
+  scored on, it is a diagnostic and a way to rank candidates, never a prediction;
+- `reversals`: the shift whose replay is at the zigzag's switching heading at each of the rudder's
+  reversals. A zigzag reverses its rudder when the heading reaches the switching angle, so the
+  rudder log itself says where the heading was at those instants; the switching angle is the
+  zigzag rule's (`ZigzagRule.of`). Only the rudder and that one angle are used: a prediction.
+"""
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
+from scipy.optimize import least_squares
 
 from auvid.data.runs import Trial
-from auvid.evaluation.zigzag import trial_scores
+from auvid.evaluation.zigzag import ZigzagRule, reversals, trial_scores
 from auvid.models.surface import simulate
 from auvid.physics.kinematics import wrap_angle
 
-PROBE = 1e-4  # rad/s^2: the step of the finite-difference sensitivity
-OWN_BALANCE = "measured, own yaw balance"  # the rudder case of a trial's scores
-LIMIT = 6e-4  # rad/s^2: the largest shift searched, twice the KVLCC2 trials' deviation
+LIMIT = 1e-3  # rad/s^2: the largest shift searched, three times the KVLCC2 folds' deviation
+REPLAYS = 20  # the most replays a search makes (KVLCC2's gray-box: 7-12)
+CASES = {  # a balance -> the rudder case of a trial's scores
+    "own": "measured, own yaw balance",
+    "reversals": "measured, balance from the reversals",
+}
 
 
 @dataclass
@@ -39,31 +48,69 @@ class YawShifted:
         return self.model.rates(window) + np.array([0.0, 0.0, self.shift])
 
 
+def replayed_heading(model, trial: Trial) -> np.ndarray:
+    """The heading (rad) of `model` replaying the measured rudder, on the trial's rows from the
+    model's first (`history` - 1)."""
+    with np.errstate(all="ignore"):
+        return simulate(model, trial)["psi"].to_numpy()
+
+
 def heading_errors(model, trial: Trial) -> np.ndarray:
     """Simulated minus measured heading (rad) over the trial, under the measured rudder."""
-    with np.errstate(all="ignore"):
-        simulated = simulate(model, trial)["psi"].to_numpy()
-    return wrap_angle(simulated - trial.table["psi"].to_numpy()[model.history - 1 :])
+    measured = trial.table["psi"].to_numpy()[model.history - 1 :]
+    return wrap_angle(replayed_heading(model, trial) - measured)
 
 
-def own_balance(model, trial: Trial, iterations: int = 2) -> float:
-    """The yaw shift (rad/s^2) minimising the heading's squared error over the trial: Gauss-Newton
-    steps on a finite-difference sensitivity (the heading responds to a constant shift almost
-    linearly), within +-LIMIT; 0 where the simulation diverges."""
-    shift = 0.0
-    for _ in range(iterations):  # the errors after the last step are the caller's to simulate
-        errors = heading_errors(YawShifted(model, shift), trial)
-        slope = (heading_errors(YawShifted(model, shift + PROBE), trial) - errors) / PROBE
-        if not (np.isfinite(slope).all() and np.isfinite(errors).all()):
-            break
-        shift = float(np.clip(shift - errors @ slope / (slope @ slope), -LIMIT, LIMIT))
-    return shift
+def switch_rows(model, trial: Trial) -> np.ndarray:
+    """The rows of the rudder's reversals after the execute that `model`'s replay covers."""
+    rows = reversals(trial.table["delta_r"].to_numpy())[1:]
+    return rows[rows >= model.history - 1]
 
 
-def own_balance_scores(model, trial: Trial) -> tuple[pd.DataFrame, dict]:
-    """The trial replayed under the measured rudder by `model` with its own yaw balance, and its
-    `trial_scores` with the shift (`yaw_shift`, rad/s^2)."""
-    shifted = YawShifted(model, own_balance(model, trial))
+def reversal_errors(model, trial: Trial) -> np.ndarray:
+    """The replay's heading change from the course at each reversal of the rudder after the
+    execute, minus the switching angle the zigzag rule reversed at (rad)."""
+    rule, rows = ZigzagRule.of(trial.table), switch_rows(model, trial)
+    turns = rule.response * rule.side * (-1.0) ** np.arange(len(rows))
+    change = wrap_angle(replayed_heading(model, trial)[rows - model.history + 1] - rule.psi0)
+    return change - turns * rule.switch
+
+
+ERRORS: dict[str, Callable[[object, Trial], np.ndarray]] = {
+    "own": heading_errors,
+    "reversals": reversal_errors,
+}
+
+
+def yaw_balance(model, trial: Trial, balance: str) -> float:
+    """The yaw shift (rad/s^2) within +-LIMIT minimising the squared `ERRORS[balance]` of the
+    trial: a bounded least-squares search (scipy, trust region), which also finds the balance of
+    a replay that diverges without it; a diverged replay's errors count as 10 rad, and a replay
+    that keeps diverging gets the best of `REPLAYS` tries. 0 where there is nothing to fit (a
+    trial without a reversal after its execute)."""
+
+    def errors(shift: np.ndarray) -> np.ndarray:
+        found = ERRORS[balance](YawShifted(model, float(shift[0])), trial)
+        return np.where(np.isfinite(found), found, 10.0)
+
+    if balance == "reversals" and not len(switch_rows(model, trial)):
+        return 0.0
+    solution = least_squares(
+        errors,
+        [0.0],
+        bounds=([-LIMIT], [LIMIT]),
+        x_scale=[1e-4],
+        diff_step=[1e-5],
+        xtol=1e-4,
+        max_nfev=REPLAYS,
+    )
+    return float(solution.x[0])
+
+
+def balanced_scores(model, trial: Trial, balance: str) -> tuple[pd.DataFrame, dict]:
+    """The trial replayed under the measured rudder by `model` with the trial's yaw balance
+    (`own` or `reversals`), and its `trial_scores` with the shift (`yaw_shift`, rad/s^2)."""
+    shifted = YawShifted(model, yaw_balance(model, trial, balance))
     with np.errstate(all="ignore"):
         simulated = simulate(shifted, trial)
     return simulated, trial_scores(trial.table, simulated) | {"yaw_shift": shifted.shift}

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvid.evaluation.yawbalance import OWN_BALANCE
+from auvid.evaluation.yawbalance import CASES as BALANCED
 from auvid.report.figures import save_figure
 from auvid.report.tables import markdown
 
@@ -23,43 +23,54 @@ FAMILY_STYLE = {  # family: (label, colour, line)
 
 
 CASES = {  # a rudder case of the scores -> what its table shows
-    "measured": "The measured rudder replayed. Overshoots are measured / predicted.",
+    "measured": "The measured rudder replayed, with the mean yaw balance of the trials the model "
+    "was fitted on. Overshoots are measured / predicted.",
     "zigzag rule": "The zigzag rule's rudder. Overshoots are measured / predicted.",
-    OWN_BALANCE: "The measured rudder replayed, each model's yaw acceleration shifted by the "
+    BALANCED["reversals"]: "The measured rudder replayed, each model's yaw acceleration shifted "
+    "by the constant that puts its heading at the switching angle at each of the rudder's "
+    "reversals (the trial's yaw balance, from its rudder log and the zigzag rule's switching "
+    "angle: a prediction). Overshoots are measured / predicted.",
+    BALANCED["own"]: "The measured rudder replayed, each model's yaw acceleration shifted by the "
     "constant that fits the trial's own heading best (a diagnostic: found on the heading it is "
     "scored on, it shows what the dynamics are worth apart from the trial's yaw balance, which "
     "no other trial tells). Overshoots are measured / predicted.",
 }
-
-
+PANELS = {  # the rudder cases a trial's figure draws -> their titles
+    "measured": "measured rudder, mean balance",
+    BALANCED["reversals"]: "measured rudder, balance from the reversals",
+    "zigzag rule": "zigzag rule",
+}
 BALANCES = {  # graybox.balance -> the replay the selection scores
+    "reversals": "each trial's yaw balance from its rudder's reversals",
     "own": "each trial's own yaw balance",
     "fitted": "the mean intercept of the trials the candidate was fitted on",
 }
 
 
 def trial_figure(path: Path, name: str, traces: dict[str, dict[str, pd.DataFrame]]) -> None:
-    """Heading (deg) against time under the measured rudder and under the zigzag rule, and the
-    track (x against y) under the measured rudder, of one trial: `traces[rudder][family]`."""
+    """Heading (deg) against time under each of `PANELS`, and the track (x against y) under the
+    measured rudder, of one trial: `traces[rudder][family]`."""
     measured = traces["measured"]["measured"]
 
     def draw(fig):
-        replay, rule, track = (fig.add_subplot(1, 3, i) for i in (1, 2, 3))
-        for axes, rudder in ((replay, "measured"), (rule, "zigzag rule")):
+        *panels, track = (
+            fig.add_subplot(1, len(PANELS) + 1, i + 1) for i in range(len(PANELS) + 1)
+        )
+        for axes, (rudder, title) in zip(panels, PANELS.items(), strict=True):
             for family, trace in ({"measured": measured} | traces[rudder]).items():
                 label, colour, line = FAMILY_STYLE[family]
                 style = {"color": colour, "linestyle": line, "label": label, "linewidth": 1.1}
                 axes.plot(trace["t"], np.degrees(trace["psi"]), **style)
                 if rudder == "measured":
                     track.plot(trace["y"], trace["x"], **style)
-            axes.set(xlabel="t (s)", ylabel="heading (deg)", title=f"{rudder} rudder")
+            axes.set(xlabel="t (s)", ylabel="heading (deg)", title=title)
             axes.set_ylim(*heading_limits(measured))
         track.set(xlabel="y (m)", ylabel="x (m)", title="track (measured rudder)")
         track.set_aspect("equal", adjustable="datalim")
-        replay.legend(fontsize=7)
+        panels[0].legend(fontsize=7)
         fig.suptitle(name)
 
-    save_figure(path, draw, size=(13.0, 4.2))
+    save_figure(path, draw, size=(17.0, 4.2))
 
 
 def heading_limits(measured: pd.DataFrame) -> tuple[float, float]:
@@ -94,10 +105,15 @@ def common_prefix(names: pd.Series) -> str:
     return prefix[: prefix.rfind("_") + 1]
 
 
-def selection_table(selection: pd.DataFrame) -> str:
+def selection_table(selection: pd.DataFrame, balance: str) -> str:
     """Every gray-box candidate with its mean scores on the trials it was not fitted on: the
-    measured rudder replayed with the mean intercept and with each trial's own yaw balance, and
-    the zigzag rule."""
+    measured rudder replayed with the mean intercept and, unless `balance` is `fitted`, with
+    each trial's yaw balance of that kind, and the zigzag rule."""
+    balanced = f"heading_rmse_deg_{balance}_balance"
+    rmse = {"heading RMSE (deg), measured rudder": selection["heading_rmse_deg"]}
+    if balance != "fitted":
+        rmse[BALANCED[balance].removeprefix("measured, ")] = selection[balanced]
+    rmse["zigzag rule"] = selection["heading_rmse_deg_zigzag_rule"]
     return markdown(
         pd.DataFrame(
             {
@@ -105,11 +121,9 @@ def selection_table(selection: pd.DataFrame) -> str:
                 "ridge penalty": selection["ridge_alpha"].map("{:g}".format),
                 "offset per trial": selection["trial_offsets"].map({True: "yes", False: "no"}),
                 "K": selection["sum_steps"],
-                "heading RMSE (deg), measured rudder": selection["heading_rmse_deg"].map(
-                    "{:.2f}".format
-                ),
-                "own yaw balance": selection["heading_rmse_deg_own_balance"].map("{:.2f}".format),
-                "zigzag rule": selection["heading_rmse_deg_zigzag_rule"].map("{:.2f}".format),
+            }
+            | {name: column.map("{:.2f}".format) for name, column in rmse.items()}
+            | {
                 "score (deg)": selection["score"].map("{:.2f}".format),
                 "track RMSE (m)": selection["track_rmse_m"].map("{:.2f}".format),
                 "fit (s)": selection["fit_seconds"].map("{:.3f}".format),
@@ -130,8 +144,8 @@ def document(
     """REPORT.md of the vessel."""
     trials = details["trials"]
     test, val = scores[scores["role"] == "test"], scores[scores["role"] == "val"]
-    replay = test[test["rudder"] == "measured"]
-    best = replay.groupby("family")["heading_rmse_deg"].mean().idxmin()
+    means = test.groupby(["rudder", "family"])["heading_rmse_deg"].mean()
+    best = {rudder: FAMILY_STYLE[means[rudder].idxmin()][0] for rudder in PANELS}
     ident, chooser = ", ".join(trials["ident"]), ", ".join(trials["val"])
     identified = (
         f"Identified on {ident}; every setting chosen on {chooser}"
@@ -145,13 +159,16 @@ def document(
         "",
         f"{identified}; reported on {', '.join(trials['test'])}, which were named "
         "before any model was fitted. Each trial is simulated open-loop over its whole length "
-        "from its first state with the measured propeller: with the measured rudder replayed "
-        "(the prediction), under the zigzag rule the trial followed (the rudder reversed when "
-        "the simulated heading reaches the switching angle, as SIMMAN simulates a zigzag) and, "
-        "as a diagnostic, with the measured rudder and the trial's own yaw balance.",
+        "from its first state with the measured propeller: with the measured rudder replayed, "
+        "with the mean yaw balance of the trials the model was fitted on and with the trial's "
+        "own from its rudder's reversals (predictions both), under the zigzag rule the trial "
+        "followed (the rudder reversed when the simulated heading reaches the switching angle, "
+        "as SIMMAN simulates a zigzag) and, as a diagnostic, with the measured rudder and the "
+        "yaw balance fitted on the trial's heading.",
         "",
-        f"Lowest mean heading RMSE on the test trials under the measured rudder: "
-        f"**{FAMILY_STYLE[best][0]}**. The gray-box is {details['graybox']}; the linear model "
+        "Lowest mean heading RMSE on the test trials: "
+        + "; ".join(f"{PANELS[rudder]}, **{family}**" for rudder, family in best.items())
+        + f". The gray-box is {details['graybox']}; the linear model "
         f"{details['linear']}; the hybrid the {details['hybrid']}; the paper's network the "
         f"{details['lstm']}, found by the Q-learning search on the val trials' one-step MSE "
         f"(lstm_search.csv) in {details['lstm_seconds']:.0f} s.",
@@ -169,7 +186,7 @@ def document(
         + BALANCES[details["balance"]]
         + ".",
         "",
-        selection_table(selection),
+        selection_table(selection, details["balance"]),
         "",
         "## Figures",
         "",
