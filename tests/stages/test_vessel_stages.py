@@ -104,6 +104,7 @@ def scored_the_held_out_trials(vessel, selection: str) -> None:
     assert set(metrics) == expected - balanced
     report = (vessel / "out/evaluate/REPORT.md").read_text()
     assert "reported on HSVA_CPMC_KVLCC2_Z_15_05" in report
+    assert "## Test trials, measured rudder, balance from the reversals" in report
     assert (vessel / "out/evaluate/HSVA_CPMC_KVLCC2_Z_15_05.png").stat().st_size > 10_000
     # a leave-one-out selection fits the chosen models on the val trial: it is not scored
     scored = set(pd.read_csv(vessel / "out/evaluate/scores.csv")["trial"])

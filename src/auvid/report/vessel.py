@@ -175,9 +175,10 @@ def document(
         "",
     ]
     for title, part in (("Test trials", test), ("Validation trial", val)):
-        for rudder in part["rudder"].unique():
-            lines += [f"## {title}, {rudder} rudder", "", CASES[rudder]]
-            lines += ["", scores_table(part[part["rudder"] == rudder]), ""]
+        for rudder, name in (PANELS | {BALANCED["own"]: "measured rudder, own balance"}).items():
+            if rudder in set(part["rudder"]):
+                lines += [f"## {title}, {name}", "", CASES[rudder]]
+                lines += ["", scores_table(part[part["rudder"] == rudder]), ""]
     lines += [
         "## The gray-box's candidates, scored on trials they were not fitted on",
         "",
