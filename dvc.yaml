@@ -87,6 +87,7 @@ stages:
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
+      - src/auvid/models/fossen.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
@@ -138,6 +139,7 @@ stages:
       - src/auvid/evaluation/metrics.py
       - src/auvid/evaluation/onestep.py
       - src/auvid/evaluation/score.py
+      - src/auvid/evaluation/wholerun.py
       - src/auvid/hpo/qlearning.py
       - src/auvid/hpo/search.py
       - src/auvid/hpo/trialcache.py
@@ -146,6 +148,7 @@ stages:
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
+      - src/auvid/models/fossen.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
@@ -213,6 +216,7 @@ stages:
       - src/auvid/evaluation/metrics.py
       - src/auvid/evaluation/onestep.py
       - src/auvid/evaluation/score.py
+      - src/auvid/evaluation/wholerun.py
       - src/auvid/hpo/grayboxgrid.py
       - src/auvid/hpo/hpobench.py
       - src/auvid/hpo/qlearning.py
@@ -222,6 +226,7 @@ stages:
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
+      - src/auvid/models/fossen.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
@@ -285,6 +290,7 @@ stages:
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
+      - src/auvid/models/fossen.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
@@ -322,8 +328,7 @@ stages:
 
   evaluate:
     cmd: >-
-      python stages/evaluate.py data/windows data/prepared models/baseline.pt models/best.pt
-      models/hybrid.pt models/graybox.pt reports/evaluate
+      python stages/evaluate.py data/windows data/prepared reports/evaluate
     deps:
       - stages/evaluate.py
       - data/windows
@@ -336,12 +341,15 @@ stages:
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
       - src/auvid/evaluation/limit.py
+      - src/auvid/evaluation/methods.py
       - src/auvid/evaluation/metrics.py
       - src/auvid/evaluation/score.py
+      - src/auvid/evaluation/wholerun.py
       - src/auvid/models/base.py
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
+      - src/auvid/models/fossen.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
@@ -360,8 +368,9 @@ stages:
       - src/auvid/schema.py
     params:
       - common
+      - evaluate
+      - prepare.dt
       - prepare.source
-      - search.family
       - simulate.substeps
     outs:
       - reports/evaluate/details.json:
@@ -377,6 +386,12 @@ stages:
           cache: false
           persist: true
       - reports/evaluate/position_error_test.csv:
+          cache: false
+          persist: true
+      - reports/evaluate/whole_run.csv:
+          cache: false
+          persist: true
+      - reports/evaluate/whole_run_paths.csv:
           cache: false
           persist: true
     metrics:
@@ -395,6 +410,7 @@ stages:
       - src/auvid/errors.py
       - src/auvid/evaluation/metrics.py
       - src/auvid/evaluation/score.py
+      - src/auvid/evaluation/wholerun.py
       - src/auvid/models/base.py
       - src/auvid/models/deadreckoning.py
       - src/auvid/models/network.py
@@ -423,6 +439,12 @@ stages:
       - reports/compare/position_error_test.csv:
           cache: false
           persist: true
+      - reports/compare/whole_run.csv:
+          cache: false
+          persist: true
+      - reports/compare/whole_run_paths.csv:
+          cache: false
+          persist: true
     metrics:
       - reports/compare/metrics.json:
           cache: false
@@ -430,8 +452,8 @@ stages:
 
   monitor:
     cmd: >-
-      python stages/monitor.py data/raw data/windows data/prepared models/hybrid.pt
-      models/best.pt models/graybox.pt models/reidentified.pt reports/monitor
+      python stages/monitor.py data/raw data/windows data/prepared models/reidentified.pt
+      reports/monitor
     deps:
       - stages/monitor.py
       - data/raw
@@ -453,6 +475,7 @@ stages:
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
+      - src/auvid/models/fossen.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
@@ -474,6 +497,7 @@ stages:
       - src/auvid/tracking.py
     params:
       - seed
+      - evaluate.methods
       - prepare
       - monitor
     outs:
@@ -533,6 +557,7 @@ stages:
       - src/auvid/evaluation/metrics.py
       - src/auvid/evaluation/onestep.py
       - src/auvid/evaluation/score.py
+      - src/auvid/evaluation/wholerun.py
       - src/auvid/hpo/grayboxgrid.py
       - src/auvid/hpo/hpobench.py
       - src/auvid/hpo/qlearning.py
@@ -542,6 +567,7 @@ stages:
       - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
+      - src/auvid/models/fossen.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
@@ -560,13 +586,12 @@ stages:
       - src/auvid/report/reading.py
       - src/auvid/report/sections.py
       - src/auvid/report/tables.py
+      - src/auvid/report/wholerun.py
       - src/auvid/schema.py
       - src/auvid/sources.py
       - src/auvid/tracking.py
     params:
       - seed
-      - common
-      - common
       - common
       - simulate
       - prepare
@@ -576,6 +601,7 @@ stages:
       - search
       - hybrid
       - graybox
+      - evaluate
       - monitor
       - report
       - table

@@ -153,6 +153,24 @@ graybox:                   # the gray-box family from the equations of motion (d
     velocity: [0.1, 0.3, 1.0]  # each step's prediction moves towards the reading of roll and
                            # pitch, and of u..r; 1: the reading itself
 
+evaluate:                  # what the evaluate stage scores and the report shows, in this order
+  methods:                 # name: its family (null: its checkpoint's), its checkpoint (written by
+                           # its train stage; null: fitted by evaluate on the train windows, a
+                           # family with a network as its ridge reference: ridge in the network's
+                           # place at the longest time step of the networks evaluated), its title
+                           # in the tables and its [colour, line] in the figures
+    unoptimized: {family: lstm, checkpoint: models/baseline.pt, title: Unoptimized,
+                  style: [tab:orange, "--"]}
+    optimized: {family: null, checkpoint: models/best.pt, title: Optimized method,
+                style: [tab:blue, "-"]}
+    hybrid: {family: hybrid, checkpoint: models/hybrid.pt, title: Hybrid (physics-structured),
+             style: [tab:red, "-"]}
+    graybox: {family: graybox, checkpoint: models/graybox.pt,
+              title: Gray-box (equations of motion), style: [tab:cyan, "-"]}
+    ridge: {family: lstm, checkpoint: null, title: Ridge, style: [tab:purple, "-."]}
+    ridge_structured: {family: hybrid, checkpoint: null, title: "Ridge, physics-structured",
+                       style: [tab:brown, "--"]}
+
 monitor:                   # online check and re-identification (README "Monitoring")
   source: simulated        # simulated: data/raw/changed_recorded.csv | a log under data/external/
   model: graybox           # graybox | hybrid | optimized: the model it checks and re-identifies

@@ -16,8 +16,8 @@ import pandas as pd
 from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import load_windows
 from auvid.evaluation.score import load_inputs, score
+from auvid.models.fossen import GROUPS
 from auvid.models.graybox import GrayboxFamily
-from auvid.models.library import GROUPS
 from auvid.params import load_params
 
 
@@ -65,7 +65,7 @@ def main() -> None:
         )
         with warnings.catch_warnings():  # a rollout without thrust or fins diverges: inf, not noise
             warnings.simplefilter("ignore", RuntimeWarning)
-            _, multi, _, _ = scored("graybox", family, [horizon], data)
+            multi = scored("graybox", family, [horizon], data).rows
         error = {r["split"]: r["position_error_m"] for r in multi if r["target"] == "recorded"}
         rows.append(
             {

@@ -60,7 +60,7 @@ def main() -> None:
         result = train_with_bar(family, config, splits, settings, f"hybrid K={steps}")
         predict = predictor(result.model, family)
         read = rows_read(result.model, family, splits["train"]["inputs"].shape[1])
-        one_step, multi, _, _ = score(
+        one_step, multi, *_ = score(
             f"hybrid_k{steps}", predict, read, windows, tables, scaler, horizons, truths
         )
         for row in multi:

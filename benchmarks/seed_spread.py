@@ -60,7 +60,7 @@ def main() -> None:
                 family, overrides = LSTMFamily(scaler, dt), {}
             settings = train_settings(params, seed=seed, **overrides)
             result = train_with_bar(family, config, splits, settings, f"{name} seed {seed}")
-            one_step, multi, _, _ = score(
+            one_step, multi, *_ = score(
                 name,
                 predictor(result.model, family),
                 rows_read(result.model, family, splits["train"]["inputs"].shape[1]),

@@ -5,11 +5,12 @@ Reads params.yaml (seed, prepare for reading and cleaning the log, monitor), the
 (monitor.source: `simulated` is RAW_DIR/changed_recorded.csv, the vehicle that changes part-way,
 with RAW_DIR/changed.json saying when), WINDOWS_DIR/{train,val}.npz and PREPARED_DIR/ident.csv
 (the validation errors that scale the score, the original data mixed into a fine-tuning), and
-the model (monitor.model: HYBRID, BEST or GRAYBOX). Writes OUT_DIR (reports/monitor/):
-checks.csv (one row per check), events.csv (alarms, re-identifications: swap or keep),
-details.json (every figure of the replay) and metrics.json (a few of them); MODEL
-(models/reidentified.pt: the model in use at the end of the log); MLflow: a run `monitor` with
-a nested run per re-identification. A field log without `monitor.source`: nothing to check.
+the model (monitor.model: a method of evaluate.methods, its checkpoint). Writes OUT_DIR
+(reports/monitor/): checks.csv (one row per check), events.csv (alarms, re-identifications:
+swap or keep), details.json (every figure of the replay) and metrics.json (a few of them);
+MODEL (models/reidentified.pt: the model in use at the end of the log); MLflow: a run
+`monitor` with a nested run per re-identification. A field log without `monitor.source`:
+nothing to check.
 """
 
 import json
@@ -42,16 +43,13 @@ HEADLINE = [  # metrics.json; details.json has every figure of `monitor.summary`
     "reidentify_seconds_max",
     "reidentify_seconds_per_data_second_max",
 ]
-PATHS = ("raw_dir", "windows_dir", "prepared_dir", "hybrid", "best", "graybox", "model", "out_dir")
+PATHS = ("raw_dir", "windows_dir", "prepared_dir", "model", "out_dir")
 
 
 def main(
     raw_dir: str,
     windows_dir: str,
     prepared_dir: str,
-    hybrid_path: str,
-    best_path: str,
-    graybox_path: str,
     model_path: str,
     out_dir: str,
     params_path: str = "params.yaml",
@@ -59,11 +57,8 @@ def main(
     params = load_params(params_path)
     cfg, prep = params.monitor, params.prepare
     field, change_at = cfg.source != "simulated", None
-    kind, path = {
-        "hybrid": ("hybrid", hybrid_path),
-        "optimized": ("lstm", best_path),
-        "graybox": ("graybox", graybox_path),
-    }[cfg.model]
+    method = params.evaluate.methods[cfg.model]
+    path = method.checkpoint
     if not field and prep.source != "simulated":  # the simulated log is another vehicle's
         reason = write_nothing_checked(prep.source, path, model_path, out_dir)
         print(f"monitor: nothing to check: {reason}")
@@ -82,7 +77,7 @@ def main(
         )
     pick_device("cpu")  # what a vehicle's computer would run it on
     ident = Path(prepared_dir) / "ident.csv"
-    model, original = load_model(path, kind, windows_dir, ident, cfg.drift_s)
+    model, original = load_model(path, method.family, windows_dir, ident, cfg.drift_s)
 
     parent = open_parent("monitor", {"source": str(source)} | cfg.model_dump())
 

@@ -4,15 +4,15 @@ Reads params.yaml and REPORTS_DIR: prepare/metrics.json (`test_split`: how the t
 named), train_baseline/ (loss.csv, details.json), search/
 (episodes.csv, losses.csv, summary.json), train_hybrid/details.json, train_graybox/
 (details.json, coefficients.csv, candidates.csv: the optimizers are replayed on it here, in
-seconds), evaluate/ and compare/
-(details.json, multistep.csv, series.csv, trajectories.csv), monitor/ (checks.csv, events.csv,
-details.json). Writes REPORT (Tables 4, 5 and, for
-a field log, 6, each beside the paper's numbers; per-group and multi-step tables, against the
-recorded states and, for simulated logs, the truth; the run's settings) and FIGURES_DIR
-(Figures 7-13, the multi-step error against horizon, the open-loop trajectories, the monitor's
-score). HPO_DIR (benchmarks/hpo/): spread.csv, summary.csv and repeats.csv of the exhaustive
-table's replay, for the section "Is the search worth it?", if they are there (for a field log
-headed as the simulated AUV's, without this run's configurations looked up in it).
+seconds), evaluate/ and compare/ (details.json, multistep.csv, series.csv, trajectories.csv,
+whole_run.csv, whole_run_paths.csv), monitor/ (checks.csv, events.csv, details.json). Writes
+REPORT (Tables 4, 5 and, for a field log, 6, each beside the paper's numbers; per-group,
+multi-step and whole-run tables, against the recorded states and, for simulated logs, the
+truth; the run's settings) and FIGURES_DIR (Figures 7-13, the multi-step error against horizon,
+the open-loop trajectories, the whole run, the monitor's score). HPO_DIR (benchmarks/hpo/):
+spread.csv, summary.csv and repeats.csv of the exhaustive table's replay, for the section "Is
+the search worth it?", if they are there (for a field log headed as the simulated AUV's,
+without this run's configurations looked up in it).
 DETECTION_DIR (benchmarks/monitor_detection/): summary.csv and choice.json of the monitor's
 operating characteristic, if they are there.
 """
@@ -28,7 +28,7 @@ from auvid.hpo.grayboxgrid import replay_candidates
 from auvid.hpo.qlearning import Grid, agent_settings
 from auvid.outputs import staged_dir, staged_file
 from auvid.params import load_params
-from auvid.report import figures, operating, reading, sections, tables
+from auvid.report import figures, operating, reading, sections, tables, wholerun
 
 
 def main(
@@ -45,11 +45,11 @@ def main(
     def read(name: str) -> dict:
         return json.loads((r / name).read_text())
 
-    def both(name: str) -> pd.DataFrame:  # evaluate's rows, then compare's
-        return pd.concat([pd.read_csv(r / f"{s}/{name}") for s in ("evaluate", "compare")])
+    def both(name: str) -> pd.DataFrame:  # compare's rows (dead reckoning), then evaluate's
+        return pd.concat([pd.read_csv(r / f"{s}/{name}") for s in ("compare", "evaluate")])
 
     stages = tables.stage_episodes(pd.read_csv(r / "search/episodes.csv"))
-    details = read("evaluate/details.json") | read("compare/details.json")
+    details = read("compare/details.json") | read("evaluate/details.json")  # the tables' order
     multistep = both("multistep.csv")
     series = pd.read_csv(r / "evaluate/series.csv").merge(pd.read_csv(r / "compare/series.csv"))
     metrics = r / "prepare/metrics.json"
@@ -66,6 +66,7 @@ def main(
         stages=stages,
         details=details,
         multistep=multistep,
+        runs=both("whole_run.csv"),
         baseline=baseline,
         search=read("search/summary.json"),
         best=read("search/best.json"),
@@ -87,6 +88,7 @@ def main(
             stretch=stretch,
             multistep=multistep,
             paths=both("trajectories.csv"),
+            details=details,
             checks=pd.read_csv(r / "monitor/checks.csv"),
             events=pd.read_csv(r / "monitor/events.csv"),
             change_at=monitor.get("change_at_s"),
@@ -96,6 +98,7 @@ def main(
             recorded=declared(params.prepare.profile),
             operating=None if characteristic is None else characteristic["summary"],
         )
+        wholerun.run_figure(folder, both("whole_run_paths.csv"), details, split.short)
         report.write_text("\n".join(lines))
     print(f"report: {report_path} and {len(list(Path(figures_dir).glob('*.png')))} figures")
 

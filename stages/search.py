@@ -25,7 +25,9 @@ from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import load_windows
 from auvid.errors import stage_cli
 from auvid.evaluation.metrics import headline
-from auvid.hpo.search import episodes_table, finish, loss_table, q_table, run_search
+from auvid.hpo.search import episodes_table, finish, loss_table, q_table, run_search, search_spec
+from auvid.hpo.trialcache import state_folder
+from auvid.hpo.trials import TRIALS, position_objective
 from auvid.outputs import staged_files
 from auvid.params import load_params
 
@@ -49,9 +51,15 @@ def main(
     params = load_params(params_path)
     signal.signal(signal.SIGTERM, interrupt)
     splits = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in ("train", "val", "test")}
-    val_log = pd.read_csv(Path(prepared_dir) / "ident.csv")
+    scaler, search = MinMaxScaler.load(scaler_path), params.search
+    trainer = TRIALS[search.family](params, splits, scaler, state_folder())
+    objective = None  # the paper's: the val MSE
+    if search.objective == "position":
+        val_log = pd.read_csv(Path(prepared_dir) / "ident.csv")
+        horizon = max(params.common.horizons)
+        objective = position_objective(trainer.cache, splits["val"], val_log, horizon)
     records = Path(out_dir) / RECORDS
-    outcome = run_search(params, splits, MinMaxScaler.load(scaler_path), val_log, None, records)
+    outcome = run_search(trainer, search_spec(params), objective, None, records)
 
     agent = outcome.agent
     best = outcome.trials[agent.best]

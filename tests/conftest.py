@@ -102,3 +102,11 @@ def pipeline(tmp_path_factory, mlflow_template: Path) -> tuple[Path, dict[str, s
             assert run_stage(module.main, *args) == 0, name
             seen_by[name] = seen
     return folder, seen_by
+
+
+@pytest.fixture
+def reported(pipeline, tmp_path, monkeypatch):
+    """A copy of every stage's outputs on the tiny params, with its MLflow store, to change."""
+    shutil.copytree(pipeline[0], tmp_path, dirs_exist_ok=True)
+    work_in(tmp_path, monkeypatch)
+    return tmp_path

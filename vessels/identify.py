@@ -19,6 +19,7 @@ role, what was chosen, the fitting times).
 """
 
 import time
+from dataclasses import asdict, replace
 from itertools import product
 from pathlib import Path
 
@@ -28,12 +29,14 @@ import torch
 from auvid.data.runs import read_trials
 from auvid.errors import stage_cli
 from auvid.evaluation.trialfolds import fold_scores
-from auvid.hpo.qlearning import agent_settings
-from auvid.hpo.vesselsearch import search_lstm
-from auvid.models.surface import Ensemble, Graybox
+from auvid.hpo.qlearning import Grid, agent_settings
+from auvid.hpo.search import SearchSpec, finish, run_search
+from auvid.hpo.trialcache import state_folder
+from auvid.hpo.vesseltrials import VesselLstmTrials
+from auvid.models.surface import Ensemble, Graybox, Lstm
 from auvid.outputs import staged_dir, write_json
 from auvid.params import load_params
-from auvid.vesselparams import load_vessel_params
+from auvid.vesselparams import VesselParams, load_vessel_params
 
 
 def main(params_path: str, out_dir: str) -> None:
@@ -68,9 +71,7 @@ def main(params_path: str, out_dir: str) -> None:
     selection.loc[best, "chosen"] = "graybox"  # the linear terms may be the best library too
 
     started = time.perf_counter()
-    agent = agent_settings(load_params().search)  # the project's params.yaml, as DVC's wdir
-    name = Path(params_path).parent.name
-    lstm, search = search_lstm(ident, val, params.lstm, agent, params.seed, name)
+    lstm, search = search_lstm(trials, params, Path(params_path).parent.name)
     lstm_seconds = time.perf_counter() - started
     print(f"identify: the search chose {lstm.label} in {lstm_seconds:.0f} s")
     cfg = params.lstm  # the hybrid: the search's configuration on what the gray-box leaves
@@ -85,7 +86,7 @@ def main(params_path: str, out_dir: str) -> None:
         torch.save(hybrid.to_dict(), tmp / "hybrid.pt")
         fitted[best].coefficient_table().to_csv(tmp / "coefficients.csv", index=False)
         selection.to_csv(tmp / "selection.csv", index=False)
-        search.to_csv(tmp / "lstm_search.csv", index=False)
+        pd.DataFrame(search).to_csv(tmp / "lstm_search.csv", index=False)
         roles = {
             role: [t.name for t in trials if t.role == role] for role in ("ident", "val", "test")
         }
@@ -96,6 +97,20 @@ def main(params_path: str, out_dir: str) -> None:
             | {"lstm": lstm.label, "lstm_seconds": lstm_seconds, "hybrid": hybrid.label},
         )
     print(f"identify: chose {fitted[best].label} -> {out_dir}")
+
+
+def search_lstm(trials: list, params: VesselParams, name: str) -> tuple[Lstm, list[dict]]:
+    """The paper's search (hpo/search.py) over `lstm.space` with the agent of the project's
+    params.yaml (DVC runs this from the project root) and `lstm.max_trainings`: the best
+    configuration's network and one row per search step."""
+    agent = replace(agent_settings(load_params().search), max_trainings=params.lstm.max_trainings)
+    space = params.lstm.space.model_dump()
+    spec = SearchSpec(Grid(space), agent, params.seed, space | asdict(agent))
+    trainer = VesselLstmTrials(trials, params.lstm, params.seed, name, state_folder())
+    outcome = run_search(trainer, spec, name=f"{name} lstm search")
+    model = outcome.cache.model_path(outcome.trials[outcome.agent.best].config)
+    finish(outcome, [], model)
+    return Lstm.from_dict(torch.load(model, weights_only=True)), outcome.rows
 
 
 if __name__ == "__main__":

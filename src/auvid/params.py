@@ -4,22 +4,22 @@ the stage with a message that names the key. One model per params section, in pi
 from pathlib import Path
 from typing import Annotated, Literal
 
-import yaml
-from pydantic import BaseModel, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, Field, field_validator, model_validator
 
-from auvid.errors import AuvidError
 from auvid.schema import (
     Ascending,
     Candidates,
     Grid,
     Hull,
     Hyperparameters,
+    Method,
     NonNegative,
     Observer,
     Positive,
     Rate,
     Section,
     TermGroup,
+    read_params,
     tracked,
 )
 
@@ -221,9 +221,13 @@ class Table(Section):
     address: str | None  # an existing Ray cluster; RAY_ADDRESS overrides
 
 
+class Evaluate(Section):
+    methods: Annotated[dict[str, Method], Field(min_length=1)]  # by name, in the tables' order
+
+
 class Monitor(Section):
     source: str
-    model: Literal["hybrid", "optimized", "graybox"]
+    model: str  # a method of evaluate.methods with a checkpoint
     check_every_s: Positive
     window_s: Positive
     drift_s: Positive
@@ -283,6 +287,7 @@ class Params(Section):
     search: Search
     hybrid: Hybrid
     graybox: Graybox
+    evaluate: Evaluate
     monitor: Monitor
     report: Report
     table: Table
@@ -309,6 +314,11 @@ class Params(Section):
                 f"simulate.test_samples = {self.simulate.test_samples} leaves no test window at "
                 f"time step {longest}; raise it to at least {longest + 1}"
             )
+        if getattr(self.evaluate.methods.get(self.monitor.model), "checkpoint", None) is None:
+            named = ", ".join(n for n, m in self.evaluate.methods.items() if m.checkpoint)
+            raise ValueError(
+                f"monitor.model = {self.monitor.model}: name a trained method: {named}"
+            )
         steps = self.monitor.check_every_s / self.prepare.dt
         if abs(steps - round(steps)) > 1e-6:
             raise ValueError(
@@ -328,21 +338,4 @@ class Params(Section):
 
 def load_params(path: str | Path = "params.yaml", model: type[BaseModel] = Params) -> Params:
     """Read and validate a params file against `model`; AuvidError names the file, key and fix."""
-    path = Path(path)
-    try:
-        raw = yaml.safe_load(path.read_text()) or {}
-    except FileNotFoundError:
-        raise AuvidError(f"{path}: not found; run from the project root") from None
-    except yaml.YAMLError as exc:
-        raise AuvidError(f"{path}: not valid YAML: {exc}") from None
-    try:
-        return model.model_validate(raw)
-    except ValidationError as exc:
-        raise AuvidError(f"{path}: " + "; ".join(_describe(e) for e in exc.errors())) from None
-
-
-def _describe(error: dict) -> str:
-    key = ".".join(str(part) for part in error["loc"]) or "(top level)"
-    if error["type"] == "extra_forbidden":
-        return f"{key}: unknown key; remove it or check its spelling against the README"
-    return f"{key}: {error['msg'].removeprefix('Value error, ')} (got {error.get('input')!r})"
+    return read_params(Path(path), model)

@@ -1,10 +1,14 @@
 """The building blocks of the params models (params.py, vesselparams.py): the strict section
-every model derives from, the constrained types its keys take, and the checks they share."""
+every model derives from, the constrained types its keys take, the checks they share, and the
+reader that validates a file against one."""
 
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field
+import yaml
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from auvid.errors import AuvidError
 
 TRACKED_LOGS = (("data", "external"), ("data", "raw"))  # where dvc.yaml tracks a field log
 Positive = Annotated[float, Field(gt=0)]
@@ -32,6 +36,27 @@ class Section(BaseModel):
     """Every key is required (params.yaml is the one place defaults live); unknown keys fail."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
+
+
+def read_params(path: Path, model: type[BaseModel]) -> BaseModel:
+    """A params file validated against `model`; AuvidError names the file, the key and the fix."""
+    try:
+        raw = yaml.safe_load(path.read_text()) or {}
+    except FileNotFoundError:
+        raise AuvidError(f"{path}: not found; run from the project root") from None
+    except yaml.YAMLError as exc:
+        raise AuvidError(f"{path}: not valid YAML: {exc}") from None
+    try:
+        return model.model_validate(raw)
+    except ValidationError as exc:
+        raise AuvidError(f"{path}: " + "; ".join(_describe(e) for e in exc.errors())) from None
+
+
+def _describe(error: dict) -> str:
+    key = ".".join(str(part) for part in error["loc"]) or "(top level)"
+    if error["type"] == "extra_forbidden":
+        return f"{key}: unknown key; remove it or check its spelling against the README"
+    return f"{key}: {error['msg'].removeprefix('Value error, ')} (got {error.get('input')!r})"
 
 
 def ascending(value: list[float]) -> list[float]:
@@ -65,3 +90,16 @@ class Observer(Section):  # the gray-box's start-state observer (models.observer
     rows: Annotated[int, Field(ge=1)]  # the window's last rows it runs over
     attitude: Gains  # candidate gains of roll and pitch
     velocity: Gains  # and of u..r; 1: the reading itself
+
+
+class Method(Section):  # one method the evaluate stage scores and the report shows
+    family: str | None  # a registered family (models.families); None: the checkpoint's
+    checkpoint: str | None  # its train stage's model; None: the family fitted by evaluate
+    title: str  # its row in the report's tables
+    style: Annotated[list[str], Field(min_length=2, max_length=2)]  # matplotlib colour, line
+
+    @model_validator(mode="after")
+    def _source(self) -> "Method":
+        if self.family is None and self.checkpoint is None:
+            raise ValueError("give its checkpoint, or the family that evaluate fits")
+        return self

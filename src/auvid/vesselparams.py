@@ -6,12 +6,12 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from auvid.params import load_params
+from auvid.params import LstmSpace, load_params
 from auvid.schema import Section, tracked
 
 Channel = Literal["t", "x", "y", "psi", "u", "v", "x_dot", "y_dot", "r", "phi", "delta_r", "n"]
 Unit = Literal["s", "ms", "m", "m/s", "kn", "rad", "deg", "rad/s", "deg/s", "rps", "rpm"]
-Group = Literal["linear", "second", "cubic", "rudder", "asymmetric"]  # models/surface.py GROUPS
+Group = Literal["linear", "second", "cubic", "rudder", "asymmetric"]  # models/mmg.py GROUPS
 Library = Annotated[list[Group], Field(min_length=1)]
 
 
@@ -28,7 +28,7 @@ class Read(Section):
     units: dict[Channel, Unit]  # csv: a channel's unit where it is not SI (rad, rev/s)
 
 
-class Graybox(Section):
+class GrayboxCandidates(Section):
     terms: Annotated[list[Library], Field(min_length=1)]  # candidate libraries
     ridge_alpha: Annotated[list[Annotated[float, Field(ge=0)]], Field(min_length=1)]
     trial_offsets: Annotated[list[bool], Field(min_length=1)]  # an intercept per ident trial
@@ -40,24 +40,14 @@ class Graybox(Section):
     # (evaluation/yawbalance.py), or the fitted trials' (their mean)
 
 
-Values = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=1)]
-
-
-class Space(Section):  # the paper's hyperparameters, the grid the search moves through
-    n_n1: Values
-    n_n2: Values
-    batch_size: Values
-    time_step: Values
-
-
-class Lstm(Section):
-    space: Space
+class LstmSearch(Section):
+    space: LstmSpace  # the grid the search moves through, as params.yaml's
     max_trainings: Annotated[int, Field(ge=1)]  # configurations the search trains
     epochs: Annotated[int, Field(ge=1)]
     learning_rate: Annotated[float, Field(gt=0)]
 
 
-class Hybrid(Section):
+class HybridSeeds(Section):
     seeds: Annotated[int, Field(ge=1)]  # trainings from seeds seed, seed + 1, ...: their mean
 
 
@@ -65,9 +55,9 @@ class VesselParams(Section):
     seed: int
     runs: Annotated[list[Run], Field(min_length=3)]
     read: Read
-    graybox: Graybox
-    lstm: Lstm
-    hybrid: Hybrid
+    graybox: GrayboxCandidates
+    lstm: LstmSearch
+    hybrid: HybridSeeds
 
     @model_validator(mode="after")
     def _every_role(self) -> "VesselParams":

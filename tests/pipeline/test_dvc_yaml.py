@@ -38,8 +38,9 @@ def covers(listed: str, key: str) -> bool:
 
 
 # Keys a stage reads only under other params than the tiny ones: the search reads the gray-box's
-# settings when it searches the gray-box (search.family: graybox; its own test covers that).
-READ_UNDER_OTHER_PARAMS = {"search": {"graybox.terms", "common.ridge_alpha"}}
+# settings when it searches the gray-box (search.family: graybox; its own test covers that), and
+# the horizons when it minimises the position error (search.objective: position).
+READ_UNDER_OTHER_PARAMS = {"search": {"graybox.terms", "common.ridge_alpha", "common.horizons"}}
 
 
 def test_every_stage_lists_exactly_the_params_it_reads(pipeline):
@@ -117,3 +118,16 @@ def test_every_plot_reads_columns_its_stage_writes(pipeline):
                     f"dvc.yaml plots, {plot_id}: {file} has no column {field} (it has {header}); "
                     "name one it has"
                 )
+
+
+def test_the_stages_that_read_evaluate_methods_depend_on_their_checkpoints():
+    stages = yaml.safe_load((REPO / "dvc.yaml").read_text())["stages"]
+    params = yaml.safe_load((REPO / "params.yaml").read_text())
+    methods = params["evaluate"]["methods"]
+    read = {  # stage -> the checkpoints it reads
+        "evaluate": {m["checkpoint"] for m in methods.values() if m["checkpoint"]},
+        "monitor": {methods[params["monitor"]["model"]]["checkpoint"]},
+    }
+    for name, checkpoints in read.items():
+        missing = checkpoints - set(stages[name]["deps"])
+        assert not missing, f"dvc.yaml, stage {name}: add {sorted(missing)} to its deps"

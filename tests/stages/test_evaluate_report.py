@@ -4,13 +4,12 @@ with percentages that follow from the table, every figure, and Table 6 for a fie
 import itertools
 import json
 import re
-import shutil
 
 import numpy as np
 import pandas as pd
 import pytest
 import stage_scripts
-from helpers import snapshot, work_in, write_params
+from helpers import snapshot, write_params
 from stage_scripts import STAGE_ARGS, compare, monitor, prepare, report, window
 
 from auvid.errors import AuvidError, run_stage
@@ -31,16 +30,9 @@ FIGURES = {
     "fig13_attitude.png",
     "multistep.png",
     "open_loop.png",
+    "whole_run.png",
     "monitor.png",
 }
-
-
-@pytest.fixture
-def reported(pipeline, tmp_path, monkeypatch):
-    """A copy of every stage's outputs on the tiny params, with its MLflow store, to change."""
-    shutil.copytree(pipeline[0], tmp_path, dirs_exist_ok=True)
-    work_in(tmp_path, monkeypatch)
-    return tmp_path
 
 
 def table_after(text: str, heading: str) -> pd.DataFrame:
@@ -118,7 +110,7 @@ def test_report_renders_the_paper_tables_and_every_figure(reported):
     assert t4["Episode"].iloc[0] == "1"
 
     t5 = table_after(text, "## Table 5. Error comparison of different methods: validation")
-    assert list(t5["Method"][:3]) == ["Unoptimized", "DR", "Optimized method"]
+    assert list(t5["Method"][:3]) == ["DR", "Unoptimized", "Optimized method"]  # baseline first
     assert "Hybrid (physics-structured)" in list(t5["Method"]) and "MSE / noise floor" in t5
     assert "Against the truth:" in text
     assert list(t5.columns[1:4]) == ["MAE", "MSE", "RMSE"] and "Paper: MSE" in t5.columns

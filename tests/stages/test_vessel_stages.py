@@ -114,8 +114,8 @@ def scored_the_held_out_trials(vessel, selection: str) -> None:
     best = selection_csv.loc[selection_csv["chosen"] == "graybox", "score"].item()
     assert best == selection_csv["score"].min()
     # the LSTM: the search's best of the configurations it trained
-    search = pd.read_csv(vessel / "out/identify/lstm_search.csv")
-    trained = search[search["trained"]]
+    search = pd.read_csv(vessel / "out/identify/lstm_search.csv")  # the search's trials.csv
+    trained = search[search["source"] != "revisit"]
     assert sorted(trained["time_step"]) == [3, 5]
     chosen = trained.loc[trained["val_mse"].idxmin(), "time_step"]
     assert details["lstm"] == f"LSTM (8, 8, 64, {chosen})"

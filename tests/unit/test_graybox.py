@@ -11,18 +11,10 @@ from helpers import SCALER
 from auvid.data.windowing import FEATURE_NAMES
 from auvid.models.base import current_states
 from auvid.models.checkpoint import load_checkpoint, save_checkpoint
+from auvid.models.fossen import FOSSEN, GROUPS, crossflow, rigid_body_coriolis
 from auvid.models.graybox import VELOCITIES, GrayboxFamily, lagged_sums
 from auvid.models.hybrid import HybridFamily
-from auvid.models.library import (
-    DOFS,
-    GROUPS,
-    advanced,
-    crossflow,
-    lagged,
-    rigid_body_coriolis,
-    term_names,
-    terms,
-)
+from auvid.models.library import DOFS, advanced, lagged
 from auvid.models.network import LSTMConfig
 from auvid.models.refine import refine
 from auvid.models.ridge import standardised_ridge
@@ -95,7 +87,7 @@ def test_the_fit_recovers_coefficients_that_generated_the_changes(
     )
     np.testing.assert_allclose(fitted.coefficients, theta, atol=1e-6)
     np.testing.assert_allclose(fitted.intercept, 2e-3, atol=1e-6)
-    assert len(fitted.coefficient_table()) == 6 * (len(term_names(groups)) + 1)
+    assert len(fitted.coefficient_table()) == 6 * (len(FOSSEN.names(groups)) + 1)
     assert (fitted.standard_errors < 1e-6).all()  # noise-free data: nothing left unexplained
 
 
@@ -128,10 +120,10 @@ def test_the_trapezoidal_step_solves_its_own_equation_in_numpy_and_torch():
     inputs = family.inputs(train["inputs"])[:, -1]
     states, actuators = inputs[:, :8], inputs[:, 8:]
     change = family.step(states, actuators)
-    end = terms(advanced(states, change, DT), actuators, groups, HULL)
-    mean = 0.5 * (terms(states, actuators, groups, HULL) + end)
-    implied = mean @ family.coefficients + family.intercept
-    start = terms(states, actuators, groups, HULL) @ family.coefficients + family.intercept
+    end = FOSSEN.terms(groups, advanced(states, change, DT), actuators, hull_m=HULL)
+    first = FOSSEN.terms(groups, states, actuators, hull_m=HULL)
+    implied = 0.5 * (first + end) @ family.coefficients + family.intercept
+    start = first @ family.coefficients + family.intercept
     # the fixed point's iterations leave a small part of the step from its explicit start
     assert np.abs(change - implied).max() < 0.02 * np.abs(change - start).max()
     in_torch = family.step(torch.from_numpy(states), torch.from_numpy(actuators)).numpy()
@@ -147,9 +139,9 @@ def propeller_loss() -> tuple[dict, dict, np.ndarray, np.ndarray]:
     rng = np.random.default_rng(1)
     train, changed = windows(3000, rng), windows(600, rng)
     family = GrayboxFamily(SCALER, DT, GROUPS_REFIT, [0.5, 0.1, 0.1])
-    theta = rng.normal(size=(len(term_names(GROUPS_REFIT)), 6)) * 1e-3
+    theta = rng.normal(size=(len(FOSSEN.names(GROUPS_REFIT)), 6)) * 1e-3
     lost = theta.copy()
-    lost[[term_names(GROUPS_REFIT).index(name) for name in ("n|n|", "n*u")]] *= 0.7
+    lost[[FOSSEN.names(GROUPS_REFIT).index(name) for name in ("n|n|", "n*u")]] *= 0.7
     span = SCALER.select(STATE_NAMES).span[VELOCITIES]
     for data, truth in [(train, theta), (changed, lost)]:
         data["targets"][:, VELOCITIES] = library(family, data) @ truth / span
@@ -174,7 +166,7 @@ def test_the_refit_follows_a_payload_through_the_mass_matrix_and_the_rigid_body(
     rng = np.random.default_rng(2)
     train, changed = windows(3000, rng), windows(600, rng)
     family = GrayboxFamily(SCALER, DT, groups, [0.5, 0.1, 0.1])
-    theta = rng.normal(size=(len(term_names(groups)), 6)) * 1e-3
+    theta = rng.normal(size=(len(FOSSEN.names(groups)), 6)) * 1e-3
     mix = np.eye(6) * 0.7 + rng.normal(size=(6, 6)) * 0.05
     rigid = np.column_stack([w @ rng.normal(size=w.shape[1]) for w in rigid_body_coriolis(groups)])
     payload = theta @ mix + 1e-3 * rigid
@@ -184,7 +176,7 @@ def test_the_refit_follows_a_payload_through_the_mass_matrix_and_the_rigid_body(
     changed["targets"][:, VELOCITIES] = (library(family, changed) @ payload + balance) / span
     fitted = GrayboxFamily.fit(train, SCALER, DT, 8, groups, (0.5, 0.1), 0.0)
     refitted = fitted.refit(None, changed, 8, 0.0)
-    names = term_names(groups)  # u goes only ahead: u*u is u|u|, which keeps the coefficient
+    names = FOSSEN.names(groups)  # u goes only ahead: u*u is u|u|, which keeps the coefficient
     payload[names.index("u|u|")] += payload[names.index("u*u")]
     payload[names.index("u*u")] = 0.0
     np.testing.assert_allclose(refitted.coefficients, payload, atol=1e-6)
@@ -211,7 +203,8 @@ def test_every_term_group_gives_its_named_terms():
     rng = np.random.default_rng(1)
     states, actuators = rng.normal(size=(5, 8)), rng.normal(size=(5, 3))
     for group in GROUPS:
-        assert terms(states, actuators, [group], HULL).shape == (5, len(GROUPS[group]))
+        block = FOSSEN.terms([group], states, actuators, hull_m=HULL)
+        assert block.shape == (5, len(GROUPS[group]))
 
 
 def test_the_crossflow_terms_integrate_the_local_flow_along_the_hull():

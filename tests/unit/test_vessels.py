@@ -12,15 +12,14 @@ from auvid.data.runs import Trial, read_trial
 from auvid.errors import AuvidError
 from auvid.evaluation.yawbalance import YawShifted, balanced_scores, yaw_balance
 from auvid.evaluation.zigzag import ZigzagRule, reversals, trial_scores, zigzag_marks
+from auvid.models.mmg import GROUPS, MMG
 from auvid.models.network import LSTMConfig
 from auvid.models.surface import (
-    GROUPS,
     Ensemble,
     Graybox,
     Lstm,
     one_step_pairs,
     simulate,
-    terms,
 )
 from auvid.vesselparams import Group, Read, VesselParams, load_vessel_params
 
@@ -61,7 +60,7 @@ def test_the_graybox_recovers_a_model_inside_its_library_from_noise_free_trials(
     assert fitted.sum_steps == Graybox.from_dict(fitted.to_dict()).sum_steps == sum_steps
     # each coefficient times its term's spread: the cubic terms of small v, r are tiny, so their
     # coefficients are only as well determined as the rates they add
-    spread = terms(one_step_pairs(trials)[0][:, -1], groups).std(axis=0)[:, None]
+    spread = MMG.terms(groups, one_step_pairs(trials)[0][:, -1]).std(axis=0)[:, None]
     np.testing.assert_allclose(fitted.coefficients * spread, truth.coefficients * spread, atol=1e-9)
     np.testing.assert_allclose(fitted.intercept, truth.intercept, atol=1e-9)
 

@@ -14,14 +14,30 @@ stages:
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
+      - src/auvid/evaluation/metrics.py
+      - src/auvid/evaluation/onestep.py
+      - src/auvid/evaluation/score.py
       - src/auvid/evaluation/trialfolds.py
+      - src/auvid/evaluation/wholerun.py
       - src/auvid/evaluation/yawbalance.py
       - src/auvid/evaluation/zigzag.py
       - src/auvid/hpo/qlearning.py
-      - src/auvid/hpo/vesselsearch.py
+      - src/auvid/hpo/search.py
+      - src/auvid/hpo/trialcache.py
+      - src/auvid/hpo/trials.py
+      - src/auvid/hpo/vesseltrials.py
       - src/auvid/models/base.py
+      - src/auvid/models/checkpoint.py
       - src/auvid/models/device.py
+      - src/auvid/models/families.py
+      - src/auvid/models/fossen.py
+      - src/auvid/models/graybox.py
+      - src/auvid/models/hybrid.py
+      - src/auvid/models/library.py
+      - src/auvid/models/lstm.py
+      - src/auvid/models/mmg.py
       - src/auvid/models/network.py
+      - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
       - src/auvid/models/surface.py
@@ -31,6 +47,7 @@ stages:
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
       - src/auvid/schema.py
+      - src/auvid/sources.py
       - src/auvid/tracking.py
       - src/auvid/vesselparams.py
       - data/external/kvlcc2_hsva
@@ -69,10 +86,13 @@ stages:
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
+      - src/auvid/evaluation/wholerun.py
       - src/auvid/evaluation/yawbalance.py
       - src/auvid/evaluation/zigzag.py
       - src/auvid/models/base.py
       - src/auvid/models/device.py
+      - src/auvid/models/library.py
+      - src/auvid/models/mmg.py
       - src/auvid/models/network.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py

@@ -10,6 +10,7 @@ import pandas as pd
 
 from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import TARGET_NAMES, state_changes
+from auvid.evaluation.wholerun import longest_run, run_frame, run_path, run_rows
 from auvid.models.rollout import multistep_errors
 from auvid.physics.batch import derivatives
 from auvid.physics.simulation import rk4_step
@@ -82,3 +83,19 @@ def limit_rows(
             ):
                 rows.append({"method": "limit", "split": split, "target": target, **row})
     return rows, paths
+
+
+def limit_run(
+    test: pd.DataFrame,
+    truth: pd.DataFrame,
+    window_t: np.ndarray,
+    scaler: MinMaxScaler,
+    dt: float,
+    substeps: int,
+) -> tuple[list[dict], pd.DataFrame]:
+    """The limit's whole run of the test log (`wholerun.longest_run`): whole_run.csv's rows
+    (against the recorded states and the truth) and its path."""
+    start, steps = longest_run(test, window_t)
+    states, _ = limit_rollout(test, scaler, np.array([start]), steps, dt, substeps)
+    run = run_frame(states[0], test, start)
+    return run_rows("limit", run, {"recorded": test, "truth": truth}), run_path("limit", run)

@@ -20,6 +20,7 @@ from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import TARGET_NAMES, load_windows, state_changes
 from auvid.errors import AuvidError
 from auvid.evaluation.metrics import headline, summarize
+from auvid.evaluation.wholerun import run_path, run_rows, whole_run
 from auvid.models.base import current_states
 from auvid.models.rollout import Predictor, multistep_errors, rollout, start_rows
 from auvid.outputs import staged_files
@@ -32,6 +33,8 @@ FILES = (
     "position_error_test.csv",  # multistep.csv's test rows, a column per curve: the DVC plot
     "series.csv",
     "trajectories.csv",
+    "whole_run.csv",  # the test log's longest run simulated whole: errors per method and target
+    "whole_run_paths.csv",  # and its path
 )
 N_PATHS = 4  # open-loop test trajectories drawn in the report, from evenly spaced start points
 SPLITS = {"val": "ident.csv", "test": "test.csv"}  # split: the prepared log its windows come from
@@ -53,12 +56,21 @@ class Scores(NamedTuple):
     rows: list[dict]  # multi-step errors: multistep.csv
     series: pd.DataFrame  # one-step predicted test states (Figures 10-13)
     paths: pd.DataFrame  # open-loop test positions from N_PATHS start points
+    run_rows: list[dict]  # the whole test run's errors: whole_run.csv
+    run: pd.DataFrame  # its simulated path
 
 
 def write_scores(
-    out_dir: str, metrics: dict, details: dict, rows: list, series, paths: pd.DataFrame
+    out_dir: str,
+    metrics: dict,
+    details: dict,
+    rows: list,
+    series: pd.DataFrame,
+    paths: pd.DataFrame,
+    run_rows: list[dict],
+    runs: pd.DataFrame,
 ) -> None:
-    """The six outputs, replacing the old ones together."""
+    """The outputs (FILES), replacing the old ones together."""
     with staged_files(*(Path(out_dir) / name for name in FILES)) as staged:
         files = dict(zip(FILES, staged, strict=True))
         files["metrics.json"].write_text(json.dumps(metrics, indent=2) + "\n")
@@ -67,6 +79,8 @@ def write_scores(
         position_error_table(rows).to_csv(files["position_error_test.csv"], index=False)
         series.to_csv(files["series.csv"], index=False)
         paths.to_csv(files["trajectories.csv"], index=False)
+        pd.DataFrame(run_rows).to_csv(files["whole_run.csv"], index=False)
+        runs.to_csv(files["whole_run_paths.csv"], index=False, float_format="%.6g")
 
 
 def position_error_table(rows: list[dict], split: str = "test") -> pd.DataFrame:
@@ -134,7 +148,11 @@ def score(
     path, _ = rollout(predict, test, scaler, starts, 1, time_step)
     series = pd.DataFrame(path[:, 1], columns=[f"{s}_{name}" for s in STATE_NAMES])
     series.insert(0, "t", test["t"].to_numpy()[starts + 1])
-    return Scores(details, rows, series, paths)
+    run = whole_run(predict, test, windows["test"]["t"], scaler, time_step)
+    references = {"recorded": test} | ({"truth": truths["test"]} if "test" in truths else {})
+    return Scores(
+        details, rows, series, paths, run_rows(name, run, references), run_path(name, run)
+    )
 
 
 def open_loop_errors(

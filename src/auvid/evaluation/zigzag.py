@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 
 from auvid.data.runs import Trial
+from auvid.evaluation.wholerun import run_errors
 from auvid.models.surface import simulate
 from auvid.physics.kinematics import wrap_angle
 
@@ -102,21 +103,12 @@ def zigzag_marks(
 
 
 def trial_scores(measured: pd.DataFrame, simulated: pd.DataFrame, own_rudder: bool = False) -> dict:
-    """RMSE of heading (deg), yaw rate (deg/s), track (m) and surge (m/s) over the rows both
-    cover, and the overshoots and switch times of both; `own_rudder`: the simulation set its
+    """The whole-run errors (`wholerun.run_errors`: heading, yaw-rate, track and surge RMSE),
+    and the overshoots and switch times of both; `own_rudder`: the simulation set its
     rudder itself (the zigzag rule), so its marks come from its own reversals."""
     rows = measured.set_index("t").loc[simulated["t"]]
-    heading = np.degrees(wrap_angle(simulated["psi"].to_numpy() - rows["psi"].to_numpy()))
-    track = np.hypot(simulated["x"].to_numpy() - rows["x"], simulated["y"].to_numpy() - rows["y"])
     t, delta = simulated["t"].to_numpy(), rows["delta_r"].to_numpy()
-    scores = {
-        "heading_rmse_deg": float(np.sqrt(np.mean(heading**2))),
-        "yaw_rate_rmse_deg_s": float(
-            np.degrees(np.sqrt(np.mean((simulated["r"].to_numpy() - rows["r"]) ** 2)))
-        ),
-        "track_rmse_m": float(np.sqrt(np.mean(track**2))),
-        "surge_rmse_m_s": float(np.sqrt(np.mean((simulated["u"].to_numpy() - rows["u"]) ** 2))),
-    }
+    scores = run_errors(measured, simulated)
     heading_measured = rows["psi"].to_numpy()
     measured_marks = zigzag_marks(t, heading_measured, delta, heading_measured)
     course = simulated["psi"].to_numpy()

@@ -1,9 +1,11 @@
-"""The hyperparameter search (README, "The hyperparameter search"): the Q-learning agent of
-`qlearning` driven by real trainings of the family `search.family` (`trials`), scored by
-`search.objective`, with the trial cache, a checkpoint after every step, and MLflow runs (one
-parent per search, a nested child per training).
+"""The hyperparameter search (README, "The hyperparameter search"), one for every vehicle: the
+Q-learning agent of `qlearning` driven by real trainings of a trainer (`trials`: the family
+`search.family` on the pipeline's windows, or a vessel's LSTM on its trials), scored by its val
+MSE or another objective, with the trial cache, a checkpoint after every step, and MLflow runs
+(one parent per search, a nested child per training).
 
-A search is identified by its params (search, train, seed) and data fingerprint. Its checkpoint
+A search is identified by its params (`SearchSpec`) and its trainer's cache context (the data
+fingerprint, the training settings, the seed, the code). Its checkpoint
 `<state>/searches/<key>.json` holds the agent, the rows so far and the parent run; running the
 same search again after a kill continues from it, with every finished training a cache hit, and
 ends exactly where an uninterrupted run ends.
@@ -13,6 +15,7 @@ import contextlib
 import json
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -20,11 +23,18 @@ import numpy as np
 import pandas as pd
 from tqdm import tqdm
 
-from auvid.data.scaling import MinMaxScaler
 from auvid.errors import AuvidError
-from auvid.hpo.qlearning import Grid, QSearch, Step, agent_settings, config_label, run
+from auvid.hpo.qlearning import (
+    AgentSettings,
+    Grid,
+    QSearch,
+    Step,
+    agent_settings,
+    config_label,
+    run,
+)
 from auvid.hpo.trialcache import Trial, TrialCache, digest, state_folder
-from auvid.hpo.trials import TRIALS, GrayboxTrials, LstmTrials, objective
+from auvid.hpo.trials import Trainer
 from auvid.outputs import write_json
 from auvid.params import Params
 from auvid.tracking import add_artifacts, close_parent, log_step, log_training, open_parent
@@ -42,46 +52,65 @@ class SearchOutcome:
     trained_now: int  # trainings done by this execution
 
 
+@dataclass(frozen=True)
+class SearchSpec:
+    """What a search is, besides what it trains: the grid, the agent's settings (its budget
+    among them), the seed, and the parameters its MLflow parent run records, which with the
+    trainer's cache context also name its checkpoint."""
+
+    grid: Grid
+    agent: AgentSettings
+    seed: int
+    run_params: dict
+
+
+def search_spec(params: Params) -> SearchSpec:
+    """The search of params.yaml: `search` over the grid of `search.family`."""
+    search = params.search
+    grid = Grid(getattr(search.space, search.family).model_dump())
+    run_params = {"seed": params.seed} | _flatten(search.model_dump())
+    return SearchSpec(grid, agent_settings(search), params.seed, run_params)
+
+
+Objective = Callable[[dict, Trial], float]  # a configuration and its trial -> what is minimised
+
+
 def run_search(
-    params: Params,
-    splits: dict[str, dict[str, np.ndarray]],
-    scaler: MinMaxScaler,
-    val_log: pd.DataFrame | None = None,
+    trainer: Trainer,
+    spec: SearchSpec,
+    objective: Objective | None = None,
     state_dir: Path | None = None,
     records: Path | None = None,
+    name: str = "search",
 ) -> SearchOutcome:
-    """Run (or resume) the search of `params` on the train/val windows until its budget is spent.
-    `val_log`: the log the val windows were cut from (for `search.objective: position`); a
-    `test` split, when given, is scored on every training's MLflow run (never by the search).
-    `records`: a file of committed trial records standing in for trainings (`TrialCache.adopt`)."""
-    search = params.search
+    """Run (or resume) a search until its budget is spent, each configuration trained by
+    `trainer` (`hpo.trials`: its cache and `train`) and scored by `objective` (None: its val
+    MSE, the paper's; one that rolls the model out needs it trained here). `records`: a file of
+    committed trial records standing in for trainings (`TrialCache.adopt`). `name`: the MLflow
+    parent run's and the checkpoint's stage."""
     state_dir = Path(state_dir or state_folder())
-    trainer = TRIALS[search.family](params, splits, scaler, state_dir)
-    cache = trainer.cache
+    cache, grid = trainer.cache, spec.grid
     cache.adopt(records)
-    key = digest({"search": search.model_dump(), **cache.context})
+    key = digest({"search": spec.run_params, **cache.context})
     checkpoint = state_dir / "searches" / f"{key}.json"
 
-    grid = Grid(getattr(search.space, search.family).model_dump())
-    agent = QSearch(grid, agent_settings(search), params.seed)
+    agent = QSearch(grid, spec.agent, spec.seed)
     saved = json.loads(checkpoint.read_text()) if checkpoint.exists() else None
     rows: list[dict] = saved["rows"] if saved else []
     if saved:
         agent.load_state_dict(saved["agent"])
     trials = {state: _cached(cache, grid, state, checkpoint) for state in agent.mse}
     restored: set[int] = set()  # configurations this execution took from the records
-    run_params = {"seed": params.seed} | _flatten(search.model_dump())
-    parent = open_parent("search", run_params, saved and saved["parent_run_id"])
-    budget = min(search.max_trainings, grid.size)
-    bar = tqdm(total=budget, initial=agent.evaluations, desc="search", unit="training")
+    parent = open_parent(name, spec.run_params, saved and saved["parent_run_id"])
+    budget = min(spec.agent.max_trainings, grid.size)
+    bar = tqdm(total=budget, initial=agent.evaluations, desc=name, unit="training")
     trained_now, start, earlier = 0, time.perf_counter(), saved["seconds"] if saved else 0.0
-    horizon = max(params.common.horizons)
 
     def score(state: int) -> float:
         """The objective of a configuration: cached, restored from a record, or trained."""
         nonlocal trained_now
-        config, needs_model = grid.config(state), search.objective != "mse"
-        tags = {"episode": str(agent.episode), "step": str(agent.step), "stage": "search"}
+        config, needs_model = grid.config(state), objective is not None
+        tags = {"episode": str(agent.episode), "step": str(agent.step), "stage": name}
         trial, record = cache.get(config), cache.records.get(cache.entry(config).name)
         if trial is None and record is not None and not needs_model:
             trial = restore(cache, record, tags, parent)
@@ -90,7 +119,7 @@ def run_search(
             trial = trainer.train(config, tags, parent, bar.set_postfix_str)
             trained_now += 1
         trials[state] = trial
-        return objective(search.objective, cache, config, trial, splits["val"], val_log, horizon)
+        return trial.metrics["val_mse"] if objective is None else objective(config, trial)
 
     def record(step: Step) -> None:
         """A row of trials.csv, the parent's step metrics, and the checkpoint."""
@@ -107,7 +136,7 @@ def run_search(
     try:
         run(agent, score, record)  # ask and tell; revisited configurations cost nothing
         if not cache.has_model(grid.config(agent.best)):  # a record's: trained again, checked
-            trials[agent.best] = train_again(trainer, trials[agent.best], parent, bar)
+            trials[agent.best] = train_again(trainer, trials[agent.best], parent, bar, name)
             trained_now += 1
     except BaseException as exc:  # Ctrl-C, a kill signal Python sees, or an error
         bar.close()
@@ -152,12 +181,10 @@ def restore(cache: TrialCache, record: Trial, tags: dict[str, str], parent: str)
     return trial
 
 
-def train_again(
-    trainer: LstmTrials | GrayboxTrials, record: Trial, parent: str, bar: tqdm
-) -> Trial:
+def train_again(trainer: Trainer, record: Trial, parent: str, bar: tqdm, stage: str) -> Trial:
     """The configuration of a committed record trained here (for its model); a line says so
     when it scores otherwise than its record (another machine's arithmetic)."""
-    trial = trainer.train(record.config, {"stage": "search"}, parent, bar.set_postfix_str)
+    trial = trainer.train(record.config, {"stage": stage}, parent, bar.set_postfix_str)
     old, new = record.metrics["val_mse"], trial.metrics["val_mse"]
     if not np.isclose(old, new, rtol=1e-9, atol=0):
         print(

@@ -1,17 +1,17 @@
-"""What a search trains, per family (`search.family`), and the score it minimises
-(`search.objective`). Both families go through the trial cache, so a configuration is trained
-(or fitted) once per data, settings, seed and code: the paper's LSTM by Adam, the gray-box in
-closed form in a fraction of a second."""
+"""What a search trains (a `Trainer`), per family (`search.family`), and the score it minimises
+(`search.objective`). Each goes through the trial cache, so a
+configuration is trained (or fitted) once per data, settings, seed and code: the paper's LSTM by
+Adam, the gray-box in closed form in a fraction of a second."""
 
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 import pandas as pd
 
 from auvid.data.scaling import MinMaxScaler
-from auvid.errors import AuvidError
 from auvid.evaluation.onestep import split_scores
 from auvid.evaluation.score import open_loop_errors
 from auvid.hpo.qlearning import config_label
@@ -108,27 +108,30 @@ class GrayboxTrials:
         return trial
 
 
-TRIALS = {"lstm": LstmTrials, "graybox": GrayboxTrials}
+TRIALS = {"lstm": LstmTrials, "graybox": GrayboxTrials}  # search.family -> its trainer
 
 
-def objective(
-    name: str,
-    cache: TrialCache,
-    config: dict,
-    trial: Trial,
-    val: dict[str, np.ndarray],
-    val_log: pd.DataFrame | None,
-    horizon: int,
-) -> float:
-    """What the search minimises: the one-step val MSE (`mse`, the paper's) or the mean open-loop
-    position error after `horizon` steps from the val windows' ends (`position`, m)."""
-    if name == "mse":
-        return trial.metrics["val_mse"]
-    if val_log is None:
-        raise AuvidError("search.objective = position needs the log the val windows come from")
-    model, family = load_checkpoint(cache.model_path(config))
-    time_step = rows_read(model, family, val["inputs"].shape[1])
-    position, _ = open_loop_errors(
-        predictor(model, family), time_step, val, val_log, family.scaler, horizon
-    )
-    return position if np.isfinite(position) else DIVERGED_M
+class Trainer(Protocol):
+    """What a search trains with: a trial cache, and a training of a configuration."""
+
+    cache: TrialCache
+
+    def train(self, config: dict, tags: dict, parent: str, progress: Progress) -> Trial: ...
+
+
+def position_objective(
+    cache: TrialCache, val: dict[str, np.ndarray], val_log: pd.DataFrame, horizon: int
+) -> Callable[[dict, Trial], float]:
+    """`search.objective: position`: the mean open-loop position error after `horizon` steps
+    from the val windows' ends (m), of a configuration's model in `cache`; the paper's `mse` is
+    the search's default, the val MSE."""
+
+    def position(config: dict, trial: Trial) -> float:
+        model, family = load_checkpoint(cache.model_path(config))
+        time_step = rows_read(model, family, val["inputs"].shape[1])
+        error, _ = open_loop_errors(
+            predictor(model, family), time_step, val, val_log, family.scaler, horizon
+        )
+        return error if np.isfinite(error) else DIVERGED_M
+
+    return position

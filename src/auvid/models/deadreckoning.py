@@ -13,6 +13,8 @@ from auvid.data.windowing import TARGET_NAMES
 from auvid.models.rollout import Predictor
 from auvid.physics.kinematics import body_to_ned, euler_rate_matrix
 
+TITLE, STYLE = "DR", ["tab:green", ":"]  # its row in the report's tables, its line in figures
+
 
 def dr_change(states: np.ndarray, dt: float) -> np.ndarray:
     """Physical one-step change (n, 12) of states (n, 12) in the order x..r."""

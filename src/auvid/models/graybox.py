@@ -19,17 +19,9 @@ from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES
 from auvid.errors import AuvidError
 from auvid.models.base import Family
+from auvid.models.fossen import FOSSEN, GROUPS, rigid_body_coriolis, service_groups
 from auvid.models.hybrid import VELOCITIES, body_changes
-from auvid.models.library import (
-    DOFS,
-    GROUPS,
-    advanced,
-    lagged,
-    rigid_body_coriolis,
-    service_groups,
-    term_names,
-    terms,
-)
+from auvid.models.library import DOFS, advanced, lagged
 from auvid.models.observer import OBSERVED, observe
 from auvid.models.ridge import standardised_ridge
 
@@ -230,8 +222,8 @@ class GrayboxFamily(Family):
         return windows["targets"][:, VELOCITIES].astype(np.float64) * self.span[VELOCITIES]
 
     def terms(self, states, actuators):
-        """The library's terms (n, terms) of this family's groups (`library.terms`)."""
-        return terms(states, actuators, self.groups, self.hull_m)
+        """The library's terms (n, terms) of this family's groups (`fossen.columns`)."""
+        return FOSSEN.terms(self.groups, states, actuators, hull_m=self.hull_m)
 
     def velocity_change(self, states, commands):
         """Physical velocity changes (n, 6) from phi, theta, u..r (n, 8) and the window's
@@ -316,7 +308,7 @@ class GrayboxFamily(Family):
         return [
             {"term": term, "dof": dof, "value": value, "standard_error": error}
             for term, values, errors in zip(
-                term_names(self.groups), self.coefficients, self.standard_errors, strict=True
+                FOSSEN.names(self.groups), self.coefficients, self.standard_errors, strict=True
             )
             for dof, value, error in zip(DOFS, values, errors, strict=True)
         ] + [

@@ -2,8 +2,8 @@
 surge u, sway v and yaw r from (u, v, r, rudder delta, propeller n), simulated open-loop over a
 whole trial from its first state with the measured rudder and propeller.
 
-`graybox`: an MMG / Abkowitz-type polynomial, each rate a linear combination of a library of
-terms, identified in closed form by ridge least squares on the changes over K steps of the
+`graybox`: an MMG / Abkowitz-type polynomial, each rate a linear combination of the terms of
+`mmg.MMG`, identified in closed form by ridge least squares on the changes over K steps of the
 `ident` trials (M^-1 mixes every force into every rate, so each rate regresses on the whole
 library).
 `linear` is the same with the linear terms only. `lstm`: the paper's network on the ship's
@@ -20,6 +20,7 @@ import torch
 from torch import nn
 
 from auvid.data.runs import Trial
+from auvid.models.mmg import MMG
 from auvid.models.network import IdentificationLSTM, LSTMConfig
 from auvid.models.ridge import standardised_ridge
 from auvid.models.training import train_epoch
@@ -27,26 +28,6 @@ from auvid.models.training import train_epoch
 STATES = ("u", "v", "r")
 Rudder = Callable[[int, float, float], float]  # (row, simulated heading, last angle) -> angle
 INPUTS = ("u", "v", "r", "delta_r", "n")
-GROUPS = {  # term group -> the terms' names (MMG: Yasukawa & Yoshimura 2015; Abkowitz 1964)
-    "linear": ["u", "v", "r", "delta"],  # hull derivatives Y_v, N_r ..., the rudder's lift slope
-    "second": ["u^2", "v^2", "r^2", "v*r", "u*v", "u*r", "delta^2"],  # X_vv, X_vr, X_rr, speed
-    "cubic": ["v^3", "v^2*r", "v*r^2", "r^3"],  # the hull's nonlinear sway and yaw forces
-    "rudder": ["u^2*delta", "u^2*delta^3", "u*v*delta", "u*r*delta", "u^2*delta^2"],  # inflow
-    "asymmetric": ["u*|v|", "u*|r|"],  # a single screw's side-dependent flow straightening
-}
-
-
-def terms(inputs: np.ndarray, groups: list[str]) -> np.ndarray:
-    """The library's regressors (m, terms) from rows (m, 5) of u, v, r, delta, n."""
-    u, v, r, d, _ = inputs.T
-    columns = {  # built for the groups asked only: a simulation calls this at every row
-        "linear": lambda: [u, v, r, d],
-        "second": lambda: [u * u, v * v, r * r, v * r, u * v, u * r, d * d],
-        "cubic": lambda: [v**3, v * v * r, v * r * r, r**3],
-        "rudder": lambda: [u * u * d, u * u * d**3, u * v * d, u * r * d, u * u * d * d],
-        "asymmetric": lambda: [u * np.abs(v), u * np.abs(r)],
-    }
-    return np.stack([c for g in groups for c in columns[g]()], axis=1)
 
 
 def one_step_pairs(trials: list[Trial], history: int = 1) -> tuple[np.ndarray, np.ndarray]:
@@ -66,7 +47,7 @@ def sum_pairs(trial: Trial, groups: list[str], sum_steps: int) -> tuple[np.ndarr
     over them, (s[k+K] - s[k]) / (K dt): Euler steps summed, so K = 1 is the one-step change. A
     longer K averages out the noise that differencing 20 Hz readings amplifies."""
     values = trial.table[list(INPUTS)].to_numpy(float)
-    library = terms(values, groups)
+    library = MMG.terms(groups, values)
     cumulative = np.vstack([np.zeros((1, library.shape[1])), np.cumsum(library, axis=0)])
     k = np.arange(len(values) - sum_steps)
     change = values[k + sum_steps, :3] - values[k, :3]
@@ -108,7 +89,7 @@ class Graybox:
 
     def predict(self, windows: np.ndarray) -> np.ndarray:
         """The rates (m, 3) at the last rows of windows (m, history, 5)."""
-        return terms(windows[:, -1], self.groups) @ self.coefficients + self.intercept
+        return MMG.terms(self.groups, windows[:, -1]) @ self.coefficients + self.intercept
 
     def rates(self, window: np.ndarray) -> np.ndarray:
         return self.predict(window[None])[0]
@@ -120,7 +101,7 @@ class Graybox:
         return f"{'+'.join(self.groups)} ({size})"
 
     def coefficient_table(self) -> pd.DataFrame:
-        names = [n for g in self.groups for n in GROUPS[g]] + ["1"]
+        names = MMG.names(self.groups) + ["1"]
         values = np.vstack([self.coefficients, self.intercept])
         errors = np.vstack([self.standard_errors, np.full(3, np.nan)])
         return pd.DataFrame(

@@ -19,19 +19,24 @@ STATE_FIGURES = {  # figure number: (title, states, unit)
     13: ("attitude", ("phi", "theta", "psi"), "rad"),
 }
 
-METHOD_STYLE = {
+# the references' lines; a method's comes with it (its `style` in evaluate.methods)
+REFERENCE_STYLE = {
     "true": ("k", "-"),
     "truth": ("k", "-"),
     "recorded": ("k", "-"),
-    "unoptimized": ("tab:orange", "--"),
-    "optimized": ("tab:blue", "-"),
-    "dr": ("tab:green", ":"),
-    "hybrid": ("tab:red", "-"),
-    "graybox": ("tab:cyan", "-"),
-    "ridge": ("tab:purple", "-."),
-    "ridge_structured": ("tab:brown", "--"),
     "limit": ("tab:gray", ":"),
 }
+Styles = dict[str, tuple[str, str]]  # method -> (colour, line)
+
+
+def method_styles(details: dict) -> Styles:
+    """The references' styles and every evaluated method's (details.json: its `style`)."""
+    return REFERENCE_STYLE | {name: tuple(d["style"]) for name, d in details.items()}
+
+
+def drawn_methods(details: dict) -> list[str]:
+    """The methods the state and open-loop figures draw: all but the ridge references."""
+    return [name for name, d in details.items() if d["source"] != "ridge"]
 
 
 def save_figure(path: Path, draw, size=(7.0, 4.0)) -> None:
@@ -96,6 +101,7 @@ def state_figure(
     number: int,
     series: pd.DataFrame,
     methods: list[str],
+    styles: Styles,
     split: str,
     recorded: Sequence[str],
 ) -> None:
@@ -108,7 +114,7 @@ def state_figure(
         for j, state in enumerate(states, start=1):
             ax = fig.add_subplot(len(states), 1, j)
             for method in ["true", *methods]:
-                color, style = METHOD_STYLE[method]
+                color, style = styles[method]
                 ax.plot(
                     series["t"],
                     series[f"{state}_{method}"],
@@ -126,20 +132,23 @@ def state_figure(
 
 
 def open_loop_figure(
-    path: Path, paths: pd.DataFrame, multistep: pd.DataFrame, dt: float, split: str
+    path: Path,
+    paths: pd.DataFrame,
+    multistep: pd.DataFrame,
+    methods: list[str],
+    styles: Styles,
+    dt: float,
+    split: str,
 ) -> None:
     """Open-loop trajectories on the test split `split` (north-east plane, depth) from a few
-    start points, and the position error against horizon of every method."""
-    shown = [
-        m
-        for m in ("truth", "recorded", "limit", "dr", "optimized", "hybrid", "graybox")
-        if m in set(paths.method)
-    ]
+    start points of the references and `methods`, and the position error against horizon of
+    every method."""
+    shown = [m for m in [*REFERENCE_STYLE, *methods] if m in set(paths.method)]
 
     def draw(fig):
         plane, depth, error = (fig.add_subplot(1, 3, j) for j in (1, 2, 3))
         for method in shown:
-            color, style = METHOD_STYLE[method]
+            color, style = styles[method]
             for k, (_, one) in enumerate(paths[paths["method"] == method].groupby("start_t")):
                 label = method if k == 0 else None
                 plane.plot(one["y"], one["x"], style, color=color, lw=1.3, label=label)
@@ -151,7 +160,7 @@ def open_loop_figure(
         depth.invert_yaxis()
         rows = multistep[(multistep["split"] == "test") & (multistep["target"] == "recorded")]
         for method, group in rows.groupby("method", sort=False):
-            color, style = METHOD_STYLE[method]
+            color, style = styles[method]
             error.loglog(group["horizon"], group["position_error_m"], "o" + style, color=color)
             error.plot([], [], "o" + style, color=color, label=method)
         error.set(xlabel="horizon H (steps)", ylabel="position error at H (m)", title="error")
@@ -162,7 +171,7 @@ def open_loop_figure(
     save_figure(path, draw, size=(13.0, 4.5))
 
 
-def multistep_figure(path: Path, multistep: pd.DataFrame, split: str) -> None:
+def multistep_figure(path: Path, multistep: pd.DataFrame, styles: Styles, split: str) -> None:
     def draw(fig):
         rows = multistep[(multistep["split"] == split) & (multistep["target"] == "recorded")]
         for j, (column, label) in enumerate(
@@ -170,7 +179,7 @@ def multistep_figure(path: Path, multistep: pd.DataFrame, split: str) -> None:
         ):
             ax = fig.add_subplot(1, 2, j)
             for method, group in rows.groupby("method", sort=False):
-                color, style = METHOD_STYLE[method]
+                color, style = styles[method]
                 ax.loglog(group["horizon"], group[column], "o" + style, color=color, label=method)
             ax.set(xlabel="horizon H (steps)", ylabel=label)
         fig.axes[0].legend()
@@ -278,6 +287,7 @@ def draw_all(
     stretch: pd.DataFrame,
     multistep: pd.DataFrame,
     paths: pd.DataFrame,
+    details: dict,
     checks: pd.DataFrame,
     events: pd.DataFrame,
     change_at: float | None,
@@ -289,17 +299,18 @@ def draw_all(
 ) -> None:
     """Every figure of the report into `folder`, under the names figure_links and the
     monitor section link to; `split` names the test split (SplitName.short), `recorded` the
-    channels the log has (the state figures show those)."""
+    channels the log has (the state figures show those), `details` the evaluated methods (their
+    styles, which are drawn)."""
+    styles, methods = method_styles(details), drawn_methods(details)
     title = f"Baseline {baseline_label} loss (paper Fig. 7)"
     loss_figure(folder / "fig07_baseline_loss.png", baseline_loss, title)
     stage_loss_figure(folder / "fig08_stage_losses.png", stages, stage_losses)
     stage_error_figure(folder / "fig09_stage_errors.png", stages)
     for number in STATE_FIGURES:
-        methods = ["unoptimized", "optimized", "dr", "hybrid", "graybox"]
         path = folder / state_figure_name(number)
-        state_figure(path, number, stretch, methods, split, recorded)
-    multistep_figure(folder / "multistep.png", multistep, "test")
-    open_loop_figure(folder / "open_loop.png", paths, multistep, dt, split)
+        state_figure(path, number, stretch, methods, styles, split, recorded)
+    multistep_figure(folder / "multistep.png", multistep, styles, "test")
+    open_loop_figure(folder / "open_loop.png", paths, multistep, methods, styles, dt, split)
     monitor_figure(folder / "monitor.png", checks, events, monitor, change_at)
     if operating is not None:  # benchmarks/monitor_detection/summary.csv
         operating_figure(folder / "operating.png", operating)

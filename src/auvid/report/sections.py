@@ -12,6 +12,7 @@ from auvid.data.profiles import declared
 from auvid.errors import AuvidError
 from auvid.hpo.hpobench import median_differences, regrets
 from auvid.params import Monitor, Params
+from auvid.report import wholerun
 from auvid.report.figures import figure_links
 from auvid.report.operating import section as operating_section
 from auvid.report.reading import (
@@ -34,7 +35,6 @@ from auvid.report.reading import (
     table4_note,
 )
 from auvid.report.tables import (
-    METHODS,
     METRICS,
     PAPER_TABLE5,
     PAPER_TABLE6,
@@ -60,6 +60,7 @@ def document(
     stages: pd.DataFrame,
     details: dict,
     multistep: pd.DataFrame,
+    runs: pd.DataFrame,
     baseline: dict,
     search: dict,
     best: dict,
@@ -71,8 +72,9 @@ def document(
     operating: dict | None,
     hpo: dict[str, pd.DataFrame] | None,
 ) -> list[str]:
-    """REPORT.md's lines, section by section: Tables 4, 5 and (a field log) 6, the per-group and
-    multi-step errors, the monitor, "Is the search worth it?", the figures and the settings."""
+    """REPORT.md's lines, section by section: Tables 4, 5 and (a field log) 6, the per-group,
+    multi-step and whole-run errors, the monitor, "Is the search worth it?", the figures and the
+    settings."""
     field = params.prepare.source != "simulated"
     lines = ["# auvid report", "", intro(params, field), ""]
     family = {"lstm": "LSTM", "graybox": "gray-box"}[best.get("family", "lstm")]
@@ -82,6 +84,7 @@ def document(
     if field:
         lines += table6_section(details, params.prepare.source)
     lines += accuracy_sections(details, multistep, split.short)
+    lines += wholerun.section(runs, details, split.short)
     lines += graybox_section(graybox, coefficients, graybox_replay, params.prepare.profile)
     lines += monitor_section(params.monitor, monitor)
     lines += operating_section(operating)
@@ -94,8 +97,16 @@ def document(
 
 
 def method_values(details: dict, split: str) -> dict[str, dict[str, float]]:
-    """Table 5's values on `split` (val or test): method -> metric -> value."""
-    return {m: {k: details[key][f"{split}_{k}"] for k in METRICS} for m, key in METHODS.items()}
+    """Table 5's values on `split` (val or test): method's title -> metric -> value."""
+    return {d["title"]: {k: d[f"{split}_{k}"] for k in METRICS} for d in details.values()}
+
+
+# The report's comparisons: a method against others, where every one of them was evaluated.
+COMPARISONS = [
+    ("optimized", ["unoptimized", "dr"]),
+    ("hybrid", ["optimized", "dr", "ridge", "ridge_structured"]),
+    ("graybox", ["hybrid", "dr", "ridge_structured"]),
+]
 
 
 def table5_sections(details: dict, split: SplitName, floor: float | None) -> list[str]:
@@ -107,11 +118,10 @@ def table5_sections(details: dict, split: SplitName, floor: float | None) -> lis
         paper = PAPER_TABLE5 if part == "val" else None
         lines += [f"## Table 5. Error comparison of different methods: {title}", ""]
         lines += [method_table(values, paper, floor), ""]
-        lines += [improvement_sentence(values, "Optimized method", ["Unoptimized", "DR"]), ""]
-        hybrid_vs = ["Optimized method", "DR", "Ridge", "Ridge, physics-structured"]
-        lines += [improvement_sentence(values, "Hybrid (physics-structured)", hybrid_vs), ""]
-        graybox_vs = ["Hybrid (physics-structured)", "DR", "Ridge, physics-structured"]
-        lines += [improvement_sentence(values, "Gray-box (equations of motion)", graybox_vs), ""]
+        for method, others in COMPARISONS:
+            if {method, *others} <= set(details):
+                title, against = details[method]["title"], [details[o]["title"] for o in others]
+                lines += [improvement_sentence(values, title, against), ""]
     return lines
 
 
@@ -191,12 +201,9 @@ def graybox_section(
 
 def table6_section(details: dict, source: str) -> list[str]:
     """Table 6, for a field log: the proposed method and DR on validation, beside the paper's."""
-    val = method_values(details, "val")
-    values = {
-        "Proposed method": val["Optimized method"],
-        "DR": val["DR"],
-        "Hybrid (physics-structured)": val["Hybrid (physics-structured)"],
-    }
+    val = method_values({m: details[m] for m in ("optimized", "dr", "hybrid")}, "val")
+    titles = ["Proposed method", "DR", details["hybrid"]["title"]]  # the paper's names
+    values = dict(zip(titles, val.values(), strict=True))
     lines = ["## Table 6. Error comparison on the field log (validation)", ""]
     lines += [field_label(source), ""]
     lines += [method_table(values, PAPER_TABLE6), "", PAPER_TABLE6_NOTE, ""]
@@ -206,7 +213,7 @@ def table6_section(details: dict, source: str) -> list[str]:
 def accuracy_sections(details: dict, multistep: pd.DataFrame, split: str) -> list[str]:
     """The per-group and multi-step sections on the test split, named `split`, against the
     recorded states and, for a simulated log, against the truth."""
-    truth = "test_truth_mse" in details["dr"]
+    truth = "test_truth_mse" in next(iter(details.values()))
     lines = [f"## One-step MSE per state group ({split})", "", GROUPS_NOTE, ""]
     lines += ["Against the recorded states:", "", group_table(details, "test"), ""]
     if truth:

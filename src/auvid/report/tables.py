@@ -35,17 +35,6 @@ PAPER_TABLE6_NOTE = (
 
 METRICS = ("mae", "mse", "rmse")
 
-# Every method of the tables: the paper's three, the hybrid, the gray-box and two ridge references.
-METHODS = {
-    "Unoptimized": "unoptimized",
-    "DR": "dr",
-    "Optimized method": "optimized",
-    "Hybrid (physics-structured)": "hybrid",
-    "Gray-box (equations of motion)": "graybox",
-    "Ridge": "ridge",
-    "Ridge, physics-structured": "ridge_structured",
-}
-
 GROUPS = ("position", "attitude", "linear_velocity", "angular_velocity")
 
 
@@ -116,11 +105,12 @@ def method_table(
 
 
 def group_table(details: dict, split: str, against: str = "") -> str:
-    """One-step MSE per state group and method (`against`: "" recorded, "_truth" the truth)."""
+    """One-step MSE per state group and method (`against`: "" recorded, "_truth" the truth),
+    each method under its title."""
     rows = [
-        [method, *(fmt(details[key][f"{split}{against}_mse_{g}"]) for g in GROUPS)]
-        for method, key in METHODS.items()
-        if f"{split}{against}_mse" in details[key]
+        [scores["title"], *(fmt(scores[f"{split}{against}_mse_{g}"]) for g in GROUPS)]
+        for scores in details.values()
+        if f"{split}{against}_mse" in scores
     ]
     return markdown(pd.DataFrame(rows, columns=["Method", *GROUPS]))
 
@@ -129,7 +119,7 @@ def multistep_table(multistep: pd.DataFrame, split: str, target: str = "recorded
     """M^H and position error at every horizon, one column per method, one table per measure."""
     rows = multistep[(multistep["split"] == split) & (multistep["target"] == target)]
     wide = rows.pivot(index="horizon", columns="method", values=["m_h", "position_error_m"])
-    methods = [m for m in ("limit", *METHODS.values()) if m in rows["method"].values]
+    methods = sorted(dict.fromkeys(rows["method"]), key=lambda m: m != "limit")  # limit first
     tables = []
     for value, name, show in [
         ("m_h", "M^H", fmt),
@@ -152,7 +142,7 @@ def limit_table(multistep: pd.DataFrame, split: str, horizons: tuple[int, ...]) 
     model from the recorded state), at the given horizons."""
     rows = multistep[(multistep["split"] == split) & (multistep["target"] == "truth")]
     wide = rows.pivot(index="method", columns="horizon", values="position_error_m")
-    methods = [m for m in METHODS.values() if m in wide.index]
+    methods = [m for m in dict.fromkeys(rows["method"]) if m != "limit"]
     table = pd.DataFrame({"method": methods})
     for h in horizons:
         table[f"H = {h}: x the limit ({wide.loc['limit', h]:.4f} m)"] = [
