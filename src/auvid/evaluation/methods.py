@@ -68,5 +68,6 @@ def scored_methods(
         else:
             family = cls.fit(train, scaler, dt, length, **cls.options(params))
             steps = rows_read(None, family, length)
-            scored[name] = Scored(predictor(None, family), steps, family.label, "fitted")
+            label = getattr(family, "label", family.name)  # what was fitted, if it says
+            scored[name] = Scored(predictor(None, family), steps, label, "fitted")
     return scored

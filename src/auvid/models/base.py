@@ -112,11 +112,6 @@ class Family(ABC):
     def from_dict(cls, data: dict, scaler: MinMaxScaler) -> "Family":
         return cls(scaler, data["dt"])
 
-    @property
-    def label(self) -> str:
-        """What was fitted, for the report; by default the family's name."""
-        return self.name
-
     def settings(self) -> dict:
         """What, besides the data, makes this family's trainings differ: for the trial cache."""
         return {"kind": self.name, "dt": self.dt}
