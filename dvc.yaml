@@ -543,10 +543,14 @@ stages:
       - reports/evaluate/multistep.csv
       - reports/evaluate/series.csv
       - reports/evaluate/trajectories.csv
+      - reports/evaluate/whole_run.csv
+      - reports/evaluate/whole_run_paths.csv
       - reports/compare/details.json
       - reports/compare/multistep.csv
       - reports/compare/series.csv
       - reports/compare/trajectories.csv
+      - reports/compare/whole_run.csv
+      - reports/compare/whole_run_paths.csv
       - reports/monitor/checks.csv
       - reports/monitor/events.csv
       - reports/monitor/details.json

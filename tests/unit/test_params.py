@@ -50,6 +50,13 @@ def test_the_repository_params_are_valid():
         ({"monitor.source": "/tmp/log.csv"}, "monitor.source: /tmp/log.csv is outside data/ext"),
         ({"graybox.hull_m": [1.1, -1.1]}, "graybox.hull_m: must be [aft, fore]"),
         ({"simulate.change.at_s": 900.0}, "change.at_s = 900.0 s is not inside the changed log"),
+        ({"monitor.model": "ridge"}, "monitor.model = ridge: name a trained method:"),
+        ({"evaluate.methods": {}}, "evaluate.methods: Dictionary should have at least 1 item"),
+        (
+            {"evaluate.methods.ridge.family": None},
+            "evaluate.methods.ridge: give its checkpoint, or the family that evaluate fits",
+        ),
+        ({"evaluate.methods.hybrid.style": ["red"]}, "hybrid.style: List should have at least 2"),
     ],
 )
 def test_bad_values_name_the_key(tmp_path, changes, expected):

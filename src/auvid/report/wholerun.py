@@ -10,12 +10,13 @@ from auvid.evaluation.wholerun import ERRORS
 from auvid.report.figures import REFERENCE_STYLE, drawn_methods, method_styles, save_figure
 from auvid.report.tables import markdown
 
-COLUMNS = {  # whole_run.csv's error -> its column in the table
-    "heading_rmse_deg": "heading RMSE (deg)",
-    "yaw_rate_rmse_deg_s": "yaw-rate RMSE (deg/s)",
-    "track_rmse_m": "track RMSE (m)",
-    "surge_rmse_m_s": "surge RMSE (m/s)",
+COLUMNS = {  # whole_run.csv's error -> its column in the table, and its format
+    "heading_rmse_deg": ("heading RMSE (deg)", "{:.3f}"),
+    "yaw_rate_rmse_deg_s": ("yaw-rate RMSE (deg/s)", "{:.4f}"),
+    "track_rmse_m": ("track RMSE (m)", "{:.3f}"),
+    "surge_rmse_m_s": ("surge RMSE (m/s)", "{:.4f}"),
 }
+TARGETS = {"recorded": "the recorded states", "truth": "the truth"}
 FIGURE = "whole_run.png"
 
 
@@ -27,7 +28,8 @@ def run_table(runs: pd.DataFrame, details: dict, target: str) -> str:
         {"Method": [details.get(m, {"title": m})["title"] for m in rows["method"]]}
     )
     for error in ERRORS:
-        table[COLUMNS[error]] = [f"{v:.3f}" for v in rows[error]]
+        column, shown = COLUMNS[error]
+        table[column] = [shown.format(v) for v in rows[error]]
     return markdown(table)
 
 
@@ -43,7 +45,7 @@ def section(runs: pd.DataFrame, details: dict, split: str) -> list[str]:
         "",
     ]
     for target in dict.fromkeys(runs["target"]):
-        lines += [f"Against the {target} states:", "", run_table(runs, details, target), ""]
+        lines += [f"Against {TARGETS[target]}:", "", run_table(runs, details, target), ""]
     return lines + [f"![whole run](figures/{FIGURE})", ""]
 
 
