@@ -25,7 +25,7 @@ from auvid.data.runs import read_trials
 from auvid.errors import stage_cli
 from auvid.evaluation.yawbalance import CASES, balanced_scores
 from auvid.evaluation.zigzag import simulate_both
-from auvid.models.surface import DeadReckoning, Ensemble, Graybox
+from auvid.models.surface import Ensemble, Graybox
 from auvid.outputs import staged_dir, write_json
 from auvid.report.vessel import PANELS, document, trial_figure
 from auvid.vesselparams import load_vessel_params
@@ -39,7 +39,7 @@ def main(params_path: str, identify_dir: str, out_dir: str) -> None:
     for name in ("hybrid", "lstm"):  # the hybrid may be the mean of several trainings
         stored_model = torch.load(identified / f"{name}.pt", weights_only=True)
         families[name] = Ensemble.from_dict(stored_model)
-    families["dead_reckoning"] = DeadReckoning()
+    families["dead_reckoning"] = None  # zigzag.replay: the first state's velocities held
     details = json.loads((identified / "details.json").read_text())
     details["vessel"] = Path(params_path).parent.name.upper()
     details["balance"] = params.graybox.balance

@@ -18,7 +18,9 @@ linear), lstm.pt, hybrid.pt, coefficients.csv (term, rate, value, standard error
 role, what was chosen, the fitting times).
 """
 
+import os
 import time
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, replace
 from itertools import product
 from pathlib import Path
@@ -28,12 +30,12 @@ import torch
 
 from auvid.data.runs import read_trials
 from auvid.errors import stage_cli
-from auvid.evaluation.trialfolds import fold_scores
+from auvid.evaluation.trialfolds import score_candidate
 from auvid.hpo.qlearning import Grid, agent_settings
 from auvid.hpo.search import SearchSpec, finish, run_search
 from auvid.hpo.trialcache import state_folder
 from auvid.hpo.vesseltrials import VesselLstmTrials
-from auvid.models.surface import Ensemble, Graybox, Lstm
+from auvid.models.surface import Ensemble, Lstm
 from auvid.outputs import staged_dir, write_json
 from auvid.params import load_params
 from auvid.vesselparams import VesselParams, load_vessel_params
@@ -50,19 +52,15 @@ def main(params_path: str, out_dir: str) -> None:
     grid = params.graybox
     # the chosen candidate is fitted on every trial its folds fitted on
     fit_on = ident if grid.selection == "val" else ident + val
+    candidates = product(libraries, grid.ridge_alpha, grid.trial_offsets, grid.sum_steps)
+    jobs = [(trials, fit_on, candidate, grid.selection, grid.balance) for candidate in candidates]
     rows, fitted = [], []
-    for candidate in product(libraries, grid.ridge_alpha, grid.trial_offsets, grid.sum_steps):
-        started = time.perf_counter()
-        model = Graybox.fit(fit_on, *candidate)
-        seconds = time.perf_counter() - started
-        groups, alpha, offsets, sum_steps = candidate
-        rows.append(
-            {"terms": "+".join(groups), "ridge_alpha": alpha, "trial_offsets": offsets}
-            | {"sum_steps": sum_steps, "fit_seconds": seconds}
-            | fold_scores(trials, candidate, grid.selection, grid.balance)
-        )
-        fitted.append(model)
-        print(f"identify: {model.label}: score {rows[-1]['score']:.2f} deg")
+    # each candidate's folds are independent: one process per core, the results in their order
+    with ProcessPoolExecutor(min(len(jobs), os.cpu_count() or 1)) as pool:
+        for row, model in pool.map(score_candidate, jobs):
+            rows.append(row)
+            fitted.append(model)
+            print(f"identify: {model.label}: score {row['score']:.2f} deg")
     selection = pd.DataFrame(rows)
     best = int(selection["score"].idxmin())
     linear = int(selection[selection["terms"] == "linear"]["score"].idxmin())

@@ -98,3 +98,23 @@ def test_dead_reckoning_error_grows_with_horizon_on_a_turn():
     state_mse = [e["state_mse_at_h"] for e in errors]
     assert position == sorted(position) and position[-1] > 10 * position[0] > 0
     assert state_mse == sorted(state_mse)
+
+
+def test_a_rule_sets_the_commands_the_window_reads_in_place_of_the_recorded_ones():
+    table, scaler = turning_run()
+    starts = start_rows(table, table["t"].to_numpy(), 5)[:3]
+    seen, asked = [], []
+
+    def record(window, states):
+        seen.append(scaler.select(STATE_NAMES[3:] + CONTROL_NAMES).inverse(window[:, -1]))
+        return np.zeros((len(window), 12))
+
+    def rule(rows, states, recorded, previous):  # each step one more than the step before
+        asked.append(rows.copy())
+        return previous + 1.0
+
+    rollout(record, table, scaler, starts, 5, 10, rule)
+    recorded = table[list(CONTROL_NAMES)].to_numpy()
+    np.testing.assert_array_equal(asked[0], starts + 1)
+    for h, window_end in enumerate(seen):  # the window at step h ends on row k + h's commands
+        np.testing.assert_allclose(window_end[:, -3:], recorded[starts] + h, atol=1e-9)

@@ -11,16 +11,10 @@ from auvid.data.hsva import read_hsva
 from auvid.data.runs import Trial, read_trial
 from auvid.errors import AuvidError
 from auvid.evaluation.yawbalance import YawShifted, balanced_scores, yaw_balance
-from auvid.evaluation.zigzag import ZigzagRule, reversals, trial_scores, zigzag_marks
+from auvid.evaluation.zigzag import ZigzagRule, replay, reversals, trial_scores, zigzag_marks
 from auvid.models.mmg import GROUPS, MMG
 from auvid.models.network import LSTMConfig
-from auvid.models.surface import (
-    Ensemble,
-    Graybox,
-    Lstm,
-    one_step_pairs,
-    simulate,
-)
+from auvid.models.surface import Ensemble, Graybox, Lstm, one_step_pairs
 from auvid.vesselparams import Group, Read, VesselParams, load_vessel_params
 
 TRIAL = REPO / "data/external/kvlcc2_hsva/HSVA_CPMC_KVLCC2_Z_20_05.dat"
@@ -54,7 +48,7 @@ def test_the_graybox_recovers_a_model_inside_its_library_from_noise_free_trials(
     trials = []
     for seconds in (90.0, 120.0):
         table = zigzag_trial(seconds)
-        simulated = simulate(truth, Trial("z", "ident", table))
+        simulated = replay(truth, Trial("z", "ident", table))
         trials.append(Trial("z", "ident", table.assign(**{c: simulated[c] for c in simulated})))
     fitted = Graybox.fit(trials, groups, alpha=0.0, sum_steps=sum_steps)
     assert fitted.sum_steps == Graybox.from_dict(fitted.to_dict()).sum_steps == sum_steps
@@ -191,7 +185,7 @@ def test_an_ensemble_simulates_with_the_mean_of_its_members_rates_and_reads_back
     truth = Graybox(["linear"], 0.0, coefficients, np.zeros(3), np.zeros((4, 3)))
     base = Graybox(["linear"], 0.0, coefficients / 2, np.zeros(3), np.zeros((4, 3)))  # half off
     table = zigzag_trial(30.0)
-    simulated = simulate(truth, Trial("z", "ident", table))
+    simulated = replay(truth, Trial("z", "ident", table))
     trial = Trial("z", "ident", table.assign(**{c: simulated[c] for c in simulated}))
     config = LSTMConfig(n_n1=4, n_n2=4, batch_size=64, time_step=3)
     members = [Lstm.fit([trial], [trial], config, 1, 1e-3, seed, base)[0] for seed in (1, 2)]
@@ -215,7 +209,7 @@ def shifted_zigzag(shift: float, rule: ZigzagRule | None = None) -> tuple[Graybo
     model = Graybox(groups, 0.0, np.zeros((n_terms, 3)), np.zeros(3), np.zeros((n_terms, 3)))
     model.coefficients[:4] = [[-0.05, 0, 0], [0, -0.4, -0.1], [0, -0.2, -0.3], [0, 0.03, -0.02]]
     table = zigzag_trial(60.0)
-    made = simulate(YawShifted(model, shift), Trial("z", "test", table), rule)
+    made = replay(YawShifted(model, shift), Trial("z", "test", table), rule)
     return model, Trial("z", "test", table.assign(**{c: made[c] for c in made}))
 
 
@@ -228,7 +222,7 @@ def test_a_trials_own_yaw_balance_is_the_shift_that_made_its_heading():
     assert (
         scores["heading_rmse_deg"]
         < 1e-4
-        < trial_scores(trial.table, simulate(model, trial))["heading_rmse_deg"]
+        < trial_scores(trial.table, replay(model, trial))["heading_rmse_deg"]
     )
 
 
@@ -245,5 +239,5 @@ def test_a_zigzags_yaw_balance_is_found_from_its_rudders_reversals_alone():
     blind = Trial("z", "test", table.assign(psi=table["psi"].where(seen, np.nan)))
     assert yaw_balance(model, blind, "reversals") == pytest.approx(-2e-4, rel=0.01)
     _, scores = balanced_scores(model, trial, "reversals")
-    unbalanced = trial_scores(table, simulate(model, trial))["heading_rmse_deg"]
+    unbalanced = trial_scores(table, replay(model, trial))["heading_rmse_deg"]
     assert scores["heading_rmse_deg"] < 0.01 * unbalanced

@@ -10,6 +10,7 @@ stages:
       - vessels/identify.py
       - src/auvid/data/consistency.py
       - src/auvid/data/hsva.py
+      - src/auvid/data/profiles.py
       - src/auvid/data/runs.py
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py
@@ -28,6 +29,7 @@ stages:
       - src/auvid/hpo/vesseltrials.py
       - src/auvid/models/base.py
       - src/auvid/models/checkpoint.py
+      - src/auvid/models/deadreckoning.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
       - src/auvid/models/fossen.py
@@ -82,6 +84,7 @@ stages:
       - vessels/evaluate.py
       - src/auvid/data/consistency.py
       - src/auvid/data/hsva.py
+      - src/auvid/data/profiles.py
       - src/auvid/data/runs.py
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py
@@ -90,6 +93,7 @@ stages:
       - src/auvid/evaluation/yawbalance.py
       - src/auvid/evaluation/zigzag.py
       - src/auvid/models/base.py
+      - src/auvid/models/deadreckoning.py
       - src/auvid/models/device.py
       - src/auvid/models/library.py
       - src/auvid/models/mmg.py

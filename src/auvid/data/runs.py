@@ -8,6 +8,7 @@ are named in params (`read.columns`, `read.units`), so that a logger's format is
 """
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -15,11 +16,14 @@ import pandas as pd
 
 from auvid.data.consistency import KNOT, check_kinematics
 from auvid.data.hsva import body_velocities, read_hsva
+from auvid.data.profiles import PROFILES
 from auvid.errors import AuvidError
+from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
 from auvid.vesselparams import Read, VesselParams
 
 CHANNELS = ("t", "x", "y", "psi", "u", "v", "r", "phi", "delta_r", "n")
 REQUIRED = ("t", "x", "y", "psi", "r", "delta_r", "n")  # and u, v or x_dot, y_dot
+ALL_CHANNELS = (*STATE_NAMES, *CONTROL_NAMES)
 TO_SI = {"ms": 1e-3, "kn": KNOT, "deg": np.pi / 180, "deg/s": np.pi / 180, "rpm": 1 / 60}
 
 
@@ -32,6 +36,14 @@ class Trial:
 
     def __post_init__(self):
         object.__setattr__(self, "dt", float(np.median(np.diff(self.table["t"]))))
+
+    @cached_property
+    def states(self) -> pd.DataFrame:
+        """The trial as the pipeline's states and commands: t, the 12 states and 3 commands of
+        a 6-DOF craft (those outside the `surface` profile 0, roll included) and one segment."""
+        surface, table = PROFILES["surface"], self.table
+        channels = {c: table[c].to_numpy(float) if c in surface else 0.0 for c in ALL_CHANNELS}
+        return pd.DataFrame({"t": table["t"].to_numpy(float), **channels, "segment": 0})
 
 
 def read_csv_run(path: Path, read: Read) -> pd.DataFrame:

@@ -1,6 +1,8 @@
 """A vessel's gray-box candidates scored on whole trials they were not fitted on (docs/vessels.md,
 "Models"): on the `val` trials, or on each `ident` and `val` trial left out in turn."""
 
+import time
+
 import numpy as np
 import pandas as pd
 
@@ -47,3 +49,16 @@ def fold_scores(
             )
     means = pd.DataFrame(scores).mean().fillna(np.inf)
     return means.to_dict() | {"score": (means[column] + means["heading_rmse_deg_zigzag_rule"]) / 2}
+
+
+def score_candidate(job: tuple) -> tuple[dict, Graybox]:
+    """A gray-box candidate fitted on `fit_on` and scored on the folds (`fold_scores`): its
+    selection.csv row and the model."""
+    trials, fit_on, candidate, selection, balance = job
+    started = time.perf_counter()
+    model = Graybox.fit(fit_on, *candidate)
+    seconds = time.perf_counter() - started
+    groups, alpha, offsets, sum_steps = candidate
+    row = {"terms": "+".join(groups), "ridge_alpha": alpha, "trial_offsets": offsets}
+    row |= {"sum_steps": sum_steps, "fit_seconds": seconds}
+    return row | fold_scores(trials, candidate, selection, balance), model

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 
 from auvid.data.scaling import MinMaxScaler
-from auvid.models.rollout import Predictor, rollout
+from auvid.models.rollout import Controls, Predictor, rollout
 from auvid.physics.kinematics import wrap_angle
 from auvid.physics.vehicle import STATE_NAMES
 
@@ -50,6 +50,22 @@ def run_frame(states: np.ndarray, table: pd.DataFrame, start: int) -> pd.DataFra
     return simulated
 
 
+def simulate_run(
+    predict: Predictor,
+    table: pd.DataFrame,
+    scaler: MinMaxScaler,
+    start: int,
+    steps: int,
+    time_step: int,
+    controls: Controls | None = None,
+) -> pd.DataFrame:
+    """`steps` rows of `table` from row `start` simulated open-loop by `predict` (`rollout`,
+    with the recorded commands or those `controls` sets), as `run_frame`."""
+    with np.errstate(all="ignore"):  # a diverged simulation: its errors are inf
+        states, _ = rollout(predict, table, scaler, np.array([start]), steps, time_step, controls)
+    return run_frame(states[0], table, start)
+
+
 def whole_run(
     predict: Predictor,
     table: pd.DataFrame,
@@ -57,11 +73,9 @@ def whole_run(
     scaler: MinMaxScaler,
     time_step: int,
 ) -> pd.DataFrame:
-    """The longest whole run of a log (`longest_run`) simulated by `predict` (`run_frame`)."""
+    """The longest whole run of a log (`longest_run`) simulated by `predict`."""
     start, steps = longest_run(table, window_t)
-    with np.errstate(all="ignore"):  # a diverged simulation: its errors are inf
-        states, _ = rollout(predict, table, scaler, np.array([start]), steps, time_step)
-    return run_frame(states[0], table, start)
+    return simulate_run(predict, table, scaler, start, steps, time_step)
 
 
 def run_path(method: str, run: pd.DataFrame) -> pd.DataFrame:

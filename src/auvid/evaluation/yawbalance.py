@@ -21,8 +21,7 @@ import pandas as pd
 from scipy.optimize import least_squares
 
 from auvid.data.runs import Trial
-from auvid.evaluation.zigzag import ZigzagRule, reversals, trial_scores
-from auvid.models.surface import simulate
+from auvid.evaluation.zigzag import ZigzagRule, replay, reversals, trial_scores
 from auvid.physics.kinematics import wrap_angle
 
 LIMIT = 1e-3  # rad/s^2: the largest shift searched, three times the KVLCC2 folds' deviation
@@ -52,7 +51,7 @@ def replayed_heading(model, trial: Trial) -> np.ndarray:
     """The heading (rad) of `model` replaying the measured rudder, on the trial's rows from the
     model's first (`history` - 1)."""
     with np.errstate(all="ignore"):
-        return simulate(model, trial)["psi"].to_numpy()
+        return replay(model, trial)["psi"].to_numpy()
 
 
 def heading_errors(model, trial: Trial) -> np.ndarray:
@@ -112,5 +111,5 @@ def balanced_scores(model, trial: Trial, balance: str) -> tuple[pd.DataFrame, di
     (`own` or `reversals`), and its `trial_scores` with the shift (`yaw_shift`, rad/s^2)."""
     shifted = YawShifted(model, yaw_balance(model, trial, balance))
     with np.errstate(all="ignore"):
-        simulated = simulate(shifted, trial)
+        simulated = replay(shifted, trial)
     return simulated, trial_scores(trial.table, simulated) | {"yaw_shift": shifted.shift}

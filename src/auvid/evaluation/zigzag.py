@@ -14,12 +14,19 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from auvid.data.runs import Trial
-from auvid.evaluation.wholerun import run_errors
-from auvid.models.surface import simulate
+from auvid.data.runs import ALL_CHANNELS, Trial
+from auvid.data.scaling import MinMaxScaler
+from auvid.evaluation.wholerun import run_errors, simulate_run
+from auvid.models.deadreckoning import dr_predictor
+from auvid.models.surface import rates_predictor
 from auvid.physics.kinematics import wrap_angle
+from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
 
 RUDDERS = ("measured", "zigzag rule")  # a trial replayed, and the manoeuvre as SIMMAN simulates it
+# the states as they are: a ship's models read physical units (models/surface.py)
+UNIT = MinMaxScaler(ALL_CHANNELS, np.zeros(len(ALL_CHANNELS)), np.ones(len(ALL_CHANNELS)))
+RUDDER, HEADING = CONTROL_NAMES.index("delta_r"), STATE_NAMES.index("psi")
+COLUMNS = ["t", "x", "y", "psi", "u", "v", "r"]
 
 
 def reversals(delta: np.ndarray, still: float = np.radians(0.02)) -> np.ndarray:
@@ -82,6 +89,27 @@ class ZigzagRule:
         return float(delta + np.clip(target - delta, -self.rate * self.dt, self.rate * self.dt))
 
 
+def replay(model, trial: Trial, rule: ZigzagRule | None = None) -> pd.DataFrame:
+    """The trial simulated open-loop by `model` (a rates model of models/surface.py; None: dead
+    reckoning) through `rollout`: from its first state after the model's window of measured rows
+    (`model.history`), with the measured propeller, the measured rudder or the angle `rule` sets
+    from the simulated heading. Columns COLUMNS and delta_r, the rudder angle used."""
+    table, history = trial.states, 1 if model is None else model.history
+    predict = dr_predictor(UNIT, trial.dt) if model is None else rates_predictor(model, trial.dt)
+    rudder = table["delta_r"].to_numpy().copy()
+
+    def ruled(rows, states, recorded, previous):
+        commands, row = recorded.copy(), int(rows[0])
+        rudder[row] = rule(row, float(states[0, HEADING]), float(previous[0, RUDDER]))
+        commands[0, RUDDER] = rudder[row]
+        return commands
+
+    controls = None if rule is None else ruled
+    steps = len(table) - history
+    simulated = simulate_run(predict, table, UNIT, history - 1, steps, history, controls)
+    return simulated[COLUMNS].assign(delta_r=rudder[history - 1 :])
+
+
 def zigzag_marks(
     t: np.ndarray, measured: np.ndarray, delta: np.ndarray, psi: np.ndarray, count: int = 2
 ) -> dict:
@@ -123,11 +151,12 @@ def trial_scores(measured: pd.DataFrame, simulated: pd.DataFrame, own_rudder: bo
 
 
 def simulate_both(model, trial: Trial) -> dict[str, tuple[pd.DataFrame, dict]]:
-    """The trial simulated by `model` under each of `RUDDERS`, each with its `trial_scores`: the
-    measured rudder, and a fresh `ZigzagRule` of the trial (a rule keeps the side it is on)."""
+    """The trial simulated by `model` (`replay`) under each of `RUDDERS`, each with its
+    `trial_scores`: the measured rudder, and a fresh `ZigzagRule` of the trial (a rule keeps the
+    side it is on)."""
     both = {}
     for rudder in RUDDERS:
         rule = ZigzagRule.of(trial.table) if rudder == "zigzag rule" else None
-        simulated = simulate(model, trial, rule)
+        simulated = replay(model, trial, rule)
         both[rudder] = simulated, trial_scores(trial.table, simulated, own_rudder=rule is not None)
     return both

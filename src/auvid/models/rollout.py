@@ -21,6 +21,10 @@ from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES, state_changes, win
 from auvid.physics.vehicle import STATE_NAMES
 
 Predictor = Callable[[np.ndarray, np.ndarray], np.ndarray]
+# (rows k + h (n,), predicted states (n, 12) there, recorded commands (n, 3) there, the commands
+# of the step before (n, 3)) -> the commands of row k + h: a rule such as a zigzag's closing the
+# loop on the predicted state, in place of the recorded commands
+Controls = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 N_INPUT_STATES = 9  # phi..r: the states among the features
 
 
@@ -41,24 +45,30 @@ def rollout(
     starts: np.ndarray,
     horizon: int,
     time_step: int,
+    controls: Controls | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Predicted states (n, horizon + 1, 12), physical, [:, 0] the recorded start state, and the
-    predicted normalised changes (n, horizon, 12)."""
+    predicted normalised changes (n, horizon, 12); the recorded commands, or those `controls`
+    sets."""
     features, targets = scaler.select(FEATURE_NAMES), scaler.select(TARGET_NAMES)
+    low, span, change_span = features.minimum, features.span, targets.span  # once, not per step
     raw_features = table[list(FEATURE_NAMES)].to_numpy(dtype=float)
     rows = window_rows(table["segment"].to_numpy(), starts, time_step)
     window = features.transform(raw_features[rows])
     state = table[list(STATE_NAMES)].to_numpy(dtype=float)[starts]
+    commands = raw_features[starts, N_INPUT_STATES:]
     states, changes = [state], []
     for h in range(1, horizon + 1):
         change = predict(window, state)
-        state = state + targets.unscale_change(change)
+        state = state + change * change_span
         states.append(state)
         changes.append(change)
+        recorded = raw_features[starts + h, N_INPUT_STATES:]
+        commands = recorded if controls is None else controls(starts + h, state, recorded, commands)
         row = np.concatenate(
-            [state[:, 3:], raw_features[starts + h, N_INPUT_STATES:]], axis=1
-        )  # the predicted states with the recorded controls of row k + h
-        window = np.concatenate([window[:, 1:], features.transform(row)[:, None]], axis=1)
+            [state[:, 3:], commands], axis=1
+        )  # the states with row k + h's commands
+        window = np.concatenate([window[:, 1:], ((row - low) / span)[:, None]], axis=1)
     return np.stack(states, axis=1), np.stack(changes, axis=1)
 
 

@@ -8,10 +8,9 @@ whole trial from its first state with the measured rudder and propeller.
 library).
 `linear` is the same with the linear terms only. `lstm`: the paper's network on the ship's
 channels, reading a window of them; `hybrid`: the same network on what the gray-box leaves.
-`dead_reckoning`: the first state's body velocities and yaw rate, held.
+Each is simulated through `models/rollout` (`rates_predictor`), as every model is.
 """
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,13 +19,16 @@ import torch
 from torch import nn
 
 from auvid.data.runs import Trial
+from auvid.data.windowing import FEATURE_NAMES
 from auvid.models.mmg import MMG
 from auvid.models.network import IdentificationLSTM, LSTMConfig
 from auvid.models.ridge import standardised_ridge
+from auvid.models.rollout import Predictor
 from auvid.models.training import train_epoch
+from auvid.physics.vehicle import STATE_NAMES
 
 STATES = ("u", "v", "r")
-Rudder = Callable[[int, float, float], float]  # (row, simulated heading, last angle) -> angle
+VELOCITIES = [STATE_NAMES.index(s) for s in STATES]
 INPUTS = ("u", "v", "r", "delta_r", "n")
 
 
@@ -129,16 +131,6 @@ class Graybox:
         return cls(
             data["groups"], data["alpha"], *arrays, data["trial_offsets"], data.get("sum_steps", 1)
         )
-
-
-class DeadReckoning:
-    """The first state's body velocities and yaw rate, held for the whole trial."""
-
-    history = 1
-    label = "constant body velocities and yaw rate"
-
-    def rates(self, window: np.ndarray) -> np.ndarray:
-        return np.zeros(3)
 
 
 class Lstm:
@@ -266,30 +258,23 @@ class Ensemble:
         return cls([Lstm.from_dict(member) for member in data["members"]])
 
 
-def simulate(model, trial: Trial, rudder: Rudder | None = None) -> pd.DataFrame:
-    """The trial simulated open-loop: from its first state (after the model's window of measured
-    rows, `model.history`), the measured propeller, the measured rudder or, given `rudder`, the
-    angle it sets from the simulated heading (a zigzag manoeuvre's rule), and the model's own
-    states fed back; the pose integrated from the body velocities. Columns t, x, y, psi, u, v,
-    r, delta_r."""
-    table = trial.table
-    values = table[list(INPUTS)].to_numpy(float)
-    start = model.history - 1
-    window = values[: start + 1].copy()
-    pose = table[["x", "y", "psi"]].to_numpy(float)[start].copy()
-    out = np.empty((len(table) - start, 7))  # x, y, psi, u, v, r, delta_r
-    out[0] = np.concatenate([pose, window[-1, :4]])
-    for i, k in enumerate(range(start, len(table) - 1), start=1):
-        u, v, r = window[-1, :3]
-        state = window[-1, :3] + model.rates(window) * trial.dt
-        c, s = np.cos(pose[2]), np.sin(pose[2])
-        pose = pose + trial.dt * np.array([u * c - v * s, u * s + v * c, r])
-        commands = values[k + 1, 3:].copy()
-        if rudder is not None:
-            commands[0] = rudder(k + 1, pose[2], window[-1, 3])
-        window[:-1] = window[1:]
-        window[-1, :3], window[-1, 3:] = state, commands
-        out[i, :3], out[i, 3:6], out[i, 6] = pose, state, commands[0]
-    simulated = pd.DataFrame(out, columns=["x", "y", "psi", *STATES, "delta_r"])
-    simulated.insert(0, "t", table["t"].to_numpy()[start:])
-    return simulated
+def rates_predictor(model, dt: float) -> Predictor:
+    """A model of the rates of u, v, r as a `rollout` predictor on the states of the `surface`
+    profile (unit-scaled, `Trial.states`): the pose advances by the current body velocities and
+    yaw rate (dead reckoning's kinematics in the horizontal plane), u, v, r by the model's rates,
+    each over one step."""
+    inputs = [FEATURE_NAMES.index(c) for c in INPUTS]
+
+    def predict(windows: np.ndarray, states: np.ndarray) -> np.ndarray:
+        psi, u, v, r = states[:, 5], states[:, 6], states[:, 7], states[:, 11]
+        c, s = np.cos(psi), np.sin(psi)
+        change = np.zeros_like(states)
+        change[:, 0], change[:, 1], change[:, 5] = (
+            (u * c - v * s) * dt,
+            (u * s + v * c) * dt,
+            r * dt,
+        )
+        change[:, VELOCITIES] = np.array([model.rates(w) for w in windows[..., inputs]]) * dt
+        return change
+
+    return predict
