@@ -5,6 +5,7 @@ stages:
     cmd: python stages/simulate.py data/raw
     deps:
       - stages/simulate.py
+      - src/auvid/data/hsva.py
       - src/auvid/data/logformat.py
       - src/auvid/errors.py
       - src/auvid/outputs.py
@@ -29,6 +30,7 @@ stages:
       - data/external
       - src/auvid/data/cleaning.py
       - src/auvid/data/consistency.py
+      - src/auvid/data/hsva.py
       - src/auvid/data/logformat.py
       - src/auvid/data/profiles.py
       - src/auvid/errors.py
@@ -465,6 +467,7 @@ stages:
       - models/graybox.pt
       - src/auvid/data/cleaning.py
       - src/auvid/data/consistency.py
+      - src/auvid/data/hsva.py
       - src/auvid/data/logformat.py
       - src/auvid/data/profiles.py
       - src/auvid/data/scaling.py

@@ -49,7 +49,13 @@ simulate:
     mass: 1.0              # mass and inertia (a payload; neutral buoyancy kept)
 
 prepare:
-  source: simulated        # `simulated`, or a field log under data/external/, e.g. data/external/trial.csv
+  source: simulated        # `simulated`; a field log under data/external/, e.g. data/external/trial.csv;
+                           # or `runs`: the logs listed under runs
+  runs: []                 # source runs: one log per line, {path: data/external/..., role: ident |
+                           # val | test}; each a segment of its split; val runs, if any, are the
+                           # validation split (window.n_train is then not read)
+  format: csv              # csv | hsva (the HSVA tank's .dat trials: SI, rev/s; the unit keys
+                           # below are for CSV logs)
   profile: auv6            # the channels the log records: auv6 (all 12 states and 3 commands) |
                            # surface (x y psi u v r n delta_r: a ship in the horizontal plane) |
                            # a list of them; the others are taken as 0 and never scored

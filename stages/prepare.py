@@ -1,23 +1,26 @@
 """Validate, clean and normalise the identification and test logs.
 
 Reads params.yaml (prepare) and either RAW_DIR/{ident,test}_recorded.csv (prepare.source:
-simulated) or a field log, with prepare.test_source as its test log or, without one, its last
-prepare.test_fraction held out as test (cut on the raw log, before any cleaning). A cleaned log
-whose positions and angles do not move as its own velocities and rates say stops the stage, with
-the channel and the likely fix (auvid.data.consistency).
+simulated), the logs of prepare.runs by their roles (source: runs; each run cleaned on its own,
+a segment of its split), or a field log, with prepare.test_source as its test log or, without
+one, its last prepare.test_fraction held out as test (cut on the raw log, before any cleaning).
+A cleaned log whose positions and angles do not move as its own velocities and rates say stops
+the stage, with the channel and the likely fix (auvid.data.consistency).
 Writes OUT_DIR (data/prepared/): ident.csv, test.csv (cleaned, resampled, with a `segment`
-column), for simulated logs {ident,test}_truth.csv (the noise-free states at the same rows, for
-the scores against the truth), for a field log with prepare.test_truth test_truth.csv; METRICS
-(how the test split was made, `test_split`: independent, second_log or tail; rows in and out,
-per split) and beside it details.json (rows and cells per cleaning reason and the kinematic
-misfit per channel, per split).
+column), val.csv where runs have the role val, for simulated logs {ident,test}_truth.csv (the
+noise-free states at the same rows, for the scores against the truth), for a field log with
+prepare.test_truth test_truth.csv; METRICS (how the test split was made, `test_split`:
+independent, runs, second_log or tail; rows in and out, per split) and beside it details.json
+(rows and cells per cleaning reason and the kinematic misfit per channel, per split; the worst
+run's).
 """
 
+from collections import Counter
 from pathlib import Path
 
 import pandas as pd
 
-from auvid.data.cleaning import clean_log, read_source, split_tail, truth_at
+from auvid.data.cleaning import clean_log, join_runs, read_source, split_tail, truth_at
 from auvid.data.consistency import check_kinematics
 from auvid.data.logformat import read_log, write_log
 from auvid.data.profiles import PROFILES, declared
@@ -31,14 +34,21 @@ HEADLINE += ["test_rows_in", "test_rows_out", "test_segments"]
 
 def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "params.yaml") -> None:
     cfg = load_params(params_path).prepare
-    logs, sources, split = raw_logs(raw_dir, cfg)
+    logs, split = raw_logs(raw_dir, cfg)
     channels = declared(cfg.profile)
     tables, metrics = {}, {"test_split": split}
-    for name, log in logs.items():  # each split cleaned on its own rows only
-        tables[name], counts = clean_log(log, cfg, sources[name])
-        # stops a log that contradicts itself; judged on the channels it records
-        misfit = check_kinematics(tables[name][["t", "segment", *channels]], sources[name])
-        counts |= {f"kinematic_misfit_{channel}": round(e, 4) for channel, e in misfit.items()}
+    for name, runs in logs.items():  # each split cleaned on its own rows only, run by run
+        parts, counts = [], Counter()
+        for source, log in runs.items():
+            part, found = clean_log(log, cfg, source)
+            # stops a log that contradicts itself; judged on the channels it records
+            misfit = check_kinematics(part[["t", "segment", *channels]], source)
+            counts.update(found)
+            for channel, e in misfit.items():  # the worst run's
+                key, e = f"kinematic_misfit_{channel}", round(e, 4)
+                counts[key] = max(counts[key], e) if key in counts else e
+            parts.append(part)
+        tables[name] = join_runs(parts, cfg.dt, cfg.max_gap_s)
         metrics |= {f"{name}_{reason}": n for reason, n in counts.items()}
     if split == "independent":
         for name in list(tables):
@@ -61,11 +71,11 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
     )
 
 
-def raw_logs(raw_dir: str, cfg: Prepare) -> tuple[dict[str, pd.DataFrame], dict[str, str], str]:
-    """The raw identification and test logs, read and validated; where each came from (for the
-    error messages); and how the test split was made: `independent` (the simulated test
-    trajectory), `second_log` (prepare.test_source) or `tail` (the last prepare.test_fraction of
-    the identification log)."""
+def raw_logs(raw_dir: str, cfg: Prepare) -> tuple[dict[str, dict[str, pd.DataFrame]], str]:
+    """Per split (ident, test and with val runs val), its raw logs by where each came from (for
+    the error messages), read and validated; and how the test split was made: `independent`
+    (the simulated test trajectory), `runs` (prepare.runs), `second_log` (prepare.test_source)
+    or `tail` (the last prepare.test_fraction of the identification log)."""
     if cfg.source == "simulated":
         if declared(cfg.profile) != PROFILES["auv6"]:
             raise AuvidError(
@@ -73,13 +83,21 @@ def raw_logs(raw_dir: str, cfg: Prepare) -> tuple[dict[str, pd.DataFrame], dict[
                 "set prepare.profile: auv6, or give a field log as prepare.source"
             )
         paths = {name: str(Path(raw_dir) / f"{name}_recorded.csv") for name in ("ident", "test")}
-        return {n: read_source(p, cfg, field=False) for n, p in paths.items()}, paths, "independent"
+        return {n: {p: read_source(p, cfg, field=False)} for n, p in paths.items()}, "independent"
+    if cfg.source == "runs":
+        roles = [role for role in ("ident", "val", "test") if any(r.role == role for r in cfg.runs)]
+        runs = {role: [r.path for r in cfg.runs if r.role == role] for role in roles}
+        return {
+            role: {p: read_source(p, cfg) for p in paths} for role, paths in runs.items()
+        }, "runs"
     if cfg.test_source is not None:
         paths = {"ident": cfg.source, "test": cfg.test_source}
-        return {n: read_source(p, cfg) for n, p in paths.items()}, paths, "second_log"
+        return {n: {p: read_source(p, cfg)} for n, p in paths.items()}, "second_log"
     ident, test = split_tail(read_source(cfg.source, cfg), cfg, cfg.source)
-    sources = {"ident": cfg.source, "test": f"{cfg.source} (its held-out tail)"}
-    return {"ident": ident, "test": test}, sources, "tail"
+    return {
+        "ident": {cfg.source: ident},
+        "test": {f"{cfg.source} (its held-out tail)": test},
+    }, "tail"
 
 
 if __name__ == "__main__":

@@ -3,7 +3,8 @@
 Reads params.yaml (window: its length, history and the training share) and PREPARED_DIR
 (ident.csv, test.csv). Writes OUT_DIR (data/windows/): scaler.json (min-max, Eq. 23, fitted on
 the rows the training windows touch, so nothing of validation or test leaks into it), train.npz
-and val.npz (the chronological window.n_train / rest split of the identification log) and
+and val.npz (the chronological window.n_train / rest split of the identification log, or, where
+prepare wrote val.csv from its val runs, every identification window / the val runs') and
 test.npz (the test log), each with `inputs` (n, history + T_max, 12), `targets` (n, 12), `t` and the
 feature and target names, and, where prepare.profile leaves states out, `present` (which of the
 12 targets the log records: the only ones scored).
@@ -42,12 +43,22 @@ def main(prepared_dir: str, out_dir: str, params_path: str = "params.yaml") -> N
             f"{longest + 1} rows without a gap, so no test window at time step {longest}; supply "
             "a longer test log (prepare.test_source or prepare.test_fraction)"
         )
-    segment = ident["segment"].to_numpy()
-    n_train = train_count(len(window_ends(segment, longest)), params.window.n_train, longest)
-    rows = training_rows(segment, longest, n_train)
+    segment, val_log, history = (
+        ident["segment"].to_numpy(),
+        prepared / "val.csv",
+        params.window.history,
+    )
+    if val_log.exists():  # runs with the role val validate: every identification row trains
+        rows = len(ident)
+    else:
+        n_train = train_count(len(window_ends(segment, longest)), params.window.n_train, longest)
+        rows = training_rows(segment, longest, n_train)
     scaler = MinMaxScaler.fit(ident.iloc[:rows], STATE_NAMES + CONTROL_NAMES)
-    history = params.window.history
-    train, val = split(make_windows(ident, scaler, longest, history), n_train)
+    windows = make_windows(ident, scaler, longest, history)
+    if val_log.exists():
+        train, val = windows, make_windows(pd.read_csv(val_log), scaler, longest, history)
+    else:
+        train, val = split(windows, n_train)
     test = make_windows(test_log, scaler, longest, history)
 
     names = {"feature_names": np.array(FEATURE_NAMES), "target_names": np.array(TARGET_NAMES)}

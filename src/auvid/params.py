@@ -12,13 +12,16 @@ from auvid.schema import (
     Grid,
     Hull,
     Hyperparameters,
+    Increasing,
     Method,
     NonNegative,
     Observer,
     Positive,
     Rate,
+    Run,
     Section,
     TermGroup,
+    check_runs,
     read_params,
     tracked,
 )
@@ -99,7 +102,9 @@ class Simulate(Section):
 
 
 class Prepare(Section):
-    source: str
+    source: str  # simulated | runs (the `runs` below) | a field log
+    runs: list[Run]  # source runs: the logs, each with its role; ident, test and any val runs
+    format: Literal["csv", "hsva"]  # how a field log or run is read: CSV | the HSVA .dat format
     profile: str | list[str]  # auv6 | surface | a list of channels (data/profiles.py checks)
     dt: Positive
     time_unit: Literal["s", "ms"]
@@ -118,17 +123,18 @@ class Prepare(Section):
 
     _check = field_validator("source", "test_source", "test_truth")(tracked)
 
+    @model_validator(mode="after")
+    def _runs(self) -> "Prepare":
+        if self.source == "runs":
+            check_runs(self.runs, ("ident", "test"), "prepare.runs")
+        elif self.runs:
+            raise ValueError("prepare.runs is read with prepare.source: runs only; set it")
+        return self
+
 
 class Common(Section):
     ridge_alpha: NonNegative  # every ridge model: the linear references, the hybrid's base
-    horizons: Annotated[list[Annotated[int, Field(ge=1)]], Field(min_length=1)]
-
-    @field_validator("horizons")
-    @classmethod
-    def _increasing(cls, value: list[int]) -> list[int]:
-        if any(a >= b for a, b in zip(value, value[1:], strict=False)):
-            raise ValueError(f"must be distinct and increasing, e.g. {sorted(set(value))}")
-        return value
+    horizons: Increasing
 
 
 class Window(Section):

@@ -6,7 +6,15 @@ from pathlib import Path
 from typing import Annotated, Literal
 
 import yaml
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from auvid.errors import AuvidError
 
@@ -23,6 +31,15 @@ def distinct(value: list) -> list:
     return value
 
 
+def increasing(value: list[int]) -> list[int]:
+    if any(a >= b for a, b in zip(value, value[1:], strict=False)):
+        raise ValueError(f"must be distinct and increasing, e.g. {sorted(set(value))}")
+    return value
+
+
+Increasing = Annotated[
+    list[Annotated[int, Field(ge=1)]], Field(min_length=1), AfterValidator(increasing)
+]
 Grid = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=1), AfterValidator(distinct)]
 Candidates = Annotated[list[NonNegative], Field(min_length=1), AfterValidator(distinct)]
 Gains = Annotated[
@@ -77,13 +94,34 @@ Hull = Annotated[Range, AfterValidator(lengthwise)]  # the hull's extent, aft an
 
 def tracked(value: str | None) -> str | None:
     """A log DVC tracks: under data/external/ (or the simulator's data/raw/)."""
-    if value in (None, "simulated") or Path(value).parts[:2] in TRACKED_LOGS:
+    if value in (None, "simulated", "runs") or Path(value).parts[:2] in TRACKED_LOGS:
         return value
     raise ValueError(
         f"{value} is outside data/external/, which dvc.yaml tracks, so editing it later "
         "would not re-run the pipeline; move the log under data/external/ and name it "
         "relative to the project, e.g. data/external/trial.csv"
     )
+
+
+class Run(Section):  # one recorded run of a vehicle, and what it is for
+    path: str  # under data/external/, which dvc.yaml tracks
+    role: Literal["ident", "val", "test"]
+
+    _check = field_validator("path")(tracked)
+
+
+def check_runs(runs: list[Run], roles: tuple[str, ...], key: str) -> None:
+    """Every role of `roles` given to a run, and no run listed twice; ValueError says which."""
+    missing = sorted(set(roles) - {run.role for run in runs})
+    if missing:
+        raise ValueError(
+            f"{key}: no run has the role {', '.join(missing)}; give {', '.join(roles)} a run "
+            "each: ident runs are identified on, val runs choose the settings, test runs are "
+            "reported"
+        )
+    paths = [run.path for run in runs]
+    if len(set(paths)) < len(paths):
+        raise ValueError(f"{key}: a run is listed twice; give each one role")
 
 
 class Observer(Section):  # the gray-box's start-state observer (models.observer)

@@ -4,22 +4,15 @@ params.yaml is: every key required, unknown keys refused, messages that name the
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import Field, model_validator
 
 from auvid.params import LstmSpace, load_params
-from auvid.schema import Section, tracked
+from auvid.schema import Run, Section, check_runs
 
 Channel = Literal["t", "x", "y", "psi", "u", "v", "x_dot", "y_dot", "r", "phi", "delta_r", "n"]
 Unit = Literal["s", "ms", "m", "m/s", "kn", "rad", "deg", "rad/s", "deg/s", "rps", "rpm"]
 Group = Literal["linear", "second", "cubic", "rudder", "asymmetric"]  # models/mmg.py GROUPS
 Library = Annotated[list[Group], Field(min_length=1)]
-
-
-class Run(Section):
-    path: str  # under data/external/, which the vessel's dvc.yaml tracks
-    role: Literal["ident", "val", "test"]
-
-    _check = field_validator("path")(tracked)
 
 
 class Read(Section):
@@ -61,15 +54,7 @@ class VesselParams(Section):
 
     @model_validator(mode="after")
     def _every_role(self) -> "VesselParams":
-        missing = {"ident", "val", "test"} - {run.role for run in self.runs}
-        if missing:
-            raise ValueError(
-                f"no run has the role {', '.join(sorted(missing))}: give at least one trial to "
-                "identify on (ident), one to choose the settings on (val) and one to report (test)"
-            )
-        paths = [run.path for run in self.runs]
-        if len(set(paths)) < len(paths):
-            raise ValueError("a trial is listed twice; give each one role")
+        check_runs(self.runs, ("ident", "val", "test"), "runs")
         return self
 
 

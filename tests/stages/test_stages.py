@@ -1,6 +1,7 @@
 """Each stage's main() on tiny inputs: outputs written, and clear errors that keep old outputs."""
 
 import json
+import shutil
 
 import numpy as np
 import pandas as pd
@@ -11,6 +12,7 @@ from stage_scripts import prepare, simulate, window
 from auvid.data.cleaning import clean_log
 from auvid.data.logformat import read_log, write_log
 from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import window_ends
 from auvid.errors import run_stage
 from auvid.params import load_params
 from auvid.physics.simulation import add_sensor_noise, simulate_trial
@@ -56,6 +58,37 @@ def test_a_field_log_is_cleaned_and_its_tail_held_out(built):
     assert metrics["test_split"] == "tail"
     test = pd.read_csv(built / "data/prepared/test.csv")
     assert len(test) == pytest.approx(0.2 * 400, abs=1)
+
+
+def test_runs_with_roles_are_each_a_segment_and_the_val_runs_validate(built):
+    """Tank trials in the HSVA format, listed with their roles: each run a segment of its
+    split, times increasing across them; the val runs are the validation windows."""
+    roles = {"Z_10_01": "ident", "Z_20_05": "ident", "Z_10_05": "val", "Z_15_05": "test"}
+    folder = built / "data/external/kvlcc2_hsva"
+    folder.mkdir(parents=True)
+    runs = []
+    for name, role in roles.items():
+        file = f"HSVA_CPMC_KVLCC2_{name}.dat"
+        shutil.copy(REPO / "data/external/kvlcc2_hsva" / file, folder)
+        runs.append({"path": f"data/external/kvlcc2_hsva/{file}", "role": role})
+    write_params(
+        built / "params.yaml",
+        **{"prepare.source": "runs", "prepare.runs": runs, "prepare.format": "hsva"},
+        **{"prepare.profile": "surface", "prepare.dt": 0.05, "monitor.check_every_s": 1.0},
+    )
+    assert run_stage(prepare.main, "data/raw", "data/prepared", "reports/prepare/metrics.json") == 0
+    assert run_stage(window.main, "data/prepared", "data/windows") == 0
+    tables = {n: pd.read_csv(built / f"data/prepared/{n}.csv") for n in ("ident", "val", "test")}
+    # each run its own segments (a run with a long dropout is two)
+    assert tables["ident"]["segment"].nunique() >= 2 and tables["val"]["segment"].nunique() >= 1
+    assert (np.diff(tables["ident"]["t"]) > 0).all()
+    details = json.loads((built / "reports/prepare/details.json").read_text())
+    assert details["test_split"] == "runs" and details["ident_segments"] >= 2
+    length = load_params(built / "params.yaml").window.length
+    for split, log in [("train", "ident"), ("val", "val"), ("test", "test")]:
+        with np.load(built / f"data/windows/{split}.npz") as windows:
+            ends = window_ends(tables[log]["segment"].to_numpy(), length)
+            np.testing.assert_array_equal(windows["t"], tables[log]["t"].to_numpy()[ends])
 
 
 def test_the_simulators_noise_free_logs_are_not_repaired(built):

@@ -52,6 +52,13 @@ def test_the_repository_params_are_valid():
         ({"simulate.change.at_s": 900.0}, "change.at_s = 900.0 s is not inside the changed log"),
         ({"monitor.model": "ridge"}, "monitor.model = ridge: name a trained method:"),
         ({"evaluate.methods": {}}, "evaluate.methods: Dictionary should have at least 1 item"),
+        ({"prepare.source": "runs"}, "prepare.runs: no run has the role ident, test"),
+        (
+            {"prepare.runs": [{"path": "data/external/a.csv", "role": "ident"}]},
+            "prepare.runs is read with prepare.source: runs only",
+        ),
+        ({"prepare.runs": [{"path": "a.csv", "role": "ident"}]}, "a.csv is outside data/external"),
+        ({"prepare.format": "dat"}, "prepare.format: Input should be 'csv' or 'hsva'"),
         (
             {"evaluate.methods.ridge.family": None},
             "evaluate.methods.ridge: give its checkpoint, or the family that evaluate fits",

@@ -125,7 +125,7 @@ def test_a_trial_in_degrees_is_refused_by_its_kinematics(tmp_path):
     ("change", "message"),
     [
         ({"runs": "drop test"}, "no run has the role test"),
-        ({"runs": "twice"}, "a trial is listed twice"),
+        ({"runs": "twice"}, "a run is listed twice"),
         ({"runs": "outside"}, "outside data/external/"),
         ({"lstm": {"epochs": 0}}, "lstm.epochs"),
         ({"hybrid": {"seeds": 0}}, "hybrid.seeds"),

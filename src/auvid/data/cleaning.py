@@ -41,7 +41,21 @@ def read_source(path: str | Path, cfg: Prepare, field: bool = True) -> pd.DataFr
     if field:
         options = {"columns": cfg.columns, "angle_unit": cfg.angle_unit}
         options |= {"propeller_unit": cfg.propeller_unit, "channels": declared(cfg.profile)}
+        if cfg.format == "hsva":  # its own units: SI, rev/s
+            options |= {"angle_unit": "rad", "propeller_unit": "rps", "log_format": "hsva"}
     return read_log(path, min_rows=cfg.min_rows, time_unit=cfg.time_unit, dt=cfg.dt, **options)
+
+
+def join_runs(parts: list[pd.DataFrame], dt: float, gap_s: float) -> pd.DataFrame:
+    """Cleaned runs as one log: each its own segment, each after the first shifted in time to
+    start a whole number of steps, more than `gap_s`, after the run before it ends."""
+    joined = parts[:1]
+    for part in parts[1:]:
+        start = joined[-1]["t"].iloc[-1] + dt * (np.floor(gap_s / dt) + 1)
+        segment = joined[-1]["segment"].max() + 1
+        shifted = part["t"] - part["t"].iloc[0] + start
+        joined.append(part.assign(t=shifted, segment=part["segment"] + segment))
+    return joined[0] if len(joined) == 1 else pd.concat(joined, ignore_index=True)
 
 
 def clean_log(

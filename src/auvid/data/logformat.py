@@ -4,7 +4,8 @@ Columns (SI units): t [s]; x y z [m, NED, z down]; phi theta psi [rad, psi unwra
 u v w [m/s, body]; p q r [rad/s, body]; n [rpm]; delta_r delta_s [rad].
 A field log with other names or units is read through `prepare.columns`, `prepare.angle_unit`
 and `prepare.propeller_unit`; one that records only some channels declares them with
-`prepare.profile` (auvid.data.profiles), and the others are set to 0.
+`prepare.profile` (auvid.data.profiles), and the others are set to 0. A tank trial in the HSVA
+format (`prepare.format: hsva`, auvid.data.hsva) is read into the same columns.
 """
 
 import difflib
@@ -15,6 +16,7 @@ import numpy as np
 import pandas as pd
 import pandera.pandas as pa
 
+from auvid.data.hsva import read_hsva
 from auvid.errors import AuvidError
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
 
@@ -69,6 +71,7 @@ def read_log(
     time_unit: str = "s",
     dt: float | None = None,
     channels: tuple[str, ...] = STATE_NAMES + CONTROL_NAMES,
+    log_format: str = "csv",
 ) -> pd.DataFrame:
     """Read a log into the log format (float columns in LOG_COLUMNS order, SI units). The
     delimiter (comma, semicolon, tab or bar) is taken from the header; `t` may be seconds,
@@ -82,7 +85,10 @@ def read_log(
     """
     path = Path(path)
     try:
-        raw = pd.read_csv(path, skipinitialspace=True, sep=_delimiter(path))
+        if log_format == "hsva":  # the HSVA tank's .dat trials, in SI units and rev/s
+            raw = read_hsva(path)
+        else:
+            raw = pd.read_csv(path, skipinitialspace=True, sep=_delimiter(path))
     except FileNotFoundError:
         raise AuvidError(f"{path}: file not found; check prepare.source") from None
     except pd.errors.EmptyDataError:
