@@ -34,12 +34,16 @@ from auvid.vesselparams import load_vessel_params
 def main(params_path: str, identify_dir: str, out_dir: str) -> None:
     params = load_vessel_params(params_path)
     identified = Path(identify_dir)
-    stored = json.loads((identified / "models.json").read_text())
-    families = {name: Graybox.from_dict(stored[name]) for name in ("graybox", "linear")}
-    for name in ("hybrid", "lstm"):  # the hybrid may be the mean of several trainings
-        stored_model = torch.load(identified / f"{name}.pt", weights_only=True)
-        families[name] = Ensemble.from_dict(stored_model)
-    families["dead_reckoning"] = None  # zigzag.replay: the first state's velocities held
+    stored, methods = json.loads((identified / "models.json").read_text()), params.evaluate.methods
+    families = {}
+    for name in methods:
+        if name in stored:
+            families[name] = Graybox.from_dict(stored[name])
+        elif name == "dead_reckoning":
+            families[name] = None  # zigzag.replay: the first state's velocities held
+        else:  # the hybrid may be the mean of several trainings
+            stored_model = torch.load(identified / f"{name}.pt", weights_only=True)
+            families[name] = Ensemble.from_dict(stored_model)
     details = json.loads((identified / "details.json").read_text())
     details["vessel"] = Path(params_path).parent.name.upper()
     details["balance"] = params.graybox.balance
@@ -72,9 +76,9 @@ def main(params_path: str, identify_dir: str, out_dir: str) -> None:
         scores.to_csv(tmp / "scores.csv", index=False)
         write_json(tmp / "metrics.json", metrics)
         for name, trial_traces in traces.items():
-            trial_figure(tmp / f"{name}.png", name, trial_traces)
+            trial_figure(tmp / f"{name}.png", name, trial_traces, methods)
         selection = pd.read_csv(identified / "selection.csv")
-        report = document(details, selection, scores, list(traces))
+        report = document(details, selection, scores, list(traces), methods)
         (tmp / "REPORT.md").write_text(report)
     print(
         "evaluate: mean test heading RMSE "

@@ -130,11 +130,14 @@ class Observer(Section):  # the gray-box's start-state observer (models.observer
     velocity: Gains  # and of u..r; 1: the reading itself
 
 
-class Method(Section):  # one method the evaluate stage scores and the report shows
+class Shown(Section):  # how the report shows a method
+    title: str  # its row in the report's tables, its label in the figures
+    style: Annotated[list[str], Field(min_length=2, max_length=2)]  # matplotlib colour, line
+
+
+class Method(Shown):  # one method the evaluate stage scores and the report shows
     family: str | None  # a registered family (models.families); None: the checkpoint's
     checkpoint: str | None  # its train stage's model; None: the family fitted by evaluate
-    title: str  # its row in the report's tables
-    style: Annotated[list[str], Field(min_length=2, max_length=2)]  # matplotlib colour, line
 
     @model_validator(mode="after")
     def _source(self) -> "Method":

@@ -7,12 +7,13 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from auvid.params import LstmSpace, load_params
-from auvid.schema import Run, Section, check_runs
+from auvid.schema import Run, Section, Shown, check_runs
 
 Channel = Literal["t", "x", "y", "psi", "u", "v", "x_dot", "y_dot", "r", "phi", "delta_r", "n"]
 Unit = Literal["s", "ms", "m", "m/s", "kn", "rad", "deg", "rad/s", "deg/s", "rps", "rpm"]
 Group = Literal["linear", "second", "cubic", "rudder", "asymmetric"]  # models/mmg.py GROUPS
 Library = Annotated[list[Group], Field(min_length=1)]
+Identified = Literal["graybox", "linear", "hybrid", "lstm", "dead_reckoning"]  # identify's models
 
 
 class Read(Section):
@@ -44,6 +45,11 @@ class HybridSeeds(Section):
     seeds: Annotated[int, Field(ge=1)]  # trainings from seeds seed, seed + 1, ...: their mean
 
 
+class VesselEvaluate(Section):
+    # the families evaluate simulates, in the report's order, and how it shows them
+    methods: Annotated[dict[Identified, Shown], Field(min_length=1)]
+
+
 class VesselParams(Section):
     seed: int
     runs: Annotated[list[Run], Field(min_length=3)]
@@ -51,6 +57,7 @@ class VesselParams(Section):
     graybox: GrayboxCandidates
     lstm: LstmSearch
     hybrid: HybridSeeds
+    evaluate: VesselEvaluate
 
     @model_validator(mode="after")
     def _every_role(self) -> "VesselParams":

@@ -120,6 +120,7 @@ stages:
           - read
           - graybox.selection
           - graybox.balance
+          - evaluate
     outs:
       - reports/kvlcc2/evaluate:
           cache: false

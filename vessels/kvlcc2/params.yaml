@@ -57,3 +57,11 @@ hybrid:                    # the search's configuration trained on what the gray
   seeds: 1                 # trained from seeds seed, seed + 1, ...; the hybrid is the mean of
                            # their rates (chosen by leaving each ident and val trial out:
                            # benchmarks/vessel_ensemble.py; on this gray-box one training)
+evaluate:
+  methods:                 # the families simulated, in the report's order: name -> its title
+                           # and its style in the figures (matplotlib colour, line)
+    graybox: {title: gray-box (MMG-type terms), style: [tab:cyan, "-"]}
+    linear: {title: linear, style: [tab:purple, "-."]}
+    hybrid: {title: hybrid (LSTM on the gray-box), style: [tab:orange, "-"]}
+    lstm: {title: LSTM (the paper's), style: [tab:blue, "--"]}
+    dead_reckoning: {title: dead reckoning, style: [tab:green, ":"]}

@@ -11,15 +11,9 @@ import pandas as pd
 from auvid.evaluation.yawbalance import CASES as BALANCED
 from auvid.report.figures import save_figure
 from auvid.report.tables import markdown
+from auvid.schema import Shown
 
-FAMILY_STYLE = {  # family: (label, colour, line)
-    "measured": ("measured", "k", "-"),
-    "graybox": ("gray-box (MMG-type terms)", "tab:cyan", "-"),
-    "linear": ("linear", "tab:purple", "-."),
-    "hybrid": ("hybrid (LSTM on the gray-box)", "tab:orange", "-"),
-    "lstm": ("LSTM (the paper's)", "tab:blue", "--"),
-    "dead_reckoning": ("dead reckoning", "tab:green", ":"),
-}
+MEASURED = Shown(title="measured", style=["k", "-"])  # the trace every simulation is drawn against
 
 
 CASES = {  # a rudder case of the scores -> what its table shows
@@ -47,9 +41,11 @@ BALANCES = {  # graybox.balance -> the replay the selection scores
 }
 
 
-def trial_figure(path: Path, name: str, traces: dict[str, dict[str, pd.DataFrame]]) -> None:
+def trial_figure(
+    path: Path, name: str, traces: dict[str, dict[str, pd.DataFrame]], methods: dict[str, Shown]
+) -> None:
     """Heading (deg) against time under each of `PANELS`, and the track (x against y) under the
-    measured rudder, of one trial: `traces[rudder][family]`."""
+    measured rudder, of one trial: `traces[rudder][family]`, drawn as `methods` say."""
     measured = traces["measured"]["measured"]
 
     def draw(fig):
@@ -58,8 +54,9 @@ def trial_figure(path: Path, name: str, traces: dict[str, dict[str, pd.DataFrame
         )
         for axes, (rudder, title) in zip(panels, PANELS.items(), strict=True):
             for family, trace in ({"measured": measured} | traces[rudder]).items():
-                label, colour, line = FAMILY_STYLE[family]
-                style = {"color": colour, "linestyle": line, "label": label, "linewidth": 1.1}
+                shown = MEASURED if family == "measured" else methods[family]
+                colour, line = shown.style
+                style = {"color": colour, "linestyle": line, "label": shown.title, "linewidth": 1.1}
                 axes.plot(trace["t"], np.degrees(trace["psi"]), **style)
                 if rudder == "measured":
                     track.plot(trace["y"], trace["x"], **style)
@@ -81,14 +78,14 @@ def heading_limits(measured: pd.DataFrame) -> tuple[float, float]:
     return middle - 3 * half, middle + 3 * half
 
 
-def scores_table(scores: pd.DataFrame) -> str:
+def scores_table(scores: pd.DataFrame, methods: dict[str, Shown]) -> str:
     """One row per trial and family: RMSEs and the overshoots, measured / predicted."""
     rows, prefix = [], common_prefix(scores["trial"])
     for _, row in scores.iterrows():
         rows.append(
             {
                 "trial": row["trial"].removeprefix(prefix),
-                "family": FAMILY_STYLE[row["family"]][0],
+                "family": methods[row["family"]].title,
                 "heading RMSE (deg)": f"{row['heading_rmse_deg']:.2f}",
                 "yaw rate RMSE (deg/s)": f"{row['yaw_rate_rmse_deg_s']:.3f}",
                 "track RMSE (m)": f"{row['track_rmse_m']:.2f}",
@@ -139,13 +136,17 @@ def marks(row: pd.Series, i: int) -> str:
 
 
 def document(
-    details: dict, selection: pd.DataFrame, scores: pd.DataFrame, figures: list[str]
+    details: dict,
+    selection: pd.DataFrame,
+    scores: pd.DataFrame,
+    figures: list[str],
+    methods: dict[str, Shown],
 ) -> str:
     """REPORT.md of the vessel."""
     trials = details["trials"]
     test, val = scores[scores["role"] == "test"], scores[scores["role"] == "val"]
     means = test.groupby(["rudder", "family"])["heading_rmse_deg"].mean()
-    best = {rudder: FAMILY_STYLE[means[rudder].idxmin()][0] for rudder in PANELS}
+    best = {rudder: methods[means[rudder].idxmin()].title for rudder in PANELS}
     ident, chooser = ", ".join(trials["ident"]), ", ".join(trials["val"])
     identified = (
         f"Identified on {ident}; every setting chosen on {chooser}"
@@ -178,7 +179,7 @@ def document(
         for rudder, name in (PANELS | {BALANCED["own"]: "measured rudder, own balance"}).items():
             if rudder in set(part["rudder"]):
                 lines += [f"## {title}, {name}", "", CASES[rudder]]
-                lines += ["", scores_table(part[part["rudder"] == rudder]), ""]
+                lines += ["", scores_table(part[part["rudder"] == rudder], methods), ""]
     lines += [
         "## The gray-box's candidates, scored on trials they were not fitted on",
         "",
