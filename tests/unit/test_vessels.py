@@ -190,12 +190,12 @@ def test_an_ensemble_simulates_with_the_mean_of_its_members_rates_and_reads_back
     config = LSTMConfig(n_n1=4, n_n2=4, batch_size=64, time_step=3)
     members = [Lstm.fit([trial], [trial], config, 1, 1e-3, seed, base)[0] for seed in (1, 2)]
     ensemble = Ensemble(members)
-    window = one_step_pairs([trial], 3)[0][100]
-    mean = (members[0].rates(window) + members[1].rates(window)) / 2
-    np.testing.assert_allclose(ensemble.rates(window), mean, rtol=1e-6)
-    assert not np.allclose(members[0].rates(window), members[1].rates(window), rtol=1e-3)
+    window = one_step_pairs([trial], 3)[0][100:101]
+    mean = (members[0].predict(window) + members[1].predict(window)) / 2
+    np.testing.assert_allclose(ensemble.predict(window), mean, rtol=1e-6)
+    assert not np.allclose(members[0].predict(window), members[1].predict(window), rtol=1e-3)
     stored = Ensemble.from_dict(ensemble.to_dict())
-    np.testing.assert_allclose(stored.rates(window), ensemble.rates(window), rtol=1e-6)
+    np.testing.assert_allclose(stored.predict(window), ensemble.predict(window), rtol=1e-6)
     assert stored.label == "LSTM (4, 4, 64, 3) on the gray-box, the mean of 2 seeds"
     single = Ensemble.from_dict(members[0].to_dict())  # a checkpoint of one network
     assert isinstance(single, Lstm)

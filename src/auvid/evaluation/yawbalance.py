@@ -43,8 +43,8 @@ class YawShifted:
     def history(self) -> int:
         return self.model.history
 
-    def rates(self, window: np.ndarray) -> np.ndarray:
-        return self.model.rates(window) + np.array([0.0, 0.0, self.shift])
+    def predict(self, windows: np.ndarray) -> np.ndarray:
+        return self.model.predict(windows) + np.array([0.0, 0.0, self.shift])
 
 
 def replayed_heading(model, trial: Trial) -> np.ndarray:

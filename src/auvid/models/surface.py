@@ -93,9 +93,6 @@ class Graybox:
         """The rates (m, 3) at the last rows of windows (m, history, 5)."""
         return MMG.terms(self.groups, windows[:, -1]) @ self.coefficients + self.intercept
 
-    def rates(self, window: np.ndarray) -> np.ndarray:
-        return self.predict(window[None])[0]
-
     @property
     def label(self) -> str:
         offsets = ", an offset per trial" if self.trial_offsets else ""
@@ -197,10 +194,11 @@ class Lstm:
         model.network.load_state_dict(best[1])
         return model, history
 
-    def rates(self, window: np.ndarray) -> np.ndarray:
+    def predict(self, windows: np.ndarray) -> np.ndarray:
+        """The rates (m, 3) after windows (m, history, 5)."""
         with torch.no_grad():
-            out = self.network(self.normalised(window[None]))[0].numpy() * self.rate_scale
-        return out if self.base is None else out + self.base.rates(window)
+            out = self.network(self.normalised(windows)).numpy() * self.rate_scale
+        return out if self.base is None else out + self.base.predict(windows)
 
     def to_dict(self) -> dict:
         return {
@@ -229,8 +227,8 @@ class Ensemble:
         self.members, self.history = members, max(m.history for m in members)
         self.label = f"{members[0].label}, the mean of {len(members)} seeds"
 
-    def rates(self, window: np.ndarray) -> np.ndarray:
-        return np.mean([m.rates(window[-m.history :]) for m in self.members], axis=0)
+    def predict(self, windows: np.ndarray) -> np.ndarray:
+        return np.mean([m.predict(windows[:, -m.history :]) for m in self.members], axis=0)
 
     def to_dict(self) -> dict:
         return {"members": [m.to_dict() for m in self.members]}
@@ -259,7 +257,8 @@ class Ensemble:
 
 
 def rates_predictor(model, dt: float) -> Predictor:
-    """A model of the rates of u, v, r as a `rollout` predictor on the states of the `surface`
+    """A model of the rates of u, v, r (its `predict`: windows of INPUTS -> rates) as a `rollout`
+    predictor on the states of the `surface`
     profile (unit-scaled, `Trial.states`): the pose advances by the current body velocities and
     yaw rate (dead reckoning's kinematics in the horizontal plane), u, v, r by the model's rates,
     each over one step."""
@@ -274,7 +273,7 @@ def rates_predictor(model, dt: float) -> Predictor:
             (u * s + v * c) * dt,
             r * dt,
         )
-        change[:, VELOCITIES] = np.array([model.rates(w) for w in windows[..., inputs]]) * dt
+        change[:, VELOCITIES] = model.predict(windows[:, :, inputs]) * dt
         return change
 
     return predict
