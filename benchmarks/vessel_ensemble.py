@@ -26,9 +26,10 @@ import pandas as pd
 import torch
 
 from auvid.data.runs import read_trials
+from auvid.evaluation.trialfolds import chosen_candidate, fit_graybox
 from auvid.evaluation.yawbalance import CASES, balanced_scores
 from auvid.evaluation.zigzag import simulate_both
-from auvid.models.surface import Ensemble, Graybox, Lstm
+from auvid.models.surface import Ensemble, Lstm
 from auvid.vesselparams import load_vessel_params
 
 
@@ -44,9 +45,7 @@ def main() -> None:
     trials = read_trials(params, roles=("ident", "val"))
     pool = [t for t in trials if t.role == "ident"] + [t for t in trials if t.role == "val"]
     selection = pd.read_csv(identified / "selection.csv")
-    chosen = selection[selection["chosen"] == "graybox"].iloc[0]
-    candidate = (chosen["terms"].split("+"), chosen["ridge_alpha"], bool(chosen["trial_offsets"]))
-    candidate += (int(chosen["sum_steps"]),)
+    candidate = chosen_candidate(selection)
     config = Lstm.from_dict(torch.load(identified / "lstm.pt", weights_only=True)).network.config
     done = set(pd.read_csv(out)["held_out"]) if out.exists() else set()
     for held in pool:
@@ -54,7 +53,7 @@ def main() -> None:
             continue
         others = [t for t in pool if t is not held]
         stop = next(t for t in others if t.role == "val") if held.role != "val" else others[0]
-        base = Graybox.fit(others, *candidate)
+        base = fit_graybox(others, *candidate)
         trained = [t for t in others if t is not stop]
         members = {
             f"seed {seed}": Lstm.fit(

@@ -19,7 +19,8 @@ from pathlib import Path
 from auvid.data.runs import read_trials
 from auvid.evaluation.trialfolds import fold_scores
 from auvid.evaluation.zigzag import replay
-from auvid.models.surface import Graybox
+from auvid.models.graybox import GrayboxFamily
+from auvid.models.surface import UNIT
 from auvid.vesselparams import load_vessel_params
 
 
@@ -32,7 +33,7 @@ def main() -> None:
     trials = read_trials(params)
     stored = json.loads((Path(args.identified) / "models.json").read_text())
     for name in ("graybox", "linear"):
-        model = Graybox.from_dict(stored[name])
+        model = GrayboxFamily.from_dict(stored[name], UNIT)
         for trial in (t for t in trials if t.role == "test"):
             started = time.perf_counter()
             replay(model, trial)

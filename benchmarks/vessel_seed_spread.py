@@ -25,7 +25,8 @@ import torch
 
 from auvid.data.runs import read_trials
 from auvid.evaluation.zigzag import simulate_both
-from auvid.models.surface import Ensemble, Graybox, Lstm
+from auvid.models.graybox import GrayboxFamily
+from auvid.models.surface import UNIT, Ensemble, Lstm
 from auvid.vesselparams import load_vessel_params
 
 COLUMNS = ["heading_rmse_deg", "track_rmse_m", "predicted_overshoot_1_deg"]
@@ -43,7 +44,8 @@ def main() -> None:
     trials = read_trials(params)
     ident = [t for t in trials if t.role == "ident"]
     val = [t for t in trials if t.role == "val"]
-    base = Graybox.from_dict(json.loads((identified / "models.json").read_text())["graybox"])
+    stored = json.loads((identified / "models.json").read_text())["graybox"]
+    base = GrayboxFamily.from_dict(stored, UNIT)
     chosen = Lstm.from_dict(torch.load(identified / "lstm.pt", weights_only=True))
     config, cfg = chosen.network.config, params.lstm
     rows = []

@@ -16,7 +16,6 @@ it with the shifts' spread. A minute on 2 cores.
 """
 
 import argparse
-import json
 from pathlib import Path
 
 import numpy as np
@@ -24,23 +23,23 @@ import pandas as pd
 from scipy.optimize import minimize_scalar
 
 from auvid.data.runs import Trial, read_trials
-from auvid.evaluation.trialfolds import folds
-from auvid.evaluation.yawbalance import YawShifted, heading_errors, yaw_balance
+from auvid.evaluation.trialfolds import chosen_candidate, fit_graybox, folds
+from auvid.evaluation.yawbalance import heading_errors, yaw_balance, yaw_shifted
 from auvid.evaluation.zigzag import simulate_both
-from auvid.models.surface import Graybox
+from auvid.models.graybox import GrayboxFamily
 from auvid.vesselparams import load_vessel_params
 
 MARKS = ["measured_overshoot_1_deg", "measured_overshoot_2_deg"]
 PREDICTED = ["heading_rmse_deg", "predicted_overshoot_1_deg", "predicted_overshoot_2_deg"]
 
 
-def heading_rmse(model: Graybox, shift: float, trial: Trial) -> float:
-    errors = heading_errors(YawShifted(model, shift), trial)
+def heading_rmse(model: GrayboxFamily, shift: float, trial: Trial) -> float:
+    errors = heading_errors(yaw_shifted(model, shift), trial)
     rmse = np.degrees(np.sqrt(np.mean(errors**2)))
     return rmse if np.isfinite(rmse) else 1e3  # a diverged simulation: the worst
 
 
-def best_shift(model: Graybox, trial: Trial) -> float:
+def best_shift(model: GrayboxFamily, trial: Trial) -> float:
     """The yaw intercept's shift (rad/s^2) that fits the trial's measured heading best."""
     grid = np.linspace(-6e-4, 6e-4, 49)
     start = grid[int(np.argmin([heading_rmse(model, s, trial) for s in grid]))]
@@ -51,9 +50,9 @@ def best_shift(model: Graybox, trial: Trial) -> float:
     return float(found.x)
 
 
-def scored(model: Graybox, trial: Trial, shift: float, case: str) -> dict:
+def scored(model: GrayboxFamily, trial: Trial, shift: float, case: str) -> dict:
     row = {"trial": trial.name, "role": trial.role, "case": case, "shift": shift}
-    for rudder, (_, scores) in simulate_both(YawShifted(model, shift), trial).items():
+    for rudder, (_, scores) in simulate_both(yaw_shifted(model, shift), trial).items():
         row |= {f"{key}_{rudder}": scores[key] for key in PREDICTED}
     return row | {key: scores[key] for key in MARKS}
 
@@ -66,13 +65,12 @@ def main() -> None:
     args = parser.parse_args()
     params = load_vessel_params(args.params)
     trials = read_trials(params)
-    chosen = json.loads((Path(args.identified) / "models.json").read_text())["graybox"]
-    settings = [chosen[k] for k in ("groups", "alpha", "trial_offsets", "sum_steps")]
+    settings = chosen_candidate(pd.read_csv(Path(args.identified) / "selection.csv"))
     test = [t for t in trials if t.role == "test"]
     pool = [t for t in trials if t.role in ("ident", "val")]
     rows = []
     for fitted_on, scored_on in folds(trials, "leave_one_out") + [(pool, test)]:
-        model = Graybox.fit(fitted_on, *settings)
+        model = fit_graybox(fitted_on, *settings)
         for trial in scored_on:
             shift = best_shift(model, trial)
             reversal = yaw_balance(model, trial, "reversals")

@@ -25,7 +25,8 @@ from auvid.data.runs import read_trials
 from auvid.errors import stage_cli
 from auvid.evaluation.yawbalance import CASES, balanced_scores
 from auvid.evaluation.zigzag import simulate_both
-from auvid.models.surface import Ensemble, Graybox
+from auvid.models.graybox import GrayboxFamily
+from auvid.models.surface import UNIT, Ensemble
 from auvid.outputs import staged_dir, write_json
 from auvid.report.vessel import PANELS, document, trial_figure
 from auvid.vesselparams import load_vessel_params
@@ -38,7 +39,7 @@ def main(params_path: str, identify_dir: str, out_dir: str) -> None:
     families = {}
     for name in methods:
         if name in stored:
-            families[name] = Graybox.from_dict(stored[name])
+            families[name] = GrayboxFamily.from_dict(stored[name], UNIT)
         elif name == "dead_reckoning":
             families[name] = None  # zigzag.replay: the first state's velocities held
         else:  # the hybrid may be the mean of several trainings

@@ -13,7 +13,7 @@ of params.yaml's `search`) over `lstm.space` (`max_trainings` of them trained on
 trials, each scored by, and its epoch chosen on, the `val` trials' one-step MSE; every training
 an MLflow run). The hybrid: that configuration trained on what the gray-box leaves of the rates,
 from `hybrid.seeds` seeds, the mean of their rates. Writes OUT_DIR: models.json (graybox,
-linear), lstm.pt, hybrid.pt, coefficients.csv (term, rate, value, standard error), selection.csv
+linear), lstm.pt, hybrid.pt, coefficients.csv (term, dof, value, standard error), selection.csv
 (every candidate's scores), lstm_search.csv (every search step) and details.json (the trials by
 role, what was chosen, the fitting times).
 """
@@ -60,7 +60,8 @@ def main(params_path: str, out_dir: str) -> None:
         for row, model in pool.map(score_candidate, jobs):
             rows.append(row)
             fitted.append(model)
-            print(f"identify: {model.label}: score {row['score']:.2f} deg")
+            alpha = f"alpha {row['ridge_alpha']:g}"
+            print(f"identify: {model.label}, {alpha}: score {row['score']:.2f} deg")
     selection = pd.DataFrame(rows)
     best = int(selection["score"].idxmin())
     linear = int(selection[selection["terms"] == "linear"]["score"].idxmin())
@@ -82,7 +83,8 @@ def main(params_path: str, out_dir: str) -> None:
         write_json(tmp / "models.json", models)
         torch.save(lstm.to_dict(), tmp / "lstm.pt")
         torch.save(hybrid.to_dict(), tmp / "hybrid.pt")
-        fitted[best].coefficient_table().to_csv(tmp / "coefficients.csv", index=False)
+        coefficients = pd.DataFrame(fitted[best].coefficient_table())
+        coefficients.to_csv(tmp / "coefficients.csv", index=False)
         selection.to_csv(tmp / "selection.csv", index=False)
         pd.DataFrame(search).to_csv(tmp / "lstm_search.csv", index=False)
         roles = {

@@ -12,12 +12,13 @@ from auvid.data.windowing import FEATURE_NAMES
 from auvid.models.base import current_states
 from auvid.models.checkpoint import load_checkpoint, save_checkpoint
 from auvid.models.fossen import FOSSEN, GROUPS, crossflow, rigid_body_coriolis
-from auvid.models.graybox import VELOCITIES, GrayboxFamily, lagged_sums
+from auvid.models.graybox import VELOCITIES, GrayboxFamily
 from auvid.models.hybrid import HybridFamily
 from auvid.models.library import DOFS, advanced, lagged
 from auvid.models.network import LSTMConfig
 from auvid.models.refine import refine
 from auvid.models.ridge import standardised_ridge
+from auvid.models.sums import lagged_sums
 from auvid.models.training import predict_windows
 from auvid.physics.implied import implied_coefficients
 from auvid.physics.vehicle import STATE_NAMES, VehicleModel
@@ -106,7 +107,7 @@ def test_instrumental_variables_undo_the_shrinkage_that_noisy_terms_give_least_s
 def test_lagged_sums_pair_each_run_with_the_run_lag_windows_before_it_never_across_a_gap():
     t = DT * np.r_[np.arange(10), np.arange(20, 30)]
     x = np.arange(20.0)[:, None]
-    sums, changes, instruments = lagged_sums(x, 2 * x, t, DT, steps=3, lag=2)
+    sums, changes, instruments, _ = lagged_sums(x, 2 * x, t, DT, steps=3, lag=2)
     assert len(sums) == 2 * 6  # per stretch of 10 windows, 8 runs of 3, 6 with a run 2 before
     np.testing.assert_allclose(sums - instruments, 3 * 2)  # every window 2 further on
     np.testing.assert_allclose(changes, 2 * sums)

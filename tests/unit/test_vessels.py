@@ -10,13 +10,16 @@ from helpers import REPO
 from auvid.data.hsva import read_hsva
 from auvid.data.runs import Trial, read_trial
 from auvid.errors import AuvidError
-from auvid.evaluation.yawbalance import YawShifted, balanced_scores, yaw_balance
+from auvid.evaluation.trialfolds import fit_graybox, trial_windows
+from auvid.evaluation.yawbalance import balanced_scores, yaw_balance, yaw_shifted
 from auvid.evaluation.zigzag import ZigzagRule, replay, reversals, trial_scores, zigzag_marks
+from auvid.models.graybox import GrayboxFamily
 from auvid.models.mmg import GROUPS, MMG
 from auvid.models.network import LSTMConfig
-from auvid.models.surface import Ensemble, Graybox, Lstm, one_step_pairs
+from auvid.models.surface import RATES, UNIT, Ensemble, Lstm, one_step_pairs
 from auvid.vesselparams import Group, Read, VesselParams, load_vessel_params
 
+DT = 0.05
 TRIAL = REPO / "data/external/kvlcc2_hsva/HSVA_CPMC_KVLCC2_Z_20_05.dat"
 HSVA = Read(format="hsva", columns={}, units={})
 
@@ -35,28 +38,41 @@ def zigzag_trial(seconds: float = 120.0, dt: float = 0.05) -> pd.DataFrame:
     )
 
 
+def ship_graybox(groups: list[str], rates: np.ndarray) -> GrayboxFamily:
+    """The gray-box family with the ship's library whose rates of u, v, r are `rates` (terms, 3)
+    per unit of each term, no intercept."""
+    coefficients = np.zeros((len(rates), 6))
+    coefficients[:, RATES] = rates * DT
+    zeros = np.zeros(6)
+    return GrayboxFamily(
+        UNIT, DT, groups, [0.0] * 3, coefficients, zeros, coefficients * 0, library="mmg"
+    )
+
+
 @pytest.mark.parametrize("sum_steps", [1, 5])
 def test_the_graybox_recovers_a_model_inside_its_library_from_noise_free_trials(sum_steps):
     groups = list(GROUPS)
     rng = np.random.default_rng(0)
     n_terms = sum(len(GROUPS[g]) for g in groups)
-    truth = Graybox(
-        groups, 0.0, rng.normal(0, 1e-3, (n_terms, 3)), np.zeros(3), np.zeros((n_terms, 3))
-    )
-    truth.coefficients[:3] = np.diag([-0.05, -0.4, -0.3])  # damped surge, sway and yaw
-    truth.coefficients[3] = [-0.01, 0.03, -0.02]  # the rudder's force
+    rates = rng.normal(0, 1e-3, (n_terms, 3))
+    rates[:3] = np.diag([-0.05, -0.4, -0.3])  # damped surge, sway and yaw
+    rates[3] = [-0.01, 0.03, -0.02]  # the rudder's force
+    truth = ship_graybox(groups, rates)
     trials = []
     for seconds in (90.0, 120.0):
         table = zigzag_trial(seconds)
         simulated = replay(truth, Trial("z", "ident", table))
         trials.append(Trial("z", "ident", table.assign(**{c: simulated[c] for c in simulated})))
-    fitted = Graybox.fit(trials, groups, alpha=0.0, sum_steps=sum_steps)
-    assert fitted.sum_steps == Graybox.from_dict(fitted.to_dict()).sum_steps == sum_steps
+    fitted = fit_graybox(trials, groups, 0.0, False, sum_steps)
+    stored = GrayboxFamily.from_dict(fitted.to_dict(), UNIT)
+    assert fitted.sum_steps == stored.sum_steps == [sum_steps] * 6 and stored.library == "mmg"
     # each coefficient times its term's spread: the cubic terms of small v, r are tiny, so their
     # coefficients are only as well determined as the rates they add
-    spread = MMG.terms(groups, one_step_pairs(trials)[0][:, -1]).std(axis=0)[:, None]
-    np.testing.assert_allclose(fitted.coefficients * spread, truth.coefficients * spread, atol=1e-9)
-    np.testing.assert_allclose(fitted.intercept, truth.intercept, atol=1e-9)
+    inputs = fitted.inputs(trial_windows(trials)["inputs"])[:, -1]
+    spread = MMG.terms(groups, inputs[:, :8], inputs[:, 8:]).std(axis=0)[:, None]
+    rates = fitted.coefficients * spread / DT  # per second, as the truth's were given
+    np.testing.assert_allclose(rates, truth.coefficients * spread / DT, atol=1e-9)
+    np.testing.assert_allclose(fitted.intercept / DT, truth.intercept / DT, atol=1e-9)
 
 
 def test_a_trial_scored_against_itself_has_no_error_and_the_measured_marks():
@@ -182,8 +198,8 @@ def test_the_zigzag_rule_read_from_a_trial_reverses_the_rudder_at_the_switching_
 
 def test_an_ensemble_simulates_with_the_mean_of_its_members_rates_and_reads_back():
     coefficients = np.array([[-0.05, 0, 0], [0, -0.4, 0], [0, 0, -0.3], [-0.01, 0.03, -0.02]])
-    truth = Graybox(["linear"], 0.0, coefficients, np.zeros(3), np.zeros((4, 3)))
-    base = Graybox(["linear"], 0.0, coefficients / 2, np.zeros(3), np.zeros((4, 3)))  # half off
+    truth = ship_graybox(["linear"], coefficients)
+    base = ship_graybox(["linear"], coefficients / 2)  # half off
     table = zigzag_trial(30.0)
     simulated = replay(truth, Trial("z", "ident", table))
     trial = Trial("z", "ident", table.assign(**{c: simulated[c] for c in simulated}))
@@ -201,15 +217,16 @@ def test_an_ensemble_simulates_with_the_mean_of_its_members_rates_and_reads_back
     assert isinstance(single, Lstm)
 
 
-def shifted_zigzag(shift: float, rule: ZigzagRule | None = None) -> tuple[Graybox, Trial]:
+def shifted_zigzag(shift: float, rule: ZigzagRule | None = None) -> tuple[GrayboxFamily, Trial]:
     """A linear-and-second-order model, and a 60 s trial made by it with its yaw acceleration
     shifted by `shift`, under `rule` or the measured-looking rudder of `zigzag_trial`."""
     groups = ["linear", "second"]
     n_terms = sum(len(GROUPS[g]) for g in groups)
-    model = Graybox(groups, 0.0, np.zeros((n_terms, 3)), np.zeros(3), np.zeros((n_terms, 3)))
-    model.coefficients[:4] = [[-0.05, 0, 0], [0, -0.4, -0.1], [0, -0.2, -0.3], [0, 0.03, -0.02]]
+    rates = np.zeros((n_terms, 3))
+    rates[:4] = [[-0.05, 0, 0], [0, -0.4, -0.1], [0, -0.2, -0.3], [0, 0.03, -0.02]]
+    model = ship_graybox(groups, rates)
     table = zigzag_trial(60.0)
-    made = replay(YawShifted(model, shift), Trial("z", "test", table), rule)
+    made = replay(yaw_shifted(model, shift), Trial("z", "test", table), rule)
     return model, Trial("z", "test", table.assign(**{c: made[c] for c in made}))
 
 

@@ -13,6 +13,7 @@ benchmarks/vessel_yaw_balance.py). Two ways to find a trial's:
   zigzag rule's (`ZigzagRule.of`). Only the rudder and that one angle are used: a prediction.
 """
 
+import copy
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -21,7 +22,9 @@ import pandas as pd
 from scipy.optimize import least_squares
 
 from auvid.data.runs import Trial
-from auvid.evaluation.zigzag import ZigzagRule, replay, reversals, trial_scores
+from auvid.evaluation.zigzag import ZigzagRule, reads, replay, reversals, trial_scores
+from auvid.models.graybox import GrayboxFamily
+from auvid.models.library import DOFS
 from auvid.physics.kinematics import wrap_angle
 
 LIMIT = 1e-3  # rad/s^2: the largest shift searched, three times the KVLCC2 folds' deviation
@@ -34,7 +37,7 @@ CASES = {  # a balance -> the rudder case of a trial's scores
 
 @dataclass
 class YawShifted:
-    """A model whose yaw acceleration is shifted by a constant (rad/s^2)."""
+    """A rates model whose yaw acceleration is shifted by a constant (rad/s^2)."""
 
     model: object
     shift: float
@@ -47,6 +50,16 @@ class YawShifted:
         return self.model.predict(windows) + np.array([0.0, 0.0, self.shift])
 
 
+def yaw_shifted(model, shift: float):
+    """`model` with its yaw acceleration shifted by `shift` (rad/s^2): a gray-box family's
+    intercept moved, a rates model wrapped (`YawShifted`)."""
+    if not isinstance(model, GrayboxFamily):
+        return YawShifted(model, shift)
+    shifted = copy.copy(model)
+    shifted.intercept = model.intercept + np.eye(len(DOFS))[DOFS.index("r")] * shift * model.dt
+    return shifted
+
+
 def replayed_heading(model, trial: Trial) -> np.ndarray:
     """The heading (rad) of `model` replaying the measured rudder, on the trial's rows from the
     model's first (`history` - 1)."""
@@ -56,14 +69,14 @@ def replayed_heading(model, trial: Trial) -> np.ndarray:
 
 def heading_errors(model, trial: Trial) -> np.ndarray:
     """Simulated minus measured heading (rad) over the trial, under the measured rudder."""
-    measured = trial.table["psi"].to_numpy()[model.history - 1 :]
+    measured = trial.table["psi"].to_numpy()[reads(model) - 1 :]
     return wrap_angle(replayed_heading(model, trial) - measured)
 
 
 def switch_rows(model, trial: Trial) -> np.ndarray:
     """The rows of the rudder's reversals after the execute that `model`'s replay covers."""
     rows = reversals(trial.table["delta_r"].to_numpy())[1:]
-    return rows[rows >= model.history - 1]
+    return rows[rows >= reads(model) - 1]
 
 
 def reversal_errors(model, trial: Trial) -> np.ndarray:
@@ -71,7 +84,7 @@ def reversal_errors(model, trial: Trial) -> np.ndarray:
     execute, minus the switching angle the zigzag rule reversed at (rad)."""
     rule, rows = ZigzagRule.of(trial.table), switch_rows(model, trial)
     turns = rule.response * rule.side * (-1.0) ** np.arange(len(rows))
-    change = wrap_angle(replayed_heading(model, trial)[rows - model.history + 1] - rule.psi0)
+    change = wrap_angle(replayed_heading(model, trial)[rows - reads(model) + 1] - rule.psi0)
     return change - turns * rule.switch
 
 
@@ -89,7 +102,7 @@ def yaw_balance(model, trial: Trial, balance: str) -> float:
     trial without a reversal after its execute)."""
 
     def errors(shift: np.ndarray) -> np.ndarray:
-        found = ERRORS[balance](YawShifted(model, float(shift[0])), trial)
+        found = ERRORS[balance](yaw_shifted(model, float(shift[0])), trial)
         return np.where(np.isfinite(found), found, 10.0)
 
     if balance == "reversals" and not len(switch_rows(model, trial)):
@@ -109,7 +122,7 @@ def yaw_balance(model, trial: Trial, balance: str) -> float:
 def balanced_scores(model, trial: Trial, balance: str) -> tuple[pd.DataFrame, dict]:
     """The trial replayed under the measured rudder by `model` with the trial's yaw balance
     (`own` or `reversals`), and its `trial_scores` with the shift (`yaw_shift`, rad/s^2)."""
-    shifted = YawShifted(model, yaw_balance(model, trial, balance))
+    shift = yaw_balance(model, trial, balance)
     with np.errstate(all="ignore"):
-        simulated = replay(shifted, trial)
-    return simulated, trial_scores(trial.table, simulated) | {"yaw_shift": shifted.shift}
+        simulated = replay(yaw_shifted(model, shift), trial)
+    return simulated, trial_scores(trial.table, simulated) | {"yaw_shift": shift}

@@ -14,17 +14,16 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from auvid.data.runs import ALL_CHANNELS, Trial
-from auvid.data.scaling import MinMaxScaler
+from auvid.data.runs import Trial
 from auvid.evaluation.wholerun import run_errors, simulate_run
+from auvid.models.base import Family
 from auvid.models.deadreckoning import dr_predictor
-from auvid.models.surface import rates_predictor
+from auvid.models.rollout import Predictor
+from auvid.models.surface import UNIT, rates_predictor
 from auvid.physics.kinematics import wrap_angle
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
 
 RUDDERS = ("measured", "zigzag rule")  # a trial replayed, and the manoeuvre as SIMMAN simulates it
-# the states as they are: a ship's models read physical units (models/surface.py)
-UNIT = MinMaxScaler(ALL_CHANNELS, np.zeros(len(ALL_CHANNELS)), np.ones(len(ALL_CHANNELS)))
 RUDDER, HEADING = CONTROL_NAMES.index("delta_r"), STATE_NAMES.index("psi")
 COLUMNS = ["t", "x", "y", "psi", "u", "v", "r"]
 
@@ -89,13 +88,28 @@ class ZigzagRule:
         return float(delta + np.clip(target - delta, -self.rate * self.dt, self.rate * self.dt))
 
 
+def reads(model) -> int:
+    """The rows of a trial a ship's model reads before its first step: a network's window, the
+    current row for the gray-box family and dead reckoning (None)."""
+    return getattr(model, "history", 1)
+
+
+def predictor(model, dt: float) -> Predictor:
+    """A ship's model as a `rollout` predictor on `Trial.states` (unit-scaled): a family's own
+    (the gray-box), a rates model's (`rates_predictor`), or dead reckoning's (None)."""
+    if model is None:
+        return dr_predictor(UNIT, dt)
+    return (
+        model.predictor(model.regress) if isinstance(model, Family) else rates_predictor(model, dt)
+    )
+
+
 def replay(model, trial: Trial, rule: ZigzagRule | None = None) -> pd.DataFrame:
-    """The trial simulated open-loop by `model` (a rates model of models/surface.py; None: dead
-    reckoning) through `rollout`: from its first state after the model's window of measured rows
-    (`model.history`), with the measured propeller, the measured rudder or the angle `rule` sets
-    from the simulated heading. Columns COLUMNS and delta_r, the rudder angle used."""
-    table, history = trial.states, 1 if model is None else model.history
-    predict = dr_predictor(UNIT, trial.dt) if model is None else rates_predictor(model, trial.dt)
+    """The trial simulated open-loop by `model` (`predictor`) through `rollout`: from its first
+    state after the model's window of measured rows (`reads`), with the measured propeller, the
+    measured rudder or the angle `rule` sets from the simulated heading. Columns COLUMNS and
+    delta_r, the rudder angle used."""
+    table, history, predict = trial.states, reads(model), predictor(model, trial.dt)
     rudder = table["delta_r"].to_numpy().copy()
 
     def ruled(rows, states, recorded, previous):

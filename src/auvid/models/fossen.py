@@ -6,6 +6,8 @@ import numpy as np
 import torch
 
 from auvid.models.library import DOFS, Library
+from auvid.models.ridge import standardised_ridge
+from auvid.models.sums import step_sums
 
 PAIRS = [(a, b) for i, a in enumerate(DOFS) for b in DOFS[i:]]
 PAIR_ROWS, PAIR_COLUMNS = ([DOFS.index(pair[k]) for pair in PAIRS] for k in (0, 1))
@@ -100,3 +102,28 @@ def rigid_body_coriolis(groups: list[str]) -> list[np.ndarray]:
             for name, sign in part.items():
                 w[names.index(name), j] = sign
     return weights
+
+
+def service_refit(family, design, alpha: float) -> tuple[np.ndarray, np.ndarray]:
+    """The coefficients and intercept of a gray-box `family` of this library re-identified on a
+    `design` (`graybox.Design`) of new windows (`GrayboxFamily.refit`): per degree of freedom,
+    the `service_groups` scaled by (1 + s), the other degrees of freedom's modelled changes added
+    with weights m and the `rigid_body_coriolis` parts with weights c, and the intercept moved,
+    all fitted by the standardised ridge (penalty `alpha`) to the residual's K-step sums."""
+    modelled = design.x @ family.coefficients + family.intercept
+    groups, rigid = service_groups(family.groups), rigid_body_coriolis(family.groups)
+    coefficients, intercept = family.coefficients.copy(), family.intercept.copy()
+    for d, k in enumerate(family.sum_steps):
+        others = [e for e in range(len(DOFS)) if e != d]
+        parts = [design.x[:, r] @ family.coefficients[r, d] for r in groups]
+        parts = np.column_stack([*parts, modelled[:, others], design.x @ rigid[d]])
+        y = design.y[:, [d]] - modelled[:, [d]]
+        sums = [step_sums(a, design.t, family.dt, k) for a in (parts, y)]
+        weights, offset, _ = standardised_ridge(*sums, alpha)
+        split = [len(groups), len(groups) + len(others)]
+        factors, mixed, rigid_body = np.split(weights[:, 0], split)
+        for rows, factor in zip(groups, factors, strict=True):
+            coefficients[rows, d] *= 1 + factor
+        coefficients[:, d] += family.coefficients[:, others] @ mixed + rigid[d] @ rigid_body
+        intercept[d] += family.intercept[others] @ mixed + offset[0] / k
+    return coefficients, intercept

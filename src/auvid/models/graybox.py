@@ -19,36 +19,17 @@ from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES
 from auvid.errors import AuvidError
 from auvid.models.base import Family
-from auvid.models.fossen import FOSSEN, GROUPS, rigid_body_coriolis, service_groups
+from auvid.models.fossen import FOSSEN, GROUPS, service_refit
 from auvid.models.hybrid import VELOCITIES, body_changes
-from auvid.models.library import DOFS, advanced, lagged
+from auvid.models.library import DOFS, Library, advanced, lagged
+from auvid.models.mmg import MMG
 from auvid.models.observer import OBSERVED, observe
 from auvid.models.ridge import standardised_ridge
+from auvid.models.sums import lagged_sums, run_parts
 
 INTEGRATIONS = ("euler", "trapezoidal")
+LIBRARIES: dict[str, Library] = {"fossen": FOSSEN, "mmg": MMG}  # a 6-DOF AUV's, a ship's
 ITERATIONS = 3  # of the trapezoidal step's fixed point: each shrinks its error about 4-fold
-
-
-def run_starts(t: np.ndarray, dt: float, steps: int) -> np.ndarray:
-    """The first window of every run of `steps` consecutive windows (never across a gap)."""
-    return np.flatnonzero(np.isclose(t[steps - 1 :] - t[: len(t) - steps + 1], (steps - 1) * dt))
-
-
-def step_sums(values: np.ndarray, t: np.ndarray, dt: float, steps: int) -> np.ndarray:
-    """Sums of `values` (n, k) over every run of `steps` consecutive windows."""
-    return values[run_starts(t, dt, steps)[:, None] + np.arange(steps)].sum(axis=1)
-
-
-def lagged_sums(
-    x: np.ndarray, y: np.ndarray, t: np.ndarray, dt: float, steps: int, lag: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The sums of the terms x and the changes y over every run of `steps` windows with a run
-    `lag` windows before it, and the terms' sums over that run (instruments)."""
-    starts = run_starts(t, dt, steps)
-    later = starts[np.isin(starts - lag, starts)]
-    later = later[np.isclose(t[later] - t[later - lag], lag * dt)]
-    rows = later[:, None] + np.arange(steps)
-    return x[rows].sum(axis=1), y[rows].sum(axis=1), x[rows - lag].sum(axis=1)
 
 
 class Design(NamedTuple):
@@ -65,10 +46,12 @@ class Design(NamedTuple):
     kept: list[int]
 
     @classmethod
-    def of(cls, train, scaler, dt, time_step, groups, lags_s, integration, hull_m) -> "Design":
+    def of(
+        cls, train, scaler, dt, time_step, groups, lags_s, integration, hull_m, library="fossen"
+    ) -> "Design":
         lags = [lags_s[0], lags_s[1], lags_s[1]]
         family = GrayboxFamily(
-            scaler, dt, list(groups), lags, integration=integration, hull_m=hull_m
+            scaler, dt, list(groups), lags, integration=integration, hull_m=hull_m, library=library
         )
         inputs = family.inputs(train["inputs"][:, -time_step:])[:, -1]
         states, actuators = inputs[:, :8], inputs[:, 8:]
@@ -82,22 +65,31 @@ class Design(NamedTuple):
         return cls(family, x, y, t, kept)
 
     def fit(
-        self, alpha: float, sum_steps: int | list[int], instruments: int = 0
+        self,
+        alpha: float,
+        sum_steps: int | list[int],
+        instruments: int = 0,
+        run_offsets: bool = False,
     ) -> "GrayboxFamily":
         """The family fitted on this design (see `GrayboxFamily.fit`)."""
         steps = [sum_steps] * len(DOFS) if isinstance(sum_steps, int) else list(sum_steps)
         base = self.family
         family = copy.copy(base)
         family.sum_steps, family.instruments = steps, instruments
+        family.run_offsets = run_offsets
         family.coefficients = np.zeros((self.x.shape[1], len(DOFS)))
         family.standard_errors = np.full_like(family.coefficients, np.nan)
         family.intercept, kept, dt = np.zeros(len(DOFS)), self.kept, base.dt
-        for k in sorted(set(steps)):
-            dofs = [i for i, s in enumerate(steps) if s == k]
+        modelled = [DOFS.index(d) for d in base.library_terms.dofs]  # the others stay 0
+        for k in sorted({steps[d] for d in modelled}):
+            dofs = [i for i in modelled if steps[i] == k]
             # lag 0: every run, and least squares
-            x, y, w = lagged_sums(self.x[:, kept], self.y[:, dofs], self.t, dt, k, instruments)
+            x, y, w, first = lagged_sums(
+                self.x[:, kept], self.y[:, dofs], self.t, dt, k, instruments
+            )
             w = w if instruments else None
-            coefficients, intercept, errors = standardised_ridge(x, y, alpha, instruments=w)
+            parts = run_parts(self.t, dt, first) if run_offsets else None
+            coefficients, intercept, errors = standardised_ridge(x, y, alpha, parts, w)
             family.coefficients[np.ix_(kept, dofs)] = coefficients
             family.intercept[dofs] = intercept / k
             # overlapping sums share their residuals: about 1 / K of them are independent
@@ -124,6 +116,8 @@ class GrayboxFamily(Family):
         instruments: int = 0,
         hull_m: list[float] | None = None,
         observer: dict | None = None,
+        library: str = "fossen",
+        run_offsets: bool = False,
     ):
         """`coefficients` (terms, 6): physical velocity change per step per unit of each term;
         `lags_s`: the time constants of the propeller and of both fins; `sum_steps`: the K each
@@ -131,10 +125,16 @@ class GrayboxFamily(Family):
         squares), records; `integration`: one of INTEGRATIONS; `hull_m`: the hull's extent
         along the body x axis, aft and fore (m), which the cross-flow integral runs over;
         `observer`: {rows, gains} of the start state's observer (`models.observer`; None: a
-        rollout starts from the recorded state)."""
+        rollout starts from the recorded state); `library`: the term library, one of LIBRARIES;
+        `run_offsets`: whether every run of the training windows had its own intercept, a
+        record."""
         super().__init__(scaler, dt)
         if integration not in INTEGRATIONS:
             raise AuvidError(f"graybox.integration: {integration!r}; choose one of {INTEGRATIONS}")
+        if library not in LIBRARIES:
+            raise AuvidError(f"graybox library {library!r}; choose one of {sorted(LIBRARIES)}")
+        self.library, self.library_terms = library, LIBRARIES[library]
+        self.run_offsets = run_offsets
         self.groups, self.lags_s, self.integration = list(groups), list(lags_s), integration
         self.sum_steps, self.instruments = list(sum_steps or [1] * len(DOFS)), instruments
         self.coefficients, self.intercept = coefficients, intercept
@@ -163,6 +163,8 @@ class GrayboxFamily(Family):
         integration: str = "euler",
         instruments: int = 0,
         hull_m: tuple[float, float] | None = None,
+        library: str = "fossen",
+        run_offsets: bool = False,
     ) -> "GrayboxFamily":
         """Ridge least squares of the velocity changes on the terms (standardised, penalty
         `alpha` per sample), with the coefficients' standard errors; `lags_s`: (propeller, fins).
@@ -171,9 +173,14 @@ class GrayboxFamily(Family):
         the signal grows K-fold, the noise of the two end readings does not). `instruments` L >
         0: instrumental variables, the sums of the terms over the run L windows before
         (`lagged_sums`), so that the noise of the readings in the terms does not shrink their
-        coefficients (a measured roll of small amplitude damps and slows the fitted roll)."""
-        design = Design.of(train, scaler, dt, time_step, groups, lags_s, integration, hull_m)
-        return design.fit(alpha, sum_steps, instruments)
+        coefficients (a measured roll of small amplitude damps and slows the fitted roll).
+        `library`: the term library (LIBRARIES; its degrees of freedom are fitted, the others'
+        changes are 0); `run_offsets`: an unpenalised intercept per run of consecutive windows
+        (a trial's own asymmetry, its neutral rudder angle, does not bias the shared
+        coefficients; the family keeps their mean)."""
+        settings = groups, lags_s, integration, hull_m, library
+        design = Design.of(train, scaler, dt, time_step, *settings)
+        return design.fit(alpha, sum_steps, instruments, run_offsets)
 
     @classmethod
     def options(cls, params) -> dict:
@@ -222,8 +229,10 @@ class GrayboxFamily(Family):
         return windows["targets"][:, VELOCITIES].astype(np.float64) * self.span[VELOCITIES]
 
     def terms(self, states, actuators):
-        """The library's terms (n, terms) of this family's groups (`fossen.columns`)."""
-        return FOSSEN.terms(self.groups, states, actuators, hull_m=self.hull_m)
+        """The library's terms (n, terms) of this family's groups (`fossen.columns`,
+        `mmg.columns`)."""
+        options = {"hull_m": self.hull_m} if self.library == "fossen" else {}
+        return self.library_terms.terms(self.groups, states, actuators, **options)
 
     def velocity_change(self, states, commands):
         """Physical velocity changes (n, 6) from phi, theta, u..r (n, 8) and the window's
@@ -264,28 +273,13 @@ class GrayboxFamily(Family):
         moved, all fitted by the standardised ridge (penalty `alpha`) to the residual's K-step
         sums on `windows`: what 30-160 s pin down, where a refit of every term follows collinear
         terms anywhere."""
+        if self.library != "fossen":
+            raise AuvidError("the re-identification's service groups are the fossen library's")
         lags = (self.lags_s[0], self.lags_s[1])
         settings = self.groups, lags, self.integration, self.hull_m
         design = Design.of(windows, self.scaler, self.dt, time_step, *settings)
-        modelled = design.x @ self.coefficients + self.intercept
-        groups, rigid = service_groups(self.groups), rigid_body_coriolis(self.groups)
         family = copy.copy(self)
-        family.coefficients, family.intercept = self.coefficients.copy(), self.intercept.copy()
-        for d, k in enumerate(self.sum_steps):
-            others = [e for e in range(len(DOFS)) if e != d]
-            parts = [design.x[:, r] @ self.coefficients[r, d] for r in groups]
-            parts = np.column_stack([*parts, modelled[:, others], design.x @ rigid[d]])
-            y = design.y[:, [d]] - modelled[:, [d]]
-            sums = [step_sums(a, design.t, self.dt, k) for a in (parts, y)]
-            weights, offset, _ = standardised_ridge(*sums, alpha)
-            split = [len(groups), len(groups) + len(others)]
-            factors, mixed, rigid_body = np.split(weights[:, 0], split)
-            for rows, factor in zip(groups, factors, strict=True):
-                family.coefficients[rows, d] *= 1 + factor
-            family.coefficients[:, d] += (
-                self.coefficients[:, others] @ mixed + rigid[d] @ rigid_body
-            )
-            family.intercept[d] += self.intercept[others] @ mixed + offset[0] / k
+        family.coefficients, family.intercept = service_refit(self, design, alpha)
         return family
 
     def regress(self, inputs: np.ndarray) -> np.ndarray:
@@ -297,23 +291,29 @@ class GrayboxFamily(Family):
 
     @property
     def label(self) -> str:
-        lags = f"lags {self.lags_s[0]:g} s (propeller), {self.lags_s[1]:g} s (fins)"
-        sums = ", ".join(f"{d} {k}" for d, k in zip(DOFS, self.sum_steps, strict=True))
-        label = f"{len(self.coefficients)} terms, {self.integration}, {lags}, sums of K ({sums})"
+        lags = f", lags {self.lags_s[0]:g} s (propeller), {self.lags_s[1]:g} s (fins)"
+        modelled = self.library_terms.dofs
+        sums = ", ".join(f"{d} {self.sum_steps[DOFS.index(d)]}" for d in modelled)
+        label = f"{'+'.join(self.groups)}: {len(self.coefficients)} terms, {self.integration}"
+        label += (lags if any(self.lags_s) else "") + f", sums of K ({sums})"
+        label += ", an intercept per run" if self.run_offsets else ""
         return label + (f", observer gains {self.observer['gains']}" if self.observer else "")
 
     def coefficient_table(self) -> list[dict]:
         """One row per term and degree of freedom: value and standard error (the velocity change
-        per step per unit of the term; a term left out for repeating another: 0, no error)."""
+        per step per unit of the term; a term left out for repeating another: 0, no error), of
+        the degrees of freedom the library models."""
+        names = self.library_terms.names(self.groups)
+        dofs = [(d, DOFS.index(d)) for d in self.library_terms.dofs]
         return [
-            {"term": term, "dof": dof, "value": value, "standard_error": error}
+            {"term": term, "dof": dof, "value": values[i], "standard_error": errors[i]}
             for term, values, errors in zip(
-                FOSSEN.names(self.groups), self.coefficients, self.standard_errors, strict=True
+                names, self.coefficients, self.standard_errors, strict=True
             )
-            for dof, value, error in zip(DOFS, values, errors, strict=True)
+            for dof, i in dofs
         ] + [
-            {"term": "1", "dof": dof, "value": value, "standard_error": math.nan}
-            for dof, value in zip(DOFS, self.intercept, strict=True)
+            {"term": "1", "dof": dof, "value": self.intercept[i], "standard_error": math.nan}
+            for dof, i in dofs
         ]
 
     def to_dict(self) -> dict:
@@ -325,7 +325,8 @@ class GrayboxFamily(Family):
         arrays = [np.asarray(data[k]) for k in ("coefficients", "intercept", "standard_errors")]
         # checkpoints from before the choices: the explicit step, least squares
         settings = data["sum_steps"], data.get("integration", "euler"), data.get("instruments", 0)
-        settings += (data.get("hull_m"), data.get("observer"))
+        settings += (data.get("hull_m"), data.get("observer"), data.get("library", "fossen"))
+        settings += (data.get("run_offsets", False),)
         return cls(scaler, data["dt"], data["groups"], data["lags_s"], *arrays, *settings)
 
     def settings(self) -> dict:
@@ -337,6 +338,8 @@ class GrayboxFamily(Family):
             "instruments": self.instruments,
             "hull_m": self.hull_m,
         }
+        if self.library != "fossen":  # only then: the AUV's trial keys still hold
+            settings |= {"library": self.library, "run_offsets": self.run_offsets}
         if self.observer:  # only then: the trial keys from before the observer still hold
             settings["observer"] = self.observer
         return settings

@@ -31,6 +31,7 @@ from auvid.models.base import Family, registered
 from auvid.models.network import LSTMConfig
 from auvid.models.ridge import RidgeOneStep
 from auvid.physics.kinematics import pose_step
+from auvid.physics.planar import in_plane, plane_step
 
 VELOCITIES = slice(6, 12)  # u v w p q r among the 12 states
 
@@ -42,9 +43,9 @@ def body_changes(
     normalised changes of all 12 states: position and attitude by the kinematics with the step's
     mean velocities (every family that learns only the body-frame dynamics)."""
     mean_velocities = states[:, VELOCITIES] + 0.5 * velocity_change
-    position, attitude = pose_step(
-        states[:, 3:6], mean_velocities[:, :3], mean_velocities[:, 3:], dt
-    )
+    pose = states[:, 3:6], mean_velocities[:, :3], mean_velocities[:, 3:]
+    step = plane_step if in_plane(*pose) else pose_step  # the same motion, 5 times cheaper
+    position, attitude = step(*pose, dt)
     return np.concatenate([position, attitude, velocity_change], axis=1) / span
 
 

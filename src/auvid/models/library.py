@@ -17,11 +17,14 @@ Columns = Callable[..., dict[str, Callable[[], object]]]  # variables -> group -
 
 @dataclass(frozen=True)
 class Library:
-    """Term groups (group -> the terms' names) and `columns`, which maps a craft's variables to
-    a block (n, terms) per group, built only when asked for (a simulation calls it per step)."""
+    """Term groups (group -> the terms' names), `columns`, which maps a craft's variables
+    (phi, theta, u..r (n, 8) and the actuator positions n, delta_r, delta_s (n, 3)) to a block
+    (n, terms) per group, built only when asked for (a simulation calls it per step), and the
+    degrees of freedom whose changes it models (a ship in the horizontal plane: u, v, r)."""
 
     groups: dict[str, list[str]]
     columns: Columns
+    dofs: tuple[str, ...] = DOFS
 
     def names(self, groups: list[str]) -> list[str]:
         return [name for g in groups for name in self.groups[g]]
@@ -39,6 +42,8 @@ def lagged(commands: np.ndarray, dt: float, tau: np.ndarray) -> np.ndarray:
     first command, each row's command held over the step after it), then its mean over the next
     step, when it moves towards the last command (the force acts over the whole step); tau 0:
     the command. Numpy arrays or torch tensors (the hybrid trains on the gray-box through it)."""
+    if commands.shape[1] == 1:  # the lag starts at the command: it is the command
+        return commands[:, -1]
     tau = np.maximum(tau, 1e-9)
     keep, rows = np.exp(-dt / tau), commands.shape[1]
     # the lag unrolled: its state at the last row is a weighted sum of the commands before it

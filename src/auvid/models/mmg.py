@@ -3,6 +3,7 @@ docs/vessels.md): its terms by group over the surge and sway speeds, the yaw rat
 rudder angle (Yasukawa & Yoshimura 2015; Abkowitz 1964)."""
 
 import numpy as np
+import torch
 
 from auvid.models.library import Library
 
@@ -15,18 +16,20 @@ GROUPS = {  # term group -> the terms' names
 }
 
 
-def columns(inputs: np.ndarray) -> dict:
-    """Per group, its block of terms from rows (m, 5) of u, v, r, delta, n."""
-    u, v, r, d, _ = inputs.T
+def columns(states, actuators) -> dict:
+    """Per group, its block of terms from phi, theta, u..r (n, 8) and the actuator positions
+    (n, 3): of u, v, r and the rudder angle delta."""
+    xp = torch if isinstance(states, torch.Tensor) else np
+    u, v, r, d = states[:, 2], states[:, 3], states[:, 7], actuators[:, 1]
     return {
-        "linear": lambda: np.stack([u, v, r, d], 1),
-        "second": lambda: np.stack([u * u, v * v, r * r, v * r, u * v, u * r, d * d], 1),
-        "cubic": lambda: np.stack([v**3, v * v * r, v * r * r, r**3], 1),
-        "rudder": lambda: np.stack(
+        "linear": lambda: xp.stack([u, v, r, d], 1),
+        "second": lambda: xp.stack([u * u, v * v, r * r, v * r, u * v, u * r, d * d], 1),
+        "cubic": lambda: xp.stack([v**3, v * v * r, v * r * r, r**3], 1),
+        "rudder": lambda: xp.stack(
             [u * u * d, u * u * d**3, u * v * d, u * r * d, u * u * d * d], 1
         ),
-        "asymmetric": lambda: np.stack([u * np.abs(v), u * np.abs(r)], 1),
+        "asymmetric": lambda: xp.stack([u * xp.abs(v), u * xp.abs(r)], 1),
     }
 
 
-MMG = Library(GROUPS, columns)
+MMG = Library(GROUPS, columns, dofs=("u", "v", "r"))

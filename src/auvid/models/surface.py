@@ -1,35 +1,30 @@
-"""Manoeuvring models of a surface craft in the horizontal plane (docs/vessels.md): the rates of
-surge u, sway v and yaw r from (u, v, r, rudder delta, propeller n), simulated open-loop over a
-whole trial from its first state with the measured rudder and propeller.
-
-`graybox`: an MMG / Abkowitz-type polynomial, each rate a linear combination of the terms of
-`mmg.MMG`, identified in closed form by ridge least squares on the changes over K steps of the
-`ident` trials (M^-1 mixes every force into every rate, so each rate regresses on the whole
-library).
-`linear` is the same with the linear terms only. `lstm`: the paper's network on the ship's
-channels, reading a window of them; `hybrid`: the same network on what the gray-box leaves.
-Each is simulated through `models/rollout` (`rates_predictor`), as every model is.
+"""A surface craft's networks in the horizontal plane (docs/vessels.md): the rates of surge u,
+sway v and yaw r from windows of (u, v, r, rudder delta, propeller n). `lstm`: the paper's
+network on the ship's channels; `hybrid`: the same network on what the gray-box (the
+`graybox` family with the `mmg` library) leaves. Each is simulated through `models/rollout`
+(`rates_predictor`), as every model is.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
-import pandas as pd
 import torch
 from torch import nn
 
-from auvid.data.runs import Trial
+from auvid.data.runs import ALL_CHANNELS, Trial
+from auvid.data.scaling import MinMaxScaler
 from auvid.data.windowing import FEATURE_NAMES
-from auvid.models.mmg import MMG
+from auvid.models.graybox import GrayboxFamily
+from auvid.models.library import DOFS
 from auvid.models.network import IdentificationLSTM, LSTMConfig
-from auvid.models.ridge import standardised_ridge
 from auvid.models.rollout import Predictor
 from auvid.models.training import train_epoch
 from auvid.physics.vehicle import STATE_NAMES
 
 STATES = ("u", "v", "r")
 VELOCITIES = [STATE_NAMES.index(s) for s in STATES]
+RATES = [DOFS.index(s) for s in STATES]
 INPUTS = ("u", "v", "r", "delta_r", "n")
+# the states as they are: a ship's models read physical units
+UNIT = MinMaxScaler(ALL_CHANNELS, np.zeros(len(ALL_CHANNELS)), np.ones(len(ALL_CHANNELS)))
 
 
 def one_step_pairs(trials: list[Trial], history: int = 1) -> tuple[np.ndarray, np.ndarray]:
@@ -44,90 +39,12 @@ def one_step_pairs(trials: list[Trial], history: int = 1) -> tuple[np.ndarray, n
     return np.concatenate(windows), np.concatenate(rates)
 
 
-def sum_pairs(trial: Trial, groups: list[str], sum_steps: int) -> tuple[np.ndarray, np.ndarray]:
-    """The mean terms over every K = `sum_steps` consecutive rows of a trial and the mean rates
-    over them, (s[k+K] - s[k]) / (K dt): Euler steps summed, so K = 1 is the one-step change. A
-    longer K averages out the noise that differencing 20 Hz readings amplifies."""
-    values = trial.table[list(INPUTS)].to_numpy(float)
-    library = MMG.terms(groups, values)
-    cumulative = np.vstack([np.zeros((1, library.shape[1])), np.cumsum(library, axis=0)])
-    k = np.arange(len(values) - sum_steps)
-    change = values[k + sum_steps, :3] - values[k, :3]
-    return (cumulative[k + sum_steps] - cumulative[k]) / sum_steps, change / (sum_steps * trial.dt)
-
-
-@dataclass
-class Graybox:
-    groups: list[str]
-    alpha: float
-    coefficients: np.ndarray  # (terms, 3): rate of u, v, r per unit of each term
-    intercept: np.ndarray  # (3,)
-    standard_errors: np.ndarray  # (terms, 3)
-    trial_offsets: bool = False
-    sum_steps: int = 1
-    history: int = 1
-
-    @classmethod
-    def fit(
-        cls,
-        trials: list[Trial],
-        groups: list[str],
-        alpha: float,
-        trial_offsets: bool = False,
-        sum_steps: int = 1,
-    ) -> "Graybox":
-        """Ridge least squares of the mean rates over K = `sum_steps` rows on the mean terms
-        (`sum_pairs`), standardised (penalty `alpha` per sample), with the coefficients'
-        standard errors. `trial_offsets`: every trial its own (unpenalised) intercept, so that a
-        trial's own asymmetry (its neutral rudder angle, how it was set up) does not bias the
-        shared coefficients; the model keeps the trials' mean intercept."""
-        xs, ys = zip(*(sum_pairs(trial, groups, sum_steps) for trial in trials), strict=True)
-        x, y = np.vstack(xs), np.vstack(ys)
-        # centring within each trial is fitting an unpenalised intercept per trial
-        ends = np.cumsum([0] + [len(part) for part in xs])
-        parts = list(zip(ends[:-1], ends[1:], strict=True)) if trial_offsets else None
-        coefficients, intercept, errors = standardised_ridge(x, y, alpha, parts)
-        return cls(list(groups), alpha, coefficients, intercept, errors, trial_offsets, sum_steps)
-
-    def predict(self, windows: np.ndarray) -> np.ndarray:
-        """The rates (m, 3) at the last rows of windows (m, history, 5)."""
-        return MMG.terms(self.groups, windows[:, -1]) @ self.coefficients + self.intercept
-
-    @property
-    def label(self) -> str:
-        offsets = ", an offset per trial" if self.trial_offsets else ""
-        size = f"{len(self.coefficients)} terms, alpha {self.alpha:g}, K {self.sum_steps}{offsets}"
-        return f"{'+'.join(self.groups)} ({size})"
-
-    def coefficient_table(self) -> pd.DataFrame:
-        names = MMG.names(self.groups) + ["1"]
-        values = np.vstack([self.coefficients, self.intercept])
-        errors = np.vstack([self.standard_errors, np.full(3, np.nan)])
-        return pd.DataFrame(
-            [
-                {"term": term, "rate": f"d{s}/dt", "value": value, "standard_error": error}
-                for term, row, err in zip(names, values, errors, strict=True)
-                for s, value, error in zip(STATES, row, err, strict=True)
-            ]
-        )
-
-    def to_dict(self) -> dict:
-        return {
-            "groups": self.groups,
-            "alpha": self.alpha,
-            "coefficients": self.coefficients.tolist(),
-            "intercept": self.intercept.tolist(),
-            "standard_errors": self.standard_errors.tolist(),
-            "trial_offsets": self.trial_offsets,
-            "sum_steps": self.sum_steps,
-        }
-
-    @classmethod
-    def from_dict(cls, data: dict) -> "Graybox":
-        arrays = [np.asarray(data[k]) for k in ("coefficients", "intercept", "standard_errors")]
-        return cls(
-            data["groups"], data["alpha"], *arrays, data["trial_offsets"], data.get("sum_steps", 1)
-        )
+def graybox_rates(family: GrayboxFamily, windows: np.ndarray) -> np.ndarray:
+    """A gray-box family's rates of u, v, r (m, 3) at the last rows of windows (m, T, 5) of
+    INPUTS (physical units: the family's scaler is UNIT)."""
+    features = np.zeros((len(windows), 1, len(FEATURE_NAMES)))
+    features[:, 0, [FEATURE_NAMES.index(c) for c in INPUTS]] = windows[:, -1]
+    return family.regress(family.inputs(features))[:, RATES] / family.dt
 
 
 class Lstm:
@@ -140,7 +57,7 @@ class Lstm:
         network: IdentificationLSTM,
         bounds: np.ndarray,
         rate_scale: np.ndarray,
-        base: Graybox | None = None,
+        base: GrayboxFamily | None = None,
     ):
         self.network, self.bounds, self.rate_scale = network.eval(), bounds, rate_scale
         self.history, self.base = network.config.time_step, base
@@ -160,7 +77,7 @@ class Lstm:
         epochs: int,
         lr: float,
         seed: int,
-        base: Graybox | None = None,
+        base: GrayboxFamily | None = None,
     ) -> tuple["Lstm", list[dict]]:
         """Adam on the one-step MSE (of the rates, or of what `base` leaves of them); the epoch
         with the lowest val loss is kept. Returns the model and the loss per epoch."""
@@ -168,7 +85,8 @@ class Lstm:
         windows, rates = one_step_pairs(ident, config.time_step)
         val_windows, val_rates = one_step_pairs(val, config.time_step)
         if base is not None:
-            rates, val_rates = rates - base.predict(windows), val_rates - base.predict(val_windows)
+            rates = rates - graybox_rates(base, windows)
+            val_rates = val_rates - graybox_rates(base, val_windows)
         flat = windows.reshape(-1, windows.shape[-1])
         model = cls(
             IdentificationLSTM(config, len(INPUTS), len(STATES)),
@@ -198,7 +116,7 @@ class Lstm:
         """The rates (m, 3) after windows (m, history, 5)."""
         with torch.no_grad():
             out = self.network(self.normalised(windows)).numpy() * self.rate_scale
-        return out if self.base is None else out + self.base.predict(windows)
+        return out if self.base is None else out + graybox_rates(self.base, windows)
 
     def to_dict(self) -> dict:
         return {
@@ -214,7 +132,7 @@ class Lstm:
         config = LSTMConfig(**data["config"])
         network = IdentificationLSTM(config, len(INPUTS), len(STATES))
         network.load_state_dict(data["state_dict"])
-        base = Graybox.from_dict(data["base"]) if data.get("base") else None
+        base = GrayboxFamily.from_dict(data["base"], UNIT) if data.get("base") else None
         return cls(network, np.asarray(data["bounds"]), np.asarray(data["rate_scale"]), base)
 
 
@@ -242,7 +160,7 @@ class Ensemble:
         epochs: int,
         lr: float,
         seeds: list[int],
-        base: Graybox | None = None,
+        base: GrayboxFamily | None = None,
     ) -> "Ensemble | Lstm":
         """`Lstm.fit` from each seed; one seed gives the network itself."""
         members = [Lstm.fit(ident, val, config, epochs, lr, seed, base)[0] for seed in seeds]
