@@ -94,14 +94,17 @@ stages:
       - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
       - src/auvid/models/lstm.py
+      - src/auvid/models/mmg.py
       - src/auvid/models/network.py
       - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
+      - src/auvid/models/sums.py
       - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
+      - src/auvid/physics/planar.py
       - src/auvid/physics/vehicle.py
       - src/auvid/schema.py
       - src/auvid/tracking.py
@@ -155,14 +158,17 @@ stages:
       - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
       - src/auvid/models/lstm.py
+      - src/auvid/models/mmg.py
       - src/auvid/models/network.py
       - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
+      - src/auvid/models/sums.py
       - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
+      - src/auvid/physics/planar.py
       - src/auvid/physics/vehicle.py
       - src/auvid/schema.py
       - src/auvid/sources.py
@@ -233,16 +239,19 @@ stages:
       - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
       - src/auvid/models/lstm.py
+      - src/auvid/models/mmg.py
       - src/auvid/models/network.py
       - src/auvid/models/observer.py
       - src/auvid/models/refine.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
+      - src/auvid/models/sums.py
       - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/physics/implied.py
       - src/auvid/physics/kinematics.py
+      - src/auvid/physics/planar.py
       - src/auvid/physics/vehicle.py
       - src/auvid/schema.py
       - src/auvid/sources.py
@@ -297,14 +306,17 @@ stages:
       - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
       - src/auvid/models/lstm.py
+      - src/auvid/models/mmg.py
       - src/auvid/models/network.py
       - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
+      - src/auvid/models/sums.py
       - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
+      - src/auvid/physics/planar.py
       - src/auvid/physics/vehicle.py
       - src/auvid/schema.py
       - src/auvid/tracking.py
@@ -356,15 +368,18 @@ stages:
       - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
       - src/auvid/models/lstm.py
+      - src/auvid/models/mmg.py
       - src/auvid/models/network.py
       - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
+      - src/auvid/models/sums.py
       - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/physics/batch.py
       - src/auvid/physics/kinematics.py
+      - src/auvid/physics/planar.py
       - src/auvid/physics/simulation.py
       - src/auvid/physics/vehicle.py
       - src/auvid/schema.py
@@ -483,10 +498,12 @@ stages:
       - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
       - src/auvid/models/lstm.py
+      - src/auvid/models/mmg.py
       - src/auvid/models/network.py
       - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
+      - src/auvid/models/sums.py
       - src/auvid/models/training.py
       - src/auvid/monitor/detection.py
       - src/auvid/monitor/online.py
@@ -495,6 +512,7 @@ stages:
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
+      - src/auvid/physics/planar.py
       - src/auvid/physics/vehicle.py
       - src/auvid/schema.py
       - src/auvid/tracking.py
@@ -579,14 +597,17 @@ stages:
       - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
       - src/auvid/models/lstm.py
+      - src/auvid/models/mmg.py
       - src/auvid/models/network.py
       - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
+      - src/auvid/models/sums.py
       - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
+      - src/auvid/physics/planar.py
       - src/auvid/physics/vehicle.py
       - src/auvid/report/figures.py
       - src/auvid/report/operating.py

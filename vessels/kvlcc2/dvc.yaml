@@ -42,11 +42,13 @@ stages:
       - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
+      - src/auvid/models/sums.py
       - src/auvid/models/surface.py
       - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
+      - src/auvid/physics/planar.py
       - src/auvid/physics/vehicle.py
       - src/auvid/schema.py
       - src/auvid/sources.py
@@ -95,16 +97,22 @@ stages:
       - src/auvid/models/base.py
       - src/auvid/models/deadreckoning.py
       - src/auvid/models/device.py
+      - src/auvid/models/fossen.py
+      - src/auvid/models/graybox.py
+      - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
       - src/auvid/models/mmg.py
       - src/auvid/models/network.py
+      - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
+      - src/auvid/models/sums.py
       - src/auvid/models/surface.py
       - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/physics/kinematics.py
+      - src/auvid/physics/planar.py
       - src/auvid/physics/vehicle.py
       - src/auvid/report/figures.py
       - src/auvid/report/operating.py
