@@ -7,10 +7,10 @@ found from its rudder's reversals (`yaw_balance(..., "reversals")`, a prediction
     python benchmarks/vessel_yaw_balance.py [--params vessels/kvlcc2/params.yaml]
         [--identified reports/kvlcc2/identify] [--out benchmarks/vessel_yaw_balance.csv]
 
-The gray-box of the chosen settings (IDENTIFIED/models.json) is fitted as vessels/identify.py
+The gray-box of the chosen settings (IDENTIFIED/selection.csv) is fitted as vessels/identify.py
 scores it, leaving each `ident` and `val` trial out in turn, and as it is reported: on them all,
-simulating the `test` trials. The oracle shifts only the yaw rate's intercept (rad/s^2), by a
-scan over +-6e-4 then a bounded search. Writes OUT (a row per trial and intercept: the shift, the
+simulating the `test` trials. The oracle is the trial's own balance (`yaw_balance(..., "own")`:
+the yaw acceleration's shift, rad/s^2, that fits its whole heading best). Writes OUT (a row per trial and intercept: the shift, the
 heading RMSE and overshoots, under the measured rudder and the zigzag rule) and prints
 it with the shifts' spread. A minute on 2 cores.
 """
@@ -18,39 +18,19 @@ it with the shifts' spread. A minute on 2 cores.
 import argparse
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
-from scipy.optimize import minimize_scalar
 
 from auvid.data.runs import Trial, read_trials
 from auvid.evaluation.trialfolds import chosen_candidate, fit_graybox, folds
-from auvid.evaluation.yawbalance import heading_errors, yaw_balance, yaw_shifted
-from auvid.evaluation.zigzag import simulate_both
-from auvid.models.graybox import GrayboxFamily
+from auvid.evaluation.yawbalance import yaw_balance, yaw_shifted
+from auvid.evaluation.zigzag import Trained, simulate_both
 from auvid.vesselparams import load_vessel_params
 
 MARKS = ["measured_overshoot_1_deg", "measured_overshoot_2_deg"]
 PREDICTED = ["heading_rmse_deg", "predicted_overshoot_1_deg", "predicted_overshoot_2_deg"]
 
 
-def heading_rmse(model: GrayboxFamily, shift: float, trial: Trial) -> float:
-    errors = heading_errors(yaw_shifted(model, shift), trial)
-    rmse = np.degrees(np.sqrt(np.mean(errors**2)))
-    return rmse if np.isfinite(rmse) else 1e3  # a diverged simulation: the worst
-
-
-def best_shift(model: GrayboxFamily, trial: Trial) -> float:
-    """The yaw intercept's shift (rad/s^2) that fits the trial's measured heading best."""
-    grid = np.linspace(-6e-4, 6e-4, 49)
-    start = grid[int(np.argmin([heading_rmse(model, s, trial) for s in grid]))]
-    bounds = (start - 2.5e-5, start + 2.5e-5)
-    found = minimize_scalar(
-        lambda s: heading_rmse(model, s, trial), bounds=bounds, method="bounded"
-    )
-    return float(found.x)
-
-
-def scored(model: GrayboxFamily, trial: Trial, shift: float, case: str) -> dict:
+def scored(model: Trained, trial: Trial, shift: float, case: str) -> dict:
     row = {"trial": trial.name, "role": trial.role, "case": case, "shift": shift}
     for rudder, (_, scores) in simulate_both(yaw_shifted(model, shift), trial).items():
         row |= {f"{key}_{rudder}": scores[key] for key in PREDICTED}
@@ -70,9 +50,9 @@ def main() -> None:
     pool = [t for t in trials if t.role in ("ident", "val")]
     rows = []
     for fitted_on, scored_on in folds(trials, "leave_one_out") + [(pool, test)]:
-        model = fit_graybox(fitted_on, *settings)
+        model = None, fit_graybox(fitted_on, *settings)
         for trial in scored_on:
-            shift = best_shift(model, trial)
+            shift = yaw_balance(model, trial, "own")
             reversal = yaw_balance(model, trial, "reversals")
             rows += [scored(model, trial, 0.0, "mean"), scored(model, trial, shift, "oracle")]
             rows += [scored(model, trial, reversal, "reversals")]

@@ -26,8 +26,7 @@ from auvid.data.windowing import load_windows
 from auvid.errors import stage_cli
 from auvid.evaluation.metrics import headline
 from auvid.hpo.search import episodes_table, finish, loss_table, q_table, run_search, search_spec
-from auvid.hpo.trialcache import state_folder
-from auvid.hpo.trials import TRIALS, position_objective
+from auvid.hpo.trials import position_objective, trainer
 from auvid.outputs import staged_files
 from auvid.params import load_params
 
@@ -52,14 +51,14 @@ def main(
     signal.signal(signal.SIGTERM, interrupt)
     splits = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in ("train", "val", "test")}
     scaler, search = MinMaxScaler.load(scaler_path), params.search
-    trainer = TRIALS[search.family](params, splits, scaler, state_folder())
+    trains = trainer(params, splits, scaler)
     objective = None  # the paper's: the val MSE
     if search.objective == "position":
         val_log = pd.read_csv(Path(prepared_dir) / "ident.csv")
         horizon = max(params.common.horizons)
-        objective = position_objective(trainer.cache, splits["val"], val_log, horizon)
+        objective = position_objective(trains.cache, splits["val"], val_log, horizon)
     records = Path(out_dir) / RECORDS
-    outcome = run_search(trainer, search_spec(params), objective, None, records)
+    outcome = run_search(trains, search_spec(params), objective, None, records)
 
     agent = outcome.agent
     best = outcome.trials[agent.best]

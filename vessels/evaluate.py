@@ -19,14 +19,13 @@ import json
 from pathlib import Path
 
 import pandas as pd
-import torch
 
 from auvid.data.runs import read_trials
 from auvid.errors import stage_cli
 from auvid.evaluation.yawbalance import CASES, balanced_scores
-from auvid.evaluation.zigzag import simulate_both
+from auvid.evaluation.zigzag import UNIT, simulate_both
+from auvid.models.checkpoint import load_checkpoint
 from auvid.models.graybox import GrayboxFamily
-from auvid.models.surface import UNIT, Ensemble
 from auvid.outputs import staged_dir, write_json
 from auvid.report.vessel import PANELS, document, trial_figure
 from auvid.vesselparams import load_vessel_params
@@ -37,14 +36,13 @@ def main(params_path: str, identify_dir: str, out_dir: str) -> None:
     identified = Path(identify_dir)
     stored, methods = json.loads((identified / "models.json").read_text()), params.evaluate.methods
     families = {}
-    for name in methods:
+    for name in methods:  # (network, family) pairs; dead reckoning: None
         if name in stored:
-            families[name] = GrayboxFamily.from_dict(stored[name], UNIT)
-        elif name == "dead_reckoning":
+            families[name] = None, GrayboxFamily.from_dict(stored[name], UNIT)
+        elif name != "dead_reckoning":
+            families[name] = load_checkpoint(identified / f"{name}.pt")
+        else:
             families[name] = None  # zigzag.replay: the first state's velocities held
-        else:  # the hybrid may be the mean of several trainings
-            stored_model = torch.load(identified / f"{name}.pt", weights_only=True)
-            families[name] = Ensemble.from_dict(stored_model)
     details = json.loads((identified / "details.json").read_text())
     details["vessel"] = Path(params_path).parent.name.upper()
     details["balance"] = params.graybox.balance

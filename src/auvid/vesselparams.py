@@ -6,7 +6,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from auvid.params import LstmSpace, load_params
+from auvid.params import LstmSpace, Train, load_params
 from auvid.schema import Run, Section, Shown, check_runs
 
 Channel = Literal["t", "x", "y", "psi", "u", "v", "x_dot", "y_dot", "r", "phi", "delta_r", "n"]
@@ -37,12 +37,6 @@ class GrayboxCandidates(Section):
 class LstmSearch(Section):
     space: LstmSpace  # the grid the search moves through, as params.yaml's
     max_trainings: Annotated[int, Field(ge=1)]  # configurations the search trains
-    epochs: Annotated[int, Field(ge=1)]
-    learning_rate: Annotated[float, Field(gt=0)]
-
-
-class HybridSeeds(Section):
-    seeds: Annotated[int, Field(ge=1)]  # trainings from seeds seed, seed + 1, ...: their mean
 
 
 class VesselEvaluate(Section):
@@ -56,7 +50,7 @@ class VesselParams(Section):
     read: Read
     graybox: GrayboxCandidates
     lstm: LstmSearch
-    hybrid: HybridSeeds
+    train: Train  # every network's training, as params.yaml's
     evaluate: VesselEvaluate
 
     @model_validator(mode="after")

@@ -48,8 +48,8 @@ def vessel_folder(folder) -> None:
     raw["graybox"] |= {"trial_offsets": [False, True], "sum_steps": [1, 20]}
     raw["graybox"] |= {"selection": "leave_one_out", "balance": "reversals"}
     space = {"n_n1": [8], "n_n2": [8], "batch_size": [64], "time_step": [3, 5]}
-    raw["lstm"] = {"space": space, "max_trainings": 2, "epochs": 1, "learning_rate": 0.001}
-    raw["hybrid"] = {"seeds": 2}
+    raw["lstm"] = {"space": space, "max_trainings": 2}
+    raw["train"] = {"epochs": 1, "learning_rate": 0.001, "patience": None, "device": "cpu"}
     (folder / "vessel.yaml").write_text(yaml.safe_dump(raw))
     (folder / "params.yaml").write_text(yaml.safe_dump(params_dict(**{"search.alpha": 0.3})))
 
@@ -119,7 +119,7 @@ def scored_the_held_out_trials(vessel, selection: str) -> None:
     assert sorted(trained["time_step"]) == [3, 5]
     chosen = trained.loc[trained["val_mse"].idxmin(), "time_step"]
     assert details["lstm"] == f"LSTM (8, 8, 64, {chosen})"
-    assert details["hybrid"] == f"LSTM (8, 8, 64, {chosen}) on the gray-box, the mean of 2 seeds"
+    assert details["hybrid"] == f"LSTM (8, 8, 64, {chosen}) on the gray-box"
     # with the agent of the project's params.yaml (search.alpha 0.3 there) and lstm's budget
     client = MlflowClient(tracking_uri())
     (parent,) = client.search_runs([experiment_id()], "params.alpha = '0.3'")

@@ -6,7 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from auvid.physics.kinematics import body_to_ned, euler_rate_matrix
+from auvid.physics.kinematics import body_to_ned, euler_rate_matrix, pose_step
+from auvid.physics.planar import in_plane, plane_step
 from auvid.physics.simulation import Excitation, random_commands, simulate
 from auvid.physics.vehicle import VehicleModel
 
@@ -139,3 +140,20 @@ def test_the_batched_equations_of_motion_equal_the_simulators_row_by_row():
     np.testing.assert_allclose(
         derivatives(model, states, commands), expected, rtol=1e-12, atol=1e-12
     )
+
+
+@pytest.mark.parametrize("dt", [0.05, 1.0])
+def test_the_planar_pose_step_is_the_rigid_body_step_of_a_craft_in_the_plane(dt):
+    rng = np.random.default_rng(0)
+    attitude, velocity, rates = np.zeros((200, 3)), np.zeros((200, 3)), np.zeros((200, 3))
+    attitude[:, 2], velocity[:, :2] = rng.uniform(-7, 7, 200), rng.normal(size=(200, 2))
+    rates[:, 2] = rng.normal(size=200) * np.where(np.arange(200) < 100, 1e-6, 0.5)  # tiny too
+    assert in_plane(attitude, velocity, rates)
+    for planar, exact in zip(
+        plane_step(attitude, velocity, rates, dt),
+        pose_step(attitude, velocity, rates, dt),
+        strict=True,
+    ):
+        np.testing.assert_allclose(planar, exact, atol=1e-12)
+    rates[0, 1] = 1e-3  # a pitch rate: not in the plane
+    assert not in_plane(attitude, velocity, rates)

@@ -8,18 +8,29 @@ import pytest
 from helpers import REPO
 
 from auvid.data.hsva import read_hsva
-from auvid.data.runs import Trial, read_trial
+from auvid.data.runs import Trial, read_trial, trial_scaler, trial_windows
 from auvid.errors import AuvidError
-from auvid.evaluation.trialfolds import fit_graybox, trial_windows
+from auvid.evaluation.trialfolds import fit_graybox
 from auvid.evaluation.yawbalance import balanced_scores, yaw_balance, yaw_shifted
-from auvid.evaluation.zigzag import ZigzagRule, replay, reversals, trial_scores, zigzag_marks
+from auvid.evaluation.zigzag import (
+    UNIT,
+    Trained,
+    ZigzagRule,
+    replay,
+    reversals,
+    trial_scores,
+    zigzag_marks,
+)
+from auvid.models.checkpoint import load_checkpoint, save_checkpoint
 from auvid.models.graybox import GrayboxFamily
+from auvid.models.hybrid import HybridFamily
 from auvid.models.mmg import GROUPS, MMG
 from auvid.models.network import LSTMConfig
-from auvid.models.surface import RATES, UNIT, Ensemble, Lstm, one_step_pairs
+from auvid.models.training import TrainSettings, train_model
 from auvid.vesselparams import Group, Read, VesselParams, load_vessel_params
 
 DT = 0.05
+RATES = [0, 1, 5]  # u, v, r among the gray-box's degrees of freedom
 TRIAL = REPO / "data/external/kvlcc2_hsva/HSVA_CPMC_KVLCC2_Z_20_05.dat"
 HSVA = Read(format="hsva", columns={}, units={})
 
@@ -38,13 +49,13 @@ def zigzag_trial(seconds: float = 120.0, dt: float = 0.05) -> pd.DataFrame:
     )
 
 
-def ship_graybox(groups: list[str], rates: np.ndarray) -> GrayboxFamily:
+def ship_graybox(groups: list[str], rates: np.ndarray) -> Trained:
     """The gray-box family with the ship's library whose rates of u, v, r are `rates` (terms, 3)
-    per unit of each term, no intercept."""
+    per unit of each term, no intercept (no network)."""
     coefficients = np.zeros((len(rates), 6))
     coefficients[:, RATES] = rates * DT
     zeros = np.zeros(6)
-    return GrayboxFamily(
+    return None, GrayboxFamily(
         UNIT, DT, groups, [0.0] * 3, coefficients, zeros, coefficients * 0, library="mmg"
     )
 
@@ -68,11 +79,12 @@ def test_the_graybox_recovers_a_model_inside_its_library_from_noise_free_trials(
     assert fitted.sum_steps == stored.sum_steps == [sum_steps] * 6 and stored.library == "mmg"
     # each coefficient times its term's spread: the cubic terms of small v, r are tiny, so their
     # coefficients are only as well determined as the rates they add
-    inputs = fitted.inputs(trial_windows(trials)["inputs"])[:, -1]
+    inputs = fitted.inputs(trial_windows(trials, UNIT, 1)["inputs"])[:, -1]
     spread = MMG.terms(groups, inputs[:, :8], inputs[:, 8:]).std(axis=0)[:, None]
-    rates = fitted.coefficients * spread / DT  # per second, as the truth's were given
-    np.testing.assert_allclose(rates, truth.coefficients * spread / DT, atol=1e-9)
-    np.testing.assert_allclose(fitted.intercept / DT, truth.intercept / DT, atol=1e-9)
+    # per second, as the truth's were given; to the windows' float32 precision
+    rates = fitted.coefficients * spread / DT
+    np.testing.assert_allclose(rates, truth[1].coefficients * spread / DT, atol=1e-7)
+    np.testing.assert_allclose(fitted.intercept / DT, truth[1].intercept / DT, atol=1e-7)
 
 
 def test_a_trial_scored_against_itself_has_no_error_and_the_measured_marks():
@@ -143,8 +155,8 @@ def test_a_trial_in_degrees_is_refused_by_its_kinematics(tmp_path):
         ({"runs": "drop test"}, "no run has the role test"),
         ({"runs": "twice"}, "a run is listed twice"),
         ({"runs": "outside"}, "outside data/external/"),
-        ({"lstm": {"epochs": 0}}, "lstm.epochs"),
-        ({"hybrid": {"seeds": 0}}, "hybrid.seeds"),
+        ({"lstm": {"max_trainings": 0}}, "lstm.max_trainings"),
+        ({"train": {"epochs": 0}}, "train.epochs"),
         ({"graybox": {"terms": [["quartic"]]}}, "graybox.terms.0.0"),
         ({"colour": "red"}, "colour: unknown key"),
     ],
@@ -196,28 +208,27 @@ def test_the_zigzag_rule_read_from_a_trial_reverses_the_rudder_at_the_switching_
     assert np.sign(angles[-1]) == -first
 
 
-def test_an_ensemble_simulates_with_the_mean_of_its_members_rates_and_reads_back():
+def test_the_hybrid_learns_what_a_ships_graybox_misses_and_reads_back(tmp_path):
+    """The pipeline's hybrid family on a gray-box with the ship's library, trained on a trial's
+    windows: its replay beats the gray-box's (half off), and its checkpoint replays the same."""
     coefficients = np.array([[-0.05, 0, 0], [0, -0.4, 0], [0, 0, -0.3], [-0.01, 0.03, -0.02]])
-    truth = ship_graybox(["linear"], coefficients)
-    base = ship_graybox(["linear"], coefficients / 2)  # half off
+    truth, base = ship_graybox(["linear"], coefficients), ship_graybox(["linear"], coefficients / 2)
     table = zigzag_trial(30.0)
     simulated = replay(truth, Trial("z", "ident", table))
     trial = Trial("z", "ident", table.assign(**{c: simulated[c] for c in simulated}))
-    config = LSTMConfig(n_n1=4, n_n2=4, batch_size=64, time_step=3)
-    members = [Lstm.fit([trial], [trial], config, 1, 1e-3, seed, base)[0] for seed in (1, 2)]
-    ensemble = Ensemble(members)
-    window = one_step_pairs([trial], 3)[0][100:101]
-    mean = (members[0].predict(window) + members[1].predict(window)) / 2
-    np.testing.assert_allclose(ensemble.predict(window), mean, rtol=1e-6)
-    assert not np.allclose(members[0].predict(window), members[1].predict(window), rtol=1e-3)
-    stored = Ensemble.from_dict(ensemble.to_dict())
-    np.testing.assert_allclose(stored.predict(window), ensemble.predict(window), rtol=1e-6)
-    assert stored.label == "LSTM (4, 4, 64, 3) on the gray-box, the mean of 2 seeds"
-    single = Ensemble.from_dict(members[0].to_dict())  # a checkpoint of one network
-    assert isinstance(single, Lstm)
+    scaler, config = trial_scaler([trial]), LSTMConfig(n_n1=8, n_n2=8, batch_size=32, time_step=3)
+    windows = trial_windows([trial], scaler, config.time_step)
+    family = HybridFamily.fit(windows, scaler, DT, config.time_step, graybox=base[1])
+    settings = TrainSettings(epochs=5, learning_rate=3e-3, patience=5, seed=1, device="cpu")
+    network = train_model(family, config, windows, windows, settings).model
+    save_checkpoint(tmp_path / "hybrid.pt", network, family)
+    hybrid = load_checkpoint(tmp_path / "hybrid.pt", "hybrid")
+    errors = [trial_scores(trial.table, replay(m, trial))["track_rmse_m"] for m in (base, hybrid)]
+    assert errors[1] < errors[0]
+    pd.testing.assert_frame_equal(replay(hybrid, trial), replay((network, family), trial))
 
 
-def shifted_zigzag(shift: float, rule: ZigzagRule | None = None) -> tuple[GrayboxFamily, Trial]:
+def shifted_zigzag(shift: float, rule: ZigzagRule | None = None) -> tuple[Trained, Trial]:
     """A linear-and-second-order model, and a 60 s trial made by it with its yaw acceleration
     shifted by `shift`, under `rule` or the measured-looking rudder of `zigzag_trial`."""
     groups = ["linear", "second"]

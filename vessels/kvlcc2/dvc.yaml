@@ -26,7 +26,6 @@ stages:
       - src/auvid/hpo/search.py
       - src/auvid/hpo/trialcache.py
       - src/auvid/hpo/trials.py
-      - src/auvid/hpo/vesseltrials.py
       - src/auvid/models/base.py
       - src/auvid/models/checkpoint.py
       - src/auvid/models/deadreckoning.py
@@ -43,7 +42,6 @@ stages:
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
       - src/auvid/models/sums.py
-      - src/auvid/models/surface.py
       - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py
@@ -62,7 +60,7 @@ stages:
           - read
           - graybox
           - lstm
-          - hybrid
+          - train
       - params.yaml:       # the project's: the search agent's settings (its budget is lstm's)
           - search.actions
           - search.start
@@ -95,19 +93,21 @@ stages:
       - src/auvid/evaluation/yawbalance.py
       - src/auvid/evaluation/zigzag.py
       - src/auvid/models/base.py
+      - src/auvid/models/checkpoint.py
       - src/auvid/models/deadreckoning.py
       - src/auvid/models/device.py
+      - src/auvid/models/families.py
       - src/auvid/models/fossen.py
       - src/auvid/models/graybox.py
       - src/auvid/models/hybrid.py
       - src/auvid/models/library.py
+      - src/auvid/models/lstm.py
       - src/auvid/models/mmg.py
       - src/auvid/models/network.py
       - src/auvid/models/observer.py
       - src/auvid/models/ridge.py
       - src/auvid/models/rollout.py
       - src/auvid/models/sums.py
-      - src/auvid/models/surface.py
       - src/auvid/models/training.py
       - src/auvid/outputs.py
       - src/auvid/params.py

@@ -50,13 +50,14 @@ lstm:                      # the paper's network on the ship's channels, its con
     batch_size: [32, 64]
     time_step: [5, 10, 20]
   max_trainings: 6         # configurations trained on the ident trials, each scored by its
-                           # one-step MSE on the val trial (about 15-40 s each)
-  epochs: 10               # the epoch with the lowest val MSE is kept
-  learning_rate: 0.001
-hybrid:                    # the search's configuration trained on what the gray-box leaves
-  seeds: 1                 # trained from seeds seed, seed + 1, ...; the hybrid is the mean of
-                           # their rates (chosen by leaving each ident and val trial out:
-                           # benchmarks/vessel_ensemble.py; on this gray-box one training)
+                           # one-step MSE on the val trial
+train:                     # every network's training (the search's, the hybrid's), as
+                           # params.yaml's; the hybrid is the search's configuration on the
+                           # gray-box, trained from `seed`
+  epochs: 10
+  learning_rate: 0.001     # Adam
+  patience: 10             # the epoch with the lowest val loss is kept
+  device: cpu              # auto (CUDA when present) | cpu | cuda
 evaluate:
   methods:                 # the families simulated, in the report's order: name -> its title
                            # and its style in the figures (matplotlib colour, line)

@@ -17,6 +17,8 @@ import pandas as pd
 from auvid.data.consistency import KNOT, check_kinematics
 from auvid.data.hsva import body_velocities, read_hsva
 from auvid.data.profiles import PROFILES
+from auvid.data.scaling import MinMaxScaler
+from auvid.data.windowing import make_windows
 from auvid.errors import AuvidError
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
 from auvid.vesselparams import Read, VesselParams
@@ -24,6 +26,7 @@ from auvid.vesselparams import Read, VesselParams
 CHANNELS = ("t", "x", "y", "psi", "u", "v", "r", "phi", "delta_r", "n")
 REQUIRED = ("t", "x", "y", "psi", "r", "delta_r", "n")  # and u, v or x_dot, y_dot
 ALL_CHANNELS = (*STATE_NAMES, *CONTROL_NAMES)
+GAP = 10  # sampling intervals between two trials' windows: no run of windows spans both
 TO_SI = {"ms": 1e-3, "kn": KNOT, "deg": np.pi / 180, "deg/s": np.pi / 180, "rpm": 1 / 60}
 
 
@@ -98,3 +101,22 @@ def read_trials(
             f"the trials are sampled at {sorted(rates)} s; resample them to one interval"
         )
     return trials
+
+
+def trial_scaler(trials: list[Trial]) -> MinMaxScaler:
+    """The min-max scaler of the trials' states and commands (the `ident` trials': a network's
+    normalisation, Eq. 23)."""
+    return MinMaxScaler.fit(pd.concat([t.states for t in trials]), ALL_CHANNELS)
+
+
+def trial_windows(trials: list[Trial], scaler: MinMaxScaler, length: int) -> dict[str, np.ndarray]:
+    """The windows of `length` rows of every trial (`make_windows` of its `Trial.states`), one
+    split: each trial's times after the last's and a gap, so that no window, and no run of
+    windows a gray-box sums over, spans two trials."""
+    splits, start = [], 0.0
+    for trial in trials:
+        windows = make_windows(trial.states, scaler, length)
+        windows["t"] = windows["t"] - windows["t"][0] + start
+        start = windows["t"][-1] + GAP * trial.dt
+        splits.append(windows)
+    return {key: np.concatenate([w[key] for w in splits]) for key in splits[0]}

@@ -1,33 +1,18 @@
 """A vessel's gray-box candidates scored on whole trials they were not fitted on (docs/vessels.md,
 "Models"): on the `val` trials, or on each `ident` and `val` trial left out in turn."""
 
+import os
 import time
+from concurrent.futures import ProcessPoolExecutor
+from itertools import product
 
 import numpy as np
 import pandas as pd
 
-from auvid.data.runs import Trial
-from auvid.data.windowing import FEATURE_NAMES, TARGET_NAMES, state_changes
+from auvid.data.runs import Trial, trial_windows
 from auvid.evaluation.yawbalance import balanced_scores
-from auvid.evaluation.zigzag import simulate_both
+from auvid.evaluation.zigzag import UNIT, simulate_both
 from auvid.models.graybox import GrayboxFamily
-from auvid.models.surface import UNIT
-
-GAP = 10  # sampling intervals between two trials' windows: a sum of K never spans both
-
-
-def trial_windows(trials: list[Trial]) -> dict[str, np.ndarray]:
-    """The one-step windows of trials (`Trial.states`, physical units, float64): inputs (n, 1,
-    12), targets (n, 12) and times, each trial's after the last's and a gap."""
-    inputs, targets, times, start = [], [], [], 0.0
-    for trial in trials:
-        table, t = trial.states, trial.states["t"].to_numpy(float)
-        inputs.append(table[list(FEATURE_NAMES)].to_numpy(float)[:-1, None])
-        targets.append(state_changes(table[list(TARGET_NAMES)].to_numpy(float)))
-        times.append(t[:-1] - t[0] + start)
-        start = times[-1][-1] + GAP * trial.dt
-    arrays = inputs, targets, times
-    return dict(zip(("inputs", "targets", "t"), map(np.concatenate, arrays), strict=True))
 
 
 def fit_graybox(
@@ -36,7 +21,7 @@ def fit_graybox(
     """The gray-box family with the ship's library (`mmg`) fitted on trials: each rate's change
     over K = `sum_steps` rows on the terms' sums over them, no actuator lag, and with
     `trial_offsets` an intercept per trial."""
-    windows, dt = trial_windows(trials), trials[0].dt
+    windows, dt = trial_windows(trials, UNIT, 1), trials[0].dt
     settings = {"groups": tuple(groups), "lags_s": (0.0, 0.0), "alpha": alpha}
     settings |= {"sum_steps": sum_steps, "library": "mmg", "run_offsets": trial_offsets}
     return GrayboxFamily.fit(windows, UNIT, dt, 1, **settings)
@@ -65,7 +50,7 @@ def fold_scores(
     diverged simulation scores inf."""
     scores, column = [], "heading_rmse_deg" + ("" if balance == "fitted" else f"_{balance}_balance")
     for fitted_on, scored_on in folds(trials, selection):
-        model = fit_graybox(fitted_on, *candidate)
+        model = None, fit_graybox(fitted_on, *candidate)
         for trial in scored_on:
             with np.errstate(all="ignore"):
                 (_, replay), (_, ruled) = simulate_both(model, trial).values()
@@ -100,3 +85,30 @@ def score_candidate(job: tuple) -> tuple[dict, GrayboxFamily]:
     row = {"terms": "+".join(groups), "ridge_alpha": alpha, "trial_offsets": offsets}
     row |= {"sum_steps": sum_steps, "fit_seconds": seconds}
     return row | fold_scores(trials, candidate, selection, balance), model
+
+
+def select_graybox(trials: list[Trial], grid) -> tuple[pd.DataFrame, GrayboxFamily, GrayboxFamily]:
+    """Every candidate of a vessel's `graybox` section (the linear terms alone among them)
+    scored on its folds, one process per core: selection.csv (`chosen`: the lowest score is the
+    gray-box, the lowest of the linear terms the linear model), and those two fitted on every
+    trial their folds fitted on."""
+    libraries = [list(terms) for terms in grid.terms]
+    if ["linear"] not in libraries:
+        libraries.insert(0, ["linear"])
+    pool = [t for t in trials if t.role == "ident" or (grid.selection != "val" and t.role == "val")]
+    candidates = product(libraries, grid.ridge_alpha, grid.trial_offsets, grid.sum_steps)
+    jobs = [(trials, pool, candidate, grid.selection, grid.balance) for candidate in candidates]
+    rows, fitted = [], []
+    with ProcessPoolExecutor(min(len(jobs), os.cpu_count() or 1)) as workers:
+        for row, model in workers.map(score_candidate, jobs):  # in their order
+            rows.append(row)
+            fitted.append(model)
+            print(f"identify: {model.label}, alpha {row['ridge_alpha']:g}: {row['score']:.2f} deg")
+    selection = pd.DataFrame(rows).assign(chosen="")
+    best, linear = (
+        selection["score"].idxmin(),
+        selection.query("terms == 'linear'")["score"].idxmin(),
+    )
+    selection.loc[linear, "chosen"] = "linear"
+    selection.loc[best, "chosen"] = "graybox"  # the linear terms may be the best library too
+    return selection, fitted[best], fitted[linear]

@@ -15,111 +15,99 @@ benchmarks/vessel_yaw_balance.py). Two ways to find a trial's:
 
 import copy
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
-from scipy.optimize import least_squares
 
 from auvid.data.runs import Trial
-from auvid.evaluation.zigzag import ZigzagRule, reads, replay, reversals, trial_scores
-from auvid.models.graybox import GrayboxFamily
-from auvid.models.library import DOFS
+from auvid.data.windowing import TARGET_NAMES
+from auvid.evaluation.zigzag import Trained, ZigzagRule, reads, replay, reversals, trial_scores
+from auvid.models.rollout import rollout
+from auvid.models.training import predictor
 from auvid.physics.kinematics import wrap_angle
+from auvid.physics.vehicle import STATE_NAMES
 
 LIMIT = 1e-3  # rad/s^2: the largest shift searched, three times the KVLCC2 folds' deviation
-REPLAYS = 20  # the most replays a search makes (KVLCC2's gray-box: 7-12)
+GRID, ROUNDS = 33, 4  # shifts per batched replay, and grids, each around the last one's best
 CASES = {  # a balance -> the rudder case of a trial's scores
     "own": "measured, own yaw balance",
     "reversals": "measured, balance from the reversals",
 }
 
 
-@dataclass
-class YawShifted:
-    """A rates model whose yaw acceleration is shifted by a constant (rad/s^2)."""
-
-    model: object
-    shift: float
-
-    @property
-    def history(self) -> int:
-        return self.model.history
-
-    def predict(self, windows: np.ndarray) -> np.ndarray:
-        return self.model.predict(windows) + np.array([0.0, 0.0, self.shift])
+def yaw_shifted(model: Trained, shift: float | np.ndarray) -> Trained:
+    """`model` with its yaw acceleration shifted by `shift` (rad/s^2; an array: one per row of a
+    batch): its family's one-step changes plus the shift's on r over the step and, through the
+    step's mean yaw rate, on the heading."""
+    network, family = model
+    unit = np.zeros(len(STATE_NAMES))
+    unit[STATE_NAMES.index("r")], unit[STATE_NAMES.index("psi")] = family.dt, 0.5 * family.dt**2
+    extra = np.atleast_1d(shift)[:, None] * unit / family.scaler.select(TARGET_NAMES).span
+    shifted, changes = copy.copy(family), family.changes
+    shifted.changes = lambda outputs, states: changes(outputs, states) + extra
+    return network, shifted
 
 
-def yaw_shifted(model, shift: float):
-    """`model` with its yaw acceleration shifted by `shift` (rad/s^2): a gray-box family's
-    intercept moved, a rates model wrapped (`YawShifted`)."""
-    if not isinstance(model, GrayboxFamily):
-        return YawShifted(model, shift)
-    shifted = copy.copy(model)
-    shifted.intercept = model.intercept + np.eye(len(DOFS))[DOFS.index("r")] * shift * model.dt
-    return shifted
+def replayed_headings(model: Trained, trial: Trial, shifts: np.ndarray) -> np.ndarray:
+    """The headings (rad, (shifts, rows)) of `model` replaying the measured rudder with each yaw
+    shift, one batched rollout, on the trial's rows from the model's first (`reads` - 1)."""
+    network, family = yaw_shifted(model, shifts)
+    table, history = trial.states, reads(model)
+    starts, steps = np.full(len(shifts), history - 1), len(table) - history
+    with np.errstate(all="ignore"):  # a diverged replay: its errors are inf or nan
+        states, _ = rollout(
+            predictor(network, family), table, family.scaler, starts, steps, history
+        )
+    return states[:, :, STATE_NAMES.index("psi")]
 
 
-def replayed_heading(model, trial: Trial) -> np.ndarray:
-    """The heading (rad) of `model` replaying the measured rudder, on the trial's rows from the
-    model's first (`history` - 1)."""
-    with np.errstate(all="ignore"):
-        return replay(model, trial)["psi"].to_numpy()
+def heading_errors(headings: np.ndarray, trial: Trial, history: int) -> np.ndarray:
+    """Replayed minus measured headings (rad) over the trial."""
+    return wrap_angle(headings - trial.table["psi"].to_numpy()[history - 1 :])
 
 
-def heading_errors(model, trial: Trial) -> np.ndarray:
-    """Simulated minus measured heading (rad) over the trial, under the measured rudder."""
-    measured = trial.table["psi"].to_numpy()[reads(model) - 1 :]
-    return wrap_angle(replayed_heading(model, trial) - measured)
-
-
-def switch_rows(model, trial: Trial) -> np.ndarray:
-    """The rows of the rudder's reversals after the execute that `model`'s replay covers."""
+def switch_rows(trial: Trial, history: int) -> np.ndarray:
+    """The rows of the rudder's reversals after the execute that a replay from row
+    `history` - 1 covers."""
     rows = reversals(trial.table["delta_r"].to_numpy())[1:]
-    return rows[rows >= reads(model) - 1]
+    return rows[rows >= history - 1]
 
 
-def reversal_errors(model, trial: Trial) -> np.ndarray:
-    """The replay's heading change from the course at each reversal of the rudder after the
+def reversal_errors(headings: np.ndarray, trial: Trial, history: int) -> np.ndarray:
+    """The replayed heading change from the course at each reversal of the rudder after the
     execute, minus the switching angle the zigzag rule reversed at (rad)."""
-    rule, rows = ZigzagRule.of(trial.table), switch_rows(model, trial)
+    rule, rows = ZigzagRule.of(trial.table), switch_rows(trial, history)
     turns = rule.response * rule.side * (-1.0) ** np.arange(len(rows))
-    change = wrap_angle(replayed_heading(model, trial)[rows - reads(model) + 1] - rule.psi0)
-    return change - turns * rule.switch
+    return wrap_angle(headings[:, rows - history + 1] - rule.psi0) - turns * rule.switch
 
 
-ERRORS: dict[str, Callable[[object, Trial], np.ndarray]] = {
+ERRORS: dict[str, Callable[[np.ndarray, Trial, int], np.ndarray]] = {
     "own": heading_errors,
     "reversals": reversal_errors,
 }
 
 
-def yaw_balance(model, trial: Trial, balance: str) -> float:
-    """The yaw shift (rad/s^2) within +-LIMIT minimising the squared `ERRORS[balance]` of the
-    trial: a bounded least-squares search (scipy, trust region), which also finds the balance of
-    a replay that diverges without it; a diverged replay's errors count as 10 rad, and a replay
-    that keeps diverging gets the best of `REPLAYS` tries. 0 where there is nothing to fit (a
-    trial without a reversal after its execute)."""
-
-    def errors(shift: np.ndarray) -> np.ndarray:
-        found = ERRORS[balance](yaw_shifted(model, float(shift[0])), trial)
-        return np.where(np.isfinite(found), found, 10.0)
-
-    if balance == "reversals" and not len(switch_rows(model, trial)):
+def yaw_balance(model: Trained, trial: Trial, balance: str) -> float:
+    """The yaw shift (rad/s^2) within +-LIMIT minimising the sum of the squared
+    `ERRORS[balance]` of the trial: the best of a grid of GRID shifts, replayed as one batch,
+    then of a grid around it over the two cells beside it, ROUNDS times (to 1.5e-8 rad/s^2);
+    a grid also finds the balance of a replay that diverges without it (a diverged replay's
+    errors count as 10 rad). 0 where there is nothing to fit (a trial without a reversal after
+    its execute)."""
+    history = reads(model)
+    if balance == "reversals" and not len(switch_rows(trial, history)):
         return 0.0
-    solution = least_squares(
-        errors,
-        [0.0],
-        bounds=([-LIMIT], [LIMIT]),
-        x_scale=[1e-4],
-        diff_step=[1e-5],
-        xtol=1e-4,
-        max_nfev=REPLAYS,
-    )
-    return float(solution.x[0])
+    low, high = -LIMIT, LIMIT
+    for _ in range(ROUNDS):
+        shifts = np.linspace(low, high, GRID)
+        errors = ERRORS[balance](replayed_headings(model, trial, shifts), trial, history)
+        best = int(np.argmin((np.where(np.isfinite(errors), errors, 10.0) ** 2).sum(axis=1)))
+        step = shifts[1] - shifts[0]
+        low, high = max(shifts[best] - step, -LIMIT), min(shifts[best] + step, LIMIT)
+    return float(shifts[best])
 
 
-def balanced_scores(model, trial: Trial, balance: str) -> tuple[pd.DataFrame, dict]:
+def balanced_scores(model: Trained, trial: Trial, balance: str) -> tuple[pd.DataFrame, dict]:
     """The trial replayed under the measured rudder by `model` with the trial's yaw balance
     (`own` or `reversals`), and its `trial_scores` with the shift (`yaw_shift`, rad/s^2)."""
     shift = yaw_balance(model, trial, balance)

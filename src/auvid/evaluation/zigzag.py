@@ -14,14 +14,19 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from auvid.data.runs import Trial
+from auvid.data.runs import ALL_CHANNELS, Trial
+from auvid.data.scaling import MinMaxScaler
 from auvid.evaluation.wholerun import run_errors, simulate_run
 from auvid.models.base import Family
 from auvid.models.deadreckoning import dr_predictor
-from auvid.models.rollout import Predictor
-from auvid.models.surface import UNIT, rates_predictor
+from auvid.models.network import IdentificationLSTM
+from auvid.models.training import predictor
 from auvid.physics.kinematics import wrap_angle
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
+
+Trained = tuple[IdentificationLSTM | None, Family]  # a network (None: none) and its family
+# the states as they are: dead reckoning and the gray-box fit read physical units
+UNIT = MinMaxScaler(ALL_CHANNELS, np.zeros(len(ALL_CHANNELS)), np.ones(len(ALL_CHANNELS)))
 
 RUDDERS = ("measured", "zigzag rule")  # a trial replayed, and the manoeuvre as SIMMAN simulates it
 RUDDER, HEADING = CONTROL_NAMES.index("delta_r"), STATE_NAMES.index("psi")
@@ -40,7 +45,7 @@ def reversals(delta: np.ndarray, still: float = np.radians(0.02)) -> np.ndarray:
         while k > 0 and abs(delta[k] - delta[k - 1]) > still:
             k -= 1
         starts.append(k)
-    return np.array(starts, dtype=int)
+    return np.unique(np.array(starts, dtype=int))  # two switches may walk back to one start
 
 
 @dataclass
@@ -88,28 +93,22 @@ class ZigzagRule:
         return float(delta + np.clip(target - delta, -self.rate * self.dt, self.rate * self.dt))
 
 
-def reads(model) -> int:
-    """The rows of a trial a ship's model reads before its first step: a network's window, the
-    current row for the gray-box family and dead reckoning (None)."""
-    return getattr(model, "history", 1)
+def reads(model: Trained | None) -> int:
+    """The rows of a trial a model reads before its first step: its network's window, the
+    current row for a family without one (the gray-box) and for dead reckoning (None)."""
+    return 1 if model is None or model[0] is None else model[0].config.time_step
 
 
-def predictor(model, dt: float) -> Predictor:
-    """A ship's model as a `rollout` predictor on `Trial.states` (unit-scaled): a family's own
-    (the gray-box), a rates model's (`rates_predictor`), or dead reckoning's (None)."""
+def replay(model: Trained | None, trial: Trial, rule: ZigzagRule | None = None) -> pd.DataFrame:
+    """The trial simulated open-loop by `model` (None: dead reckoning) through `rollout`, on its
+    family's scaler: from its first state after the model's window of measured rows (`reads`),
+    with the measured propeller, the measured rudder or the angle `rule` sets from the simulated
+    heading. Columns COLUMNS and delta_r, the rudder angle used."""
+    table, history = trial.states, reads(model)
     if model is None:
-        return dr_predictor(UNIT, dt)
-    return (
-        model.predictor(model.regress) if isinstance(model, Family) else rates_predictor(model, dt)
-    )
-
-
-def replay(model, trial: Trial, rule: ZigzagRule | None = None) -> pd.DataFrame:
-    """The trial simulated open-loop by `model` (`predictor`) through `rollout`: from its first
-    state after the model's window of measured rows (`reads`), with the measured propeller, the
-    measured rudder or the angle `rule` sets from the simulated heading. Columns COLUMNS and
-    delta_r, the rudder angle used."""
-    table, history, predict = trial.states, reads(model), predictor(model, trial.dt)
+        predict, scaler = dr_predictor(UNIT, trial.dt), UNIT
+    else:
+        predict, scaler = predictor(*model), model[1].scaler
     rudder = table["delta_r"].to_numpy().copy()
 
     def ruled(rows, states, recorded, previous):
@@ -120,7 +119,7 @@ def replay(model, trial: Trial, rule: ZigzagRule | None = None) -> pd.DataFrame:
 
     controls = None if rule is None else ruled
     steps = len(table) - history
-    simulated = simulate_run(predict, table, UNIT, history - 1, steps, history, controls)
+    simulated = simulate_run(predict, table, scaler, history - 1, steps, history, controls)
     return simulated[COLUMNS].assign(delta_r=rudder[history - 1 :])
 
 
@@ -164,7 +163,7 @@ def trial_scores(measured: pd.DataFrame, simulated: pd.DataFrame, own_rudder: bo
     return scores
 
 
-def simulate_both(model, trial: Trial) -> dict[str, tuple[pd.DataFrame, dict]]:
+def simulate_both(model: Trained | None, trial: Trial) -> dict[str, tuple[pd.DataFrame, dict]]:
     """The trial simulated by `model` (`replay`) under each of `RUDDERS`, each with its
     `trial_scores`: the measured rudder, and a fresh `ZigzagRule` of the trial (a rule keeps the
     side it is on)."""

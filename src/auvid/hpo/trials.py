@@ -20,6 +20,7 @@ from auvid.hpo.trialcache import (
     TrialCache,
     code_fingerprint,
     data_fingerprint,
+    state_folder,
     store_training,
     trial_cache,
 )
@@ -27,8 +28,8 @@ from auvid.models.checkpoint import load_checkpoint, save_checkpoint
 from auvid.models.graybox import Design, GrayboxFamily
 from auvid.models.lstm import LSTMFamily
 from auvid.models.network import LSTMConfig
-from auvid.models.training import predictor, rows_read, train_model, train_settings
-from auvid.params import Params
+from auvid.models.training import TrainSettings, predictor, rows_read, train_model
+from auvid.params import Params, Train
 from auvid.tracking import log_training
 
 Progress = Callable[[str], None]  # a line for the progress bar
@@ -36,13 +37,16 @@ DIVERGED_M = 1e6  # the position score of a diverged rollout: the worst, and sti
 
 
 class LstmTrials:
-    """The paper's LSTM: (n_n1, n_n2, batch_size, time_step) trained with the `train` settings."""
+    """The paper's LSTM: (n_n1, n_n2, batch_size, time_step) trained on `splits` (train, val,
+    and test if given: scored) with the settings of a `train` section and `seed`, of any
+    vehicle."""
 
-    def __init__(self, params: Params, splits: dict, scaler: MinMaxScaler, state_dir: Path):
-        longest = max(params.search.space.lstm.time_step)
-        self.family = LSTMFamily.fit(splits["train"], scaler, params.prepare.dt, longest)
-        self.cache = trial_cache(params.train, params.seed, self.family, splits, state_dir)
-        self.settings, self.splits = train_settings(params), splits
+    def __init__(self, train: Train, seed: int, splits: dict, scaler: MinMaxScaler, dt: float):
+        self.family = LSTMFamily.fit(
+            splits["train"], scaler, dt, splits["train"]["inputs"].shape[1]
+        )
+        self.cache = trial_cache(train, seed, self.family, splits, state_folder())
+        self.settings, self.splits = TrainSettings(**train.model_dump(), seed=seed), splits
 
     def train(self, config: dict, tags: dict, parent: str, progress: Progress) -> Trial:
         config = LSTMConfig(**config)
@@ -108,7 +112,11 @@ class GrayboxTrials:
         return trial
 
 
-TRIALS = {"lstm": LstmTrials, "graybox": GrayboxTrials}  # search.family -> its trainer
+def trainer(params: Params, splits: dict, scaler: MinMaxScaler) -> "Trainer":
+    """What the search of params.yaml trains (`search.family`) on the windows `splits`."""
+    if params.search.family == "lstm":
+        return LstmTrials(params.train, params.seed, splits, scaler, params.prepare.dt)
+    return GrayboxTrials(params, splits, scaler, state_folder())
 
 
 class Trainer(Protocol):

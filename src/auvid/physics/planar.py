@@ -17,11 +17,11 @@ def plane_step(attitude: np.ndarray, velocity: np.ndarray, rates: np.ndarray, dt
     constant body velocities u, v and yaw rate r over dt, the turn integrated exactly."""
     psi, u, v = attitude[:, 2], velocity[:, 0], velocity[:, 1]
     angle = rates[:, 2] * dt
-    small = np.abs(angle) < 1e-4  # series below: cancellation in the closed forms
-    safe = np.where(small, 1.0, angle)
-    along = np.where(small, 1 - angle**2 / 6, np.sin(safe) / safe)  # sin(a) / a
-    across = np.where(small, angle / 2 - angle**3 / 24, (1 - np.cos(safe)) / safe)
+    along = np.sinc(angle / np.pi)  # sin(a) / a, and (1 - cos a) / a below, without cancellation
+    across = 0.5 * angle * np.sinc(angle / (2 * np.pi)) ** 2
     ahead, aside = (along * u - across * v) * dt, (across * u + along * v) * dt
     c, s = np.cos(psi), np.sin(psi)
-    position = np.stack([c * ahead - s * aside, s * ahead + c * aside, np.zeros_like(u)], 1)
-    return position, np.stack([np.zeros_like(u), np.zeros_like(u), wrap_angle(angle)], 1)
+    position, turn = np.zeros_like(velocity), np.zeros_like(attitude)
+    position[:, 0], position[:, 1] = c * ahead - s * aside, s * ahead + c * aside
+    turn[:, 2] = wrap_angle(angle)
+    return position, turn
