@@ -1,19 +1,18 @@
-"""A vessel's families trained from random weights (the hybrid and the paper's LSTM), over
-training seeds, scored on the held-out trials as vessels/evaluate.py scores them.
+"""A vessel's families trained from random weights (the hybrid and the paper's LSTM), over training
+seeds, scored on the held-out trials as vessels/evaluate.py scores them.
 
     python benchmarks/vessel_seed_spread.py [--params vessels/kvlcc2/params.yaml]
         [--identified reports/kvlcc2/identify] [--seeds 2022 2025 2028]
         [--out benchmarks/vessel_seed_spread.csv]
 
-Each seed s trains the configuration the search chose (IDENTIFIED/lstm.pt) as
-vessels/identify.py does with `seed: s`: the LSTM on the `ident` trials, the hybrid
-(`hybrid.seeds` trainings from seeds s, s + 1, ..., their mean) on what the chosen gray-box
-(models.json) leaves, each stopped on the `val` trials. The default seeds' hybrids share no
-training. Every `test` trial is simulated whole, with the measured rudder and under the zigzag
-rule. Writes OUT (a row per family, seed, trial and rudder: heading and track RMSE, the first
+Each seed s trains the configuration the search chose (IDENTIFIED/lstm.pt) as vessels/identify.py
+trains the hybrid with `seed: s` (`trialfolds.train_network`): the LSTM on the `ident` trials'
+windows of its own length, the hybrid on what the chosen gray-box (models.json) leaves, each stopped
+on the `val` trials. Every `test` trial is simulated whole, with the measured rudder and under the
+zigzag rule. Writes OUT (a row per family, seed, trial and rudder: heading and track RMSE, the first
 two overshoots) and prints the mean and range per family. Torch's default threads, as the stage
-trains: with another thread count the same seed trains a slightly different network, and a
-whole-trial simulation magnifies the difference.
+trains: with another thread count the same seed trains a slightly different network, and a whole-
+trial simulation magnifies the difference.
 """
 
 import argparse
@@ -21,12 +20,12 @@ import json
 from pathlib import Path
 
 import pandas as pd
-import torch
 
 from auvid.data.runs import read_trials
-from auvid.evaluation.zigzag import simulate_both
+from auvid.evaluation.trialfolds import train_network
+from auvid.evaluation.zigzag import UNIT, simulate_both
+from auvid.models.checkpoint import load_checkpoint
 from auvid.models.graybox import GrayboxFamily
-from auvid.models.surface import UNIT, Ensemble, Lstm
 from auvid.vesselparams import load_vessel_params
 
 COLUMNS = ["heading_rmse_deg", "track_rmse_m", "predicted_overshoot_1_deg"]
@@ -46,19 +45,17 @@ def main() -> None:
     val = [t for t in trials if t.role == "val"]
     stored = json.loads((identified / "models.json").read_text())["graybox"]
     base = GrayboxFamily.from_dict(stored, UNIT)
-    chosen = Lstm.from_dict(torch.load(identified / "lstm.pt", weights_only=True))
-    config, cfg = chosen.network.config, params.lstm
+    config = load_checkpoint(identified / "lstm.pt")[0].config
     rows = []
     for seed in args.seeds:
-        seeds = [seed + i for i in range(params.hybrid.seeds)]
-        hybrid = Ensemble.fit(ident, val, config, cfg.epochs, cfg.learning_rate, seeds, base)
-        lstm = Lstm.fit(ident, val, config, cfg.epochs, cfg.learning_rate, seed)[0]
-        for family, model in (("hybrid", hybrid), ("lstm", lstm)):
+        for family in ("hybrid", "lstm"):
+            graybox = base if family == "hybrid" else None
+            model = train_network(family, ident, val, config, params.train, seed, graybox)
             for trial in (t for t in trials if t.role == "test"):
                 for rudder, (_, scores) in simulate_both(model, trial).items():
                     rows.append({"family": family, "seed": seed, "trial": trial.name})
                     rows[-1] |= {"rudder": rudder} | {c: scores[c] for c in COLUMNS}
-            print(f"{family} seed {seed}: {model.label}", flush=True)
+            print(f"{family} seed {seed}: {config.label}", flush=True)
     table = pd.DataFrame(rows)
     table.to_csv(args.out, index=False)
     summary = table.groupby(["family", "trial", "rudder"])["heading_rmse_deg"]

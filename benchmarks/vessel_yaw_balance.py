@@ -1,18 +1,18 @@
-"""How much of the gray-box's whole-trial heading error under the measured rudder is the trial's
-own yaw balance: each trial simulated with the intercept it gets (the mean of the trials it was
-fitted on), with the one constant yaw intercept that fits its own measured heading best (an
-oracle: found on the heading it is scored on, so a diagnostic, not a method), and with the one
-found from its rudder's reversals (`yaw_balance(..., "reversals")`, a prediction).
+"""How much of the gray-box's whole-trial heading error under the measured rudder is the trial's own
+yaw balance: each trial simulated with the intercept it gets (the mean of the trials it was fitted
+on), with the one constant yaw intercept that fits its own measured heading best (an oracle: found
+on the heading it is scored on, so a diagnostic, not a method), and with the one found from its
+rudder's reversals (`yaw_balance(..., "reversals")`, a prediction).
 
     python benchmarks/vessel_yaw_balance.py [--params vessels/kvlcc2/params.yaml]
         [--identified reports/kvlcc2/identify] [--out benchmarks/vessel_yaw_balance.csv]
 
 The gray-box of the chosen settings (IDENTIFIED/selection.csv) is fitted as vessels/identify.py
 scores it, leaving each `ident` and `val` trial out in turn, and as it is reported: on them all,
-simulating the `test` trials. The oracle is the trial's own balance (`yaw_balance(..., "own")`:
-the yaw acceleration's shift, rad/s^2, that fits its whole heading best). Writes OUT (a row per trial and intercept: the shift, the
-heading RMSE and overshoots, under the measured rudder and the zigzag rule) and prints
-it with the shifts' spread. A minute on 2 cores.
+simulating the `test` trials. The oracle is the trial's own balance (`yaw_balance(..., "own")`: the
+yaw acceleration's shift, rad/s^2, that fits its whole heading best). Writes OUT (a row per trial
+and intercept: the shift, the heading RMSE and overshoots, under the measured rudder and the zigzag
+rule) and prints it with the shifts' spread. A minute on 2 cores.
 """
 
 import argparse

@@ -22,13 +22,11 @@ import pandas as pd
 
 from auvid.data.runs import read_trials, trial_scaler, trial_windows
 from auvid.errors import stage_cli
-from auvid.evaluation.trialfolds import select_graybox
+from auvid.evaluation.trialfolds import select_graybox, train_network
 from auvid.hpo.qlearning import Grid, agent_settings
 from auvid.hpo.search import SearchSpec, finish, run_search
 from auvid.hpo.trials import LstmTrials
 from auvid.models.checkpoint import load_checkpoint, save_checkpoint
-from auvid.models.hybrid import HybridFamily
-from auvid.models.training import TrainSettings, train_model
 from auvid.outputs import staged_dir, write_json
 from auvid.params import load_params
 from auvid.vesselparams import VesselParams, load_vessel_params
@@ -49,10 +47,8 @@ def main(params_path: str, out_dir: str) -> None:
     config = load_checkpoint(lstm_path)[0].config
     print(f"identify: the search chose {config.label} in {lstm_seconds:.0f} s")
     # the hybrid: the search's configuration on what the gray-box leaves
-    train, check = (trial_windows(split, scaler, config.time_step) for split in (ident, val))
-    hybrid = HybridFamily.fit(train, scaler, ident[0].dt, config.time_step, graybox=graybox)
-    settings = TrainSettings(**params.train.model_dump(), seed=params.seed)
-    network = train_model(hybrid, config, train, check, settings).model
+    settings = params.train, params.seed
+    network, hybrid = train_network("hybrid", ident, val, config, *settings, graybox)
 
     with staged_dir(out_dir) as tmp:
         models = {"graybox": graybox.to_dict(), "linear": linear.to_dict()}

@@ -1,5 +1,6 @@
 """The gray-box family `graybox`: the change of the body velocities (u, v, w, p, q, r) over one
-step as a linear combination of the terms of a Fossen-type model of the vehicle (docs/graybox.md),
+step as a linear combination of the terms of the vehicle's library (`fossen`, a Fossen-type
+6-DOF model, docs/graybox.md; `mmg`, a ship's in the horizontal plane, docs/vessels.md),
 identified in closed form; position and attitude follow from the rigid-body kinematics, as in the
 hybrid. No network: the family is the model. M^-1 mixes every term into every degree of freedom,
 so each velocity change regresses on the whole library. The actuators' positions are first-order
