@@ -16,11 +16,12 @@ import json
 import time
 from pathlib import Path
 
+import pandas as pd
+
 from auvid.data.runs import read_trials
-from auvid.evaluation.trialfolds import fold_scores
-from auvid.evaluation.zigzag import replay
+from auvid.evaluation.trialfolds import chosen_candidate, fold_scores
+from auvid.evaluation.zigzag import UNIT, replay
 from auvid.models.graybox import GrayboxFamily
-from auvid.models.surface import UNIT
 from auvid.vesselparams import load_vessel_params
 
 
@@ -32,14 +33,15 @@ def main() -> None:
     params = load_vessel_params(args.params)
     trials = read_trials(params)
     stored = json.loads((Path(args.identified) / "models.json").read_text())
+    selection = pd.read_csv(Path(args.identified) / "selection.csv")
     for name in ("graybox", "linear"):
-        model = GrayboxFamily.from_dict(stored[name], UNIT)
+        model = None, GrayboxFamily.from_dict(stored[name], UNIT)
         for trial in (t for t in trials if t.role == "test"):
             started = time.perf_counter()
             replay(model, trial)
             per_row = (time.perf_counter() - started) / len(trial.table) * 1e6
             print(f"{name} replay of {trial.name}: {per_row:.1f} us a row")
-        candidate = (model.groups, model.alpha, model.trial_offsets, model.sum_steps)
+        candidate = chosen_candidate(selection, name)
         started = time.perf_counter()
         fold_scores(trials, candidate, params.graybox.selection, params.graybox.balance)
         print(f"{name}: one candidate's folds {time.perf_counter() - started:.1f} s")
