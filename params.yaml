@@ -138,8 +138,11 @@ hybrid:                    # the physics-structured family (README "Model famili
                            # 0.351 m; README "Model families")
 
 graybox:                   # the gray-box family from the equations of motion (docs/graybox.md)
-  terms: [linear, coriolis, quadratic, crossflow, restoring, thrust, fins]  # term groups;
-                           # its candidates: search.space.graybox
+  library: fossen          # its terms: fossen (a 6-DOF underwater vehicle's, docs/graybox.md) |
+                           # mmg (a ship's in the horizontal plane: u, v, r; docs/vessels.md)
+  terms: [linear, coriolis, quadratic, crossflow, restoring, thrust, fins]  # the library's term
+                           # groups (mmg: linear, second, cubic, rudder, asymmetric); its
+                           # candidates: search.space.graybox
   integration: trapezoidal  # euler | trapezoidal: the step's terms at its start, or the mean of
                            # those at its start and end (README "Model families")
   instruments: 2           # L > 0: instrumental variables, the terms L windows earlier, so that

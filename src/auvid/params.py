@@ -9,6 +9,7 @@ from pydantic import BaseModel, Field, field_validator, model_validator
 from auvid.schema import (
     Ascending,
     Candidates,
+    Epsilon,
     Grid,
     Hull,
     Hyperparameters,
@@ -21,6 +22,7 @@ from auvid.schema import (
     Run,
     Section,
     TermGroup,
+    check_library,
     check_runs,
     read_params,
     tracked,
@@ -172,6 +174,7 @@ class Hybrid(Section):
 
 
 class Graybox(Section):
+    library: Literal["fossen", "mmg"]  # a 6-DOF AUV's terms, or a ship's (docs/vessels.md)
     terms: Annotated[list[TermGroup], Field(min_length=1)]  # docs/graybox.md
     integration: Literal["euler", "trapezoidal"]  # the form of the step (docs/graybox.md)
     instruments: Annotated[int, Field(ge=0)]  # lag of the instrumental variables; 0: least squares
@@ -180,6 +183,11 @@ class Graybox(Section):
     refine_steps: Annotated[int, Field(ge=2)]  # K of the rollouts the refinement's loss runs
     refine_epochs: Annotated[int, Field(ge=1)]  # at most: stopped on the val loss
     observer: Observer  # of the rollouts' start state (models.observer)
+
+    @model_validator(mode="after")
+    def _of_the_library(self) -> "Graybox":
+        check_library(self.library, terms=self.terms, refine_dofs=self.refine_dofs)
+        return self
 
 
 class LstmSpace(Section):
@@ -198,12 +206,6 @@ class GrayboxSpace(Section):
 class Space(Section):  # a grid per family
     lstm: LstmSpace
     graybox: GrayboxSpace
-
-
-class Epsilon(Section):
-    start: Annotated[float, Field(ge=0, le=1)]
-    end: Annotated[float, Field(ge=0, le=1)]
-    decay: Annotated[float, Field(gt=0, le=1)]  # share of the training budget
 
 
 class Search(Section):

@@ -45,7 +45,16 @@ Candidates = Annotated[list[NonNegative], Field(min_length=1), AfterValidator(di
 Gains = Annotated[
     list[Annotated[float, Field(gt=0, le=1)]], Field(min_length=1), AfterValidator(distinct)
 ]
-TermGroup = Literal["linear", "coriolis", "quadratic", "crossflow", "restoring", "thrust", "fins"]
+# the term groups of each gray-box library (models/fossen.py, models/mmg.py GROUPS)
+LIBRARY_GROUPS = {
+    "fossen": ("linear", "coriolis", "quadratic", "crossflow", "restoring", "thrust", "fins"),
+    "mmg": ("linear", "second", "cubic", "rudder", "asymmetric"),
+}
+LIBRARY_DOFS = {"fossen": ("u", "v", "w", "p", "q", "r"), "mmg": ("u", "v", "r")}
+TermGroup = Literal[
+    "linear", "coriolis", "quadratic", "crossflow", "restoring", "thrust", "fins",  # fossen's
+    "second", "cubic", "rudder", "asymmetric",  # and mmg's
+]  # fmt: skip
 Hyperparameters = Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=4, max_length=4)]
 
 
@@ -144,3 +153,21 @@ class Method(Shown):  # one method the evaluate stage scores and the report show
         if self.family is None and self.checkpoint is None:
             raise ValueError("give its checkpoint, or the family that evaluate fits")
         return self
+
+
+class Epsilon(Section):  # the search's exploration rate
+    start: Annotated[float, Field(ge=0, le=1)]
+    end: Annotated[float, Field(ge=0, le=1)]
+    decay: Annotated[float, Field(gt=0, le=1)]  # share of the training budget
+
+
+def check_library(library: str, **values: list[str]) -> None:
+    """Raise ValueError naming the graybox key whose values are not the `library`'s: `terms`
+    (its term groups) or `refine_dofs` (its degrees of freedom)."""
+    known = {"terms": LIBRARY_GROUPS[library], "refine_dofs": LIBRARY_DOFS[library]}
+    for key, given in values.items():
+        if unknown := [v for v in given if v not in known[key]]:
+            raise ValueError(
+                f"graybox.{key}: {unknown[0]} is not one of the {library} library's "
+                f"({', '.join(known[key])}); drop it or change graybox.library"
+            )

@@ -147,6 +147,8 @@ def test_a_ship_that_records_the_horizontal_plane_runs_through_on_its_channels(
     ship = {"prepare.source": "data/external/ship_ident.csv", "prepare.profile": "surface"}
     ship |= {"prepare.test_source": "data/external/ship_test.csv", "prepare.propeller_unit": "rps"}
     ship |= {"monitor.source": "data/external/ship_test.csv"}  # the monitor on a log of the ship
+    ship |= {"graybox.library": "mmg", "graybox.terms": ["linear", "second"]}  # a ship's terms
+    ship |= {"graybox.refine_dofs": ["r"]}
     write_params(project / "params.yaml", **ship)
 
     first = sh("dvc", "repro", cwd=project)
@@ -166,7 +168,7 @@ def test_a_ship_that_records_the_horizontal_plane_runs_through_on_its_channels(
     assert unrecorded and (series[unrecorded] == 0).all().all()  # predicted as exactly 0
     text = (project / "reports/REPORT.md").read_text()
     assert "over the 6 state changes the log records (x, y, psi, u, v, r" in text
-    assert "| term | u | v | r |" in text
+    assert "| term | u | v | r |" in text and "| u^2 |" in text  # the mmg library's table
     checks = pd.read_csv(project / "reports/monitor/checks.csv")
     assert len(checks) and checks["score"].notna().all()
     assert not checks["worst_channel"].isin(absent).any()

@@ -12,7 +12,7 @@ from auvid.data.windowing import FEATURE_NAMES
 from auvid.models.base import current_states
 from auvid.models.checkpoint import load_checkpoint, save_checkpoint
 from auvid.models.fossen import FOSSEN, GROUPS, crossflow, rigid_body_coriolis
-from auvid.models.graybox import VELOCITIES, GrayboxFamily
+from auvid.models.graybox import LIBRARIES, VELOCITIES, GrayboxFamily
 from auvid.models.hybrid import HybridFamily
 from auvid.models.library import DOFS, advanced, lagged
 from auvid.models.network import LSTMConfig
@@ -22,14 +22,17 @@ from auvid.models.sums import lagged_sums
 from auvid.models.training import predict_windows
 from auvid.physics.implied import implied_coefficients
 from auvid.physics.vehicle import STATE_NAMES, VehicleModel
-from auvid.schema import TermGroup
+from auvid.schema import LIBRARY_DOFS, LIBRARY_GROUPS, TermGroup
 
 DT = 0.1
 HULL = (-1.1, 1.1)  # the stations of the cross-flow integral, m
 
 
-def test_the_params_name_every_term_group():
-    assert set(typing.get_args(TermGroup)) == set(GROUPS)
+def test_the_params_name_every_term_group_and_degree_of_freedom_of_each_library():
+    assert set(typing.get_args(TermGroup)) == {g for lib in LIBRARIES.values() for g in lib.groups}
+    for name, library in LIBRARIES.items():
+        assert LIBRARY_GROUPS[name] == tuple(library.groups)
+        assert LIBRARY_DOFS[name] == library.dofs
 
 
 def test_a_lag_follows_a_step_command_as_a_first_order_system():

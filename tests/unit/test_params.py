@@ -49,6 +49,11 @@ def test_the_repository_params_are_valid():
         ({"monitor.model": "graybox", "monitor.ridge_alpha": None}, "graybox is re-identified"),
         ({"monitor.source": "/tmp/log.csv"}, "monitor.source: /tmp/log.csv is outside data/ext"),
         ({"graybox.hull_m": [1.1, -1.1]}, "graybox.hull_m: must be [aft, fore]"),
+        ({"graybox.library": "mmg"}, "graybox.terms: coriolis is not one of the mmg library's"),
+        (
+            {"graybox.library": "mmg", "graybox.terms": ["linear", "cubic"]},
+            "graybox.refine_dofs: p is not one of the mmg library's (u, v, r)",
+        ),
         ({"simulate.change.at_s": 900.0}, "change.at_s = 900.0 s is not inside the changed log"),
         ({"monitor.model": "ridge"}, "monitor.model = ridge: name a trained method:"),
         ({"evaluate.methods": {}}, "evaluate.methods: Dictionary should have at least 1 item"),

@@ -43,6 +43,7 @@ def identify(
     integration: str,
     instruments: int,
     hull_m: tuple[float, float],
+    library: str = "fossen",
 ) -> Identified:
     """The gray-box kept on validation, beside every candidate's score.
 
@@ -50,7 +51,7 @@ def identify(
     K of grid["sum_steps"], and once more with each degree of freedom at the K whose val
     rollouts end with the smallest error in it (fast modes such as roll want few steps, slow
     ones such as surge many), each in the step's form `integration`, with `instruments` (and the
-    hull's extent `hull_m`, the cross-flow integral's). Of
+    hull's extent `hull_m`, the cross-flow integral's; the term `library`). Of
     those (of the one-K fits when the grid has one K), the candidate whose val rollouts (from
     `splits["val"]`, cut from `val_log`) end nearest in position after `horizon` steps is kept
     (the first of equals; a diverged rollout counts as the worst): the position hardly sees
@@ -65,7 +66,8 @@ def identify(
         mininterval=5,
     ):
         start = time.perf_counter()
-        design = Design.of(train, scaler, dt, time_step, groups, lags, integration, hull_m)
+        settings = groups, lags, integration, hull_m, library
+        design = Design.of(train, scaler, dt, time_step, *settings)
         velocity_errors = {}
         built = time.perf_counter() - start  # a fit is the design and its solve
         for steps in [*grid["sum_steps"], *per_dof]:

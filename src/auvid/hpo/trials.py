@@ -61,22 +61,23 @@ class LstmTrials:
 
 
 class GrayboxTrials:
-    """The gray-box: (propeller_lag_s, fin_lag_s, sum_steps) fitted with `graybox.terms`,
-    `graybox.integration`, `graybox.instruments`, `graybox.hull_m` and `common.ridge_alpha`; the
-    design is built once per pair of lags."""
+    """The gray-box: (propeller_lag_s, fin_lag_s, sum_steps) fitted with `graybox.library`,
+    `graybox.terms`, `graybox.integration`, `graybox.instruments`, `graybox.hull_m` and
+    `common.ridge_alpha`; the design is built once per pair of lags."""
 
     def __init__(self, params: Params, splits: dict, scaler: MinMaxScaler, state_dir: Path):
         options = GrayboxFamily.options(params)
         self.groups, self.alpha = options["groups"], options["alpha"]
         self.integration, self.instruments = options["integration"], options["instruments"]
-        self.hull_m = options["hull_m"]
+        self.hull_m, self.library = options["hull_m"], options["library"]
         self.splits, self.scaler, self.dt = splits, scaler, params.prepare.dt
         self.designs: dict[tuple[float, float], Design] = {}
         context = {
             "seed": params.seed,  # a fit draws nothing; kept so that the key reads as the LSTM's
             "family": {"kind": "graybox", "groups": list(self.groups), "alpha": self.alpha}
             | {"integration": self.integration, "instruments": self.instruments}
-            | {"hull_m": list(self.hull_m)},
+            | {"hull_m": list(self.hull_m)}
+            | ({} if self.library == "fossen" else {"library": self.library}),
             "code": code_fingerprint("models/graybox"),
             "test": data_fingerprint(splits["test"]) if "test" in splits else None,
         }
@@ -89,7 +90,7 @@ class GrayboxTrials:
         if lags not in self.designs:
             train = self.splits["train"]
             length = train["inputs"].shape[1]
-            settings = self.groups, lags, self.integration, self.hull_m
+            settings = self.groups, lags, self.integration, self.hull_m, self.library
             design = Design.of(train, self.scaler, self.dt, length, *settings)
             self.designs[lags] = design
         family = self.designs[lags].fit(self.alpha, config["sum_steps"], self.instruments)

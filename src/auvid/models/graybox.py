@@ -187,7 +187,7 @@ class GrayboxFamily(Family):
     def options(cls, params) -> dict:
         cfg, alpha = params.graybox, params.common.ridge_alpha
         options = {"groups": tuple(cfg.terms), "integration": cfg.integration}
-        options["hull_m"] = tuple(cfg.hull_m)
+        options |= {"hull_m": tuple(cfg.hull_m), "library": cfg.library}
         return options | {"alpha": alpha, "instruments": cfg.instruments}
 
     def build(self, config):
@@ -273,12 +273,14 @@ class GrayboxFamily(Family):
         mixes every force, and the rigid body's share of the Coriolis products), and the intercept
         moved, all fitted by the standardised ridge (penalty `alpha`) to the residual's K-step
         sums on `windows`: what 30-160 s pin down, where a refit of every term follows collinear
-        terms anywhere."""
-        if self.library != "fossen":
-            raise AuvidError("the re-identification's service groups are the fossen library's")
+        terms anywhere (a library without service groups, mmg, refits every term)."""
         lags = (self.lags_s[0], self.lags_s[1])
-        settings = self.groups, lags, self.integration, self.hull_m
+        settings = self.groups, lags, self.integration, self.hull_m, self.library
         design = Design.of(windows, self.scaler, self.dt, time_step, *settings)
+        if self.library != "fossen":  # no service groups: every term refitted, with `alpha`
+            family = design.fit(alpha, self.sum_steps, self.instruments, self.run_offsets)
+            family.observer = self.observer
+            return family
         family = copy.copy(self)
         family.coefficients, family.intercept = service_refit(self, design, alpha)
         return family
