@@ -21,9 +21,16 @@ import pandas as pd
 
 from auvid.data.runs import Trial
 from auvid.data.windowing import TARGET_NAMES
-from auvid.evaluation.zigzag import Trained, ZigzagRule, reads, replay, reversals, trial_scores
+from auvid.evaluation.zigzag import (
+    Trained,
+    ZigzagRule,
+    reads,
+    replay,
+    reversals,
+    simulator,
+    trial_scores,
+)
 from auvid.models.rollout import rollout
-from auvid.models.training import predictor
 from auvid.physics.kinematics import wrap_angle
 from auvid.physics.vehicle import STATE_NAMES
 
@@ -51,13 +58,11 @@ def yaw_shifted(model: Trained, shift: float | np.ndarray) -> Trained:
 def replayed_headings(model: Trained, trial: Trial, shifts: np.ndarray) -> np.ndarray:
     """The headings (rad, (shifts, rows)) of `model` replaying the measured rudder with each yaw
     shift, one batched rollout, on the trial's rows from the model's first (`reads` - 1)."""
-    network, family = yaw_shifted(model, shifts)
-    table, history = trial.states, reads(model)
+    predict, scaler, history = simulator(yaw_shifted(model, shifts), trial.dt)
+    table = trial.states
     starts, steps = np.full(len(shifts), history - 1), len(table) - history
     with np.errstate(all="ignore"):  # a diverged replay: its errors are inf or nan
-        states, _ = rollout(
-            predictor(network, family), table, family.scaler, starts, steps, history
-        )
+        states, _ = rollout(predict, table, scaler, starts, steps, history)
     return states[:, :, STATE_NAMES.index("psi")]
 
 

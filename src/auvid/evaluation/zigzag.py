@@ -20,6 +20,7 @@ from auvid.evaluation.wholerun import run_errors, simulate_run
 from auvid.models.base import Family
 from auvid.models.deadreckoning import dr_predictor
 from auvid.models.network import IdentificationLSTM
+from auvid.models.rollout import Predictor
 from auvid.models.training import predictor
 from auvid.physics.kinematics import wrap_angle
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
@@ -99,16 +100,22 @@ def reads(model: Trained | None) -> int:
     return 1 if model is None or model[0] is None else model[0].config.time_step
 
 
-def replay(model: Trained | None, trial: Trial, rule: ZigzagRule | None = None) -> pd.DataFrame:
-    """The trial simulated open-loop by `model` (None: dead reckoning) through `rollout`, on its
-    family's scaler: from its first state after the model's window of measured rows (`reads`),
-    with the measured propeller, the measured rudder or the angle `rule` sets from the simulated
-    heading. Columns COLUMNS and delta_r, the rudder angle used."""
-    table, history = trial.states, reads(model)
+def simulator(model: Trained | None, dt: float) -> tuple[Predictor, MinMaxScaler, int]:
+    """What a `rollout` of a trial's states takes of `model`: its predictor, the scaler its
+    windows are normalised by (its family's; dead reckoning, None: the unit scale) and the rows
+    it reads (`reads`)."""
     if model is None:
-        predict, scaler = dr_predictor(UNIT, trial.dt), UNIT
-    else:
-        predict, scaler = predictor(*model), model[1].scaler
+        return dr_predictor(UNIT, dt), UNIT, 1
+    return predictor(*model), model[1].scaler, reads(model)
+
+
+def replay(model: Trained | None, trial: Trial, rule: ZigzagRule | None = None) -> pd.DataFrame:
+    """The trial simulated open-loop by `model` (None: dead reckoning) through `rollout`
+    (`simulator`): from its first state after the model's window of measured rows, with the
+    measured propeller, the measured rudder or the angle `rule` sets from the simulated
+    heading. Columns COLUMNS and delta_r, the rudder angle used."""
+    table = trial.states
+    predict, scaler, history = simulator(model, trial.dt)
     rudder = table["delta_r"].to_numpy().copy()
 
     def ruled(rows, states, recorded, previous):
