@@ -5,6 +5,7 @@ stages:
     cmd: python stages/simulate.py data/raw
     deps:
       - stages/simulate.py
+      - src/auvid/data/consistency.py
       - src/auvid/data/hsva.py
       - src/auvid/data/logformat.py
       - src/auvid/errors.py
@@ -218,13 +219,18 @@ stages:
       - stages/train_graybox.py
       - data/windows
       - data/prepared
+      - src/auvid/data/profiles.py
+      - src/auvid/data/runs.py
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
       - src/auvid/evaluation/metrics.py
       - src/auvid/evaluation/onestep.py
       - src/auvid/evaluation/score.py
+      - src/auvid/evaluation/trialfolds.py
       - src/auvid/evaluation/wholerun.py
+      - src/auvid/evaluation/yawbalance.py
+      - src/auvid/evaluation/zigzag.py
       - src/auvid/hpo/grayboxgrid.py
       - src/auvid/hpo/hpobench.py
       - src/auvid/hpo/qlearning.py
@@ -232,6 +238,7 @@ stages:
       - src/auvid/hpo/trials.py
       - src/auvid/models/base.py
       - src/auvid/models/checkpoint.py
+      - src/auvid/models/deadreckoning.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
       - src/auvid/models/fossen.py
@@ -351,6 +358,8 @@ stages:
       - models/best.pt
       - models/hybrid.pt
       - models/graybox.pt
+      - src/auvid/data/profiles.py
+      - src/auvid/data/runs.py
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
@@ -358,9 +367,13 @@ stages:
       - src/auvid/evaluation/methods.py
       - src/auvid/evaluation/metrics.py
       - src/auvid/evaluation/score.py
+      - src/auvid/evaluation/trialruns.py
       - src/auvid/evaluation/wholerun.py
+      - src/auvid/evaluation/yawbalance.py
+      - src/auvid/evaluation/zigzag.py
       - src/auvid/models/base.py
       - src/auvid/models/checkpoint.py
+      - src/auvid/models/deadreckoning.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
       - src/auvid/models/fossen.py
@@ -576,13 +589,17 @@ stages:
       - reports/monitor/events.csv
       - reports/monitor/details.json
       - src/auvid/data/profiles.py
+      - src/auvid/data/runs.py
       - src/auvid/data/scaling.py
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
       - src/auvid/evaluation/metrics.py
       - src/auvid/evaluation/onestep.py
       - src/auvid/evaluation/score.py
+      - src/auvid/evaluation/trialfolds.py
       - src/auvid/evaluation/wholerun.py
+      - src/auvid/evaluation/yawbalance.py
+      - src/auvid/evaluation/zigzag.py
       - src/auvid/hpo/grayboxgrid.py
       - src/auvid/hpo/hpobench.py
       - src/auvid/hpo/qlearning.py
@@ -590,6 +607,7 @@ stages:
       - src/auvid/hpo/trials.py
       - src/auvid/models/base.py
       - src/auvid/models/checkpoint.py
+      - src/auvid/models/deadreckoning.py
       - src/auvid/models/device.py
       - src/auvid/models/families.py
       - src/auvid/models/fossen.py
@@ -613,8 +631,10 @@ stages:
       - src/auvid/report/operating.py
       - src/auvid/report/reading.py
       - src/auvid/report/sections.py
+      - src/auvid/report/splits.py
       - src/auvid/report/tables.py
       - src/auvid/report/wholerun.py
+      - src/auvid/report/zigzag.py
       - src/auvid/schema.py
       - src/auvid/sources.py
       - src/auvid/tracking.py

@@ -70,6 +70,8 @@ prepare:
   columns: {}              # field-log column -> log-format column, e.g. {roll: phi, rpm: n}
   angle_unit: rad          # rad | deg: unit of phi theta psi p q r delta_r delta_s in the log
   propeller_unit: rpm      # rpm | rps: unit of n in the log
+  speed_unit: m/s          # m/s | kn: unit of u v w in the log (or of x_dot y_dot, the
+                           # earth-fixed velocities a log may give in their place)
   min_rows: 100            # fewer rows than this is an error
   max_gap_s: 0.5           # gaps up to this are interpolated; longer ones split the log
   spike_threshold: 20.0    # robust z-score (MAD units) of a reading both neighbours miss: spike
@@ -161,6 +163,9 @@ graybox:                   # the gray-box family from the equations of motion (d
     attitude: [0.1, 0.3, 1.0]  # candidate gains, the pair with the lowest val M^H kept: how far
     velocity: [0.1, 0.3, 1.0]  # each step's prediction moves towards the reading of roll and
                            # pitch, and of u..r; 1: the reading itself
+  selection: null          # null: the terms fitted at every search.space.graybox candidate, the
+                           # one whose val rollouts drift least kept | candidates scored on whole
+                           # held-out runs (prepare.source: runs; vessels/kvlcc2/params.yaml)
 
 evaluate:                  # what the evaluate stage scores and the report shows, in this order
   methods:                 # name: its family (null: its checkpoint's), its checkpoint (written by
@@ -179,6 +184,8 @@ evaluate:                  # what the evaluate stage scores and the report shows
     ridge: {family: lstm, checkpoint: null, title: Ridge, style: [tab:purple, "-."]}
     ridge_structured: {family: hybrid, checkpoint: null, title: "Ridge, physics-structured",
                        style: [tab:brown, "--"]}
+  zigzag: false            # true: every test run (prepare.runs) also simulated whole as the
+                           # zigzag it was, under the measured rudder and the zigzag rule
 
 monitor:                   # online check and re-identification (README "Monitoring")
   source: simulated        # simulated: data/raw/changed_recorded.csv | a log under data/external/

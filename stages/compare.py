@@ -1,10 +1,11 @@
 """Score dead reckoning on exactly the targets of the networks (paper Tables 5-6).
 
-Reads params.yaml (prepare.dt, common.horizons), WINDOWS_DIR ({val,test}.npz, scaler.json)
-and PREPARED_DIR (ident.csv, test.csv, their *_truth.csv for simulated logs). Writes OUT_DIR
-(reports/compare/): metrics.json (method_headline), details.json (with its title and style),
-multistep.csv, position_error_test.csv, series.csv, trajectories.csv, whole_run.csv and
-whole_run_paths.csv, in the formats of the evaluate stage (method `dr`).
+Reads params.yaml (prepare.dt, common.horizons), WINDOWS_DIR ({val,test}.npz, scaler.json) and
+PREPARED_DIR (the logs of the val and test windows, `windowing.source_log`, and for simulated
+logs their *_truth.csv). Writes OUT_DIR (reports/compare/): metrics.json (method_headline),
+details.json (with its title and style), multistep.csv, position_error_test.csv, series.csv,
+trajectories.csv, whole_run.csv and whole_run_paths.csv, in the formats of the evaluate stage
+(method `dr`).
 """
 
 from pathlib import Path

@@ -18,7 +18,8 @@ state_mse_at_h, position_error_m, starts), position_error_test.csv (the DVC plot
 (the one-step predicted test states), trajectories.csv (open-loop test positions from a few
 start points, and the truth's), whole_run.csv (the test log's longest run simulated whole:
 heading, yaw-rate, track and surge RMSE per method and target, evaluation/wholerun.py) and
-whole_run_paths.csv (those runs' paths, and the reference's).
+whole_run_paths.csv (those runs' paths, and the reference's); with evaluate.zigzag, zigzag.csv
+and zigzag_paths.csv (every test run simulated whole as a zigzag, evaluation/trialruns.py).
 """
 
 import pandas as pd
@@ -37,6 +38,7 @@ from auvid.evaluation.score import (
     true_series,
     write_scores,
 )
+from auvid.evaluation.trialruns import zigzag_scores
 from auvid.evaluation.wholerun import run_path
 from auvid.models.rollout import start_rows
 from auvid.params import load_params
@@ -92,9 +94,13 @@ def main(
     paths.insert(0, reference_paths(paths[0], reference, "truth" if truths else "recorded"))
     along = reference[reference["t"].isin(runs[0]["t"])]  # the reference over the whole run
     runs.insert(0, run_path("truth" if truths else "recorded", along))
-    write_scores(
-        out_dir, metrics, details, rows, series, pd.concat(paths), run_rows, pd.concat(runs)
-    )
+    tables = {}
+    if params.evaluate.zigzag:  # every test run simulated whole, as the zigzag it was
+        zigzags, zigzag_paths, means = zigzag_scores(listed, prepared_dir)
+        tables = {"zigzag.csv": zigzags, "zigzag_paths.csv": zigzag_paths}
+        metrics = {n: metrics.get(n, {}) | means.get(n, {}) for n in {**metrics, **means}}
+    args = metrics, details, rows, series, pd.concat(paths), run_rows, pd.concat(runs)
+    write_scores(out_dir, *args, tables)
 
 
 if __name__ == "__main__":

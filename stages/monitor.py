@@ -3,14 +3,14 @@ when the vehicle changes (README "Monitoring").
 
 Reads params.yaml (seed, prepare for reading and cleaning the log, monitor), the log
 (monitor.source: `simulated` is RAW_DIR/changed_recorded.csv, the vehicle that changes part-way,
-with RAW_DIR/changed.json saying when), WINDOWS_DIR/{train,val}.npz and PREPARED_DIR/ident.csv
-(the validation errors that scale the score, the original data mixed into a fine-tuning), and
-the model (monitor.model: a method of evaluate.methods, its checkpoint). Writes OUT_DIR
-(reports/monitor/): checks.csv (one row per check), events.csv (alarms, re-identifications:
-swap or keep), details.json (every figure of the replay) and metrics.json (a few of them);
-MODEL (models/reidentified.pt: the model in use at the end of the log); MLflow: a run
-`monitor` with a nested run per re-identification. A field log without `monitor.source`:
-nothing to check.
+with RAW_DIR/changed.json saying when), WINDOWS_DIR/{train,val}.npz and PREPARED_DIR (the log of
+the val windows, ident.csv or with val runs val.csv: the validation errors that scale the score,
+the original data mixed into a fine-tuning), and the model (monitor.model: a method of
+evaluate.methods, its checkpoint). Writes OUT_DIR (reports/monitor/): checks.csv (one row per
+check), events.csv (alarms, re-identifications: swap or keep), details.json (every figure of the
+replay) and metrics.json (a few of them); MODEL (models/reidentified.pt: the model in use at the
+end of the log); MLflow: a run `monitor` with a nested run per re-identification. A field log
+without `monitor.source`: nothing to check.
 """
 
 import json
@@ -19,6 +19,7 @@ from pathlib import Path
 import pandas as pd
 
 from auvid.data.cleaning import read_source
+from auvid.data.windowing import source_log
 from auvid.errors import AuvidError, stage_cli
 from auvid.evaluation.metrics import headline
 from auvid.models.checkpoint import save_checkpoint
@@ -76,8 +77,8 @@ def main(
             f"{source} ({duration:.1f} s); shorten monitor.window_s or use a longer log"
         )
     pick_device("cpu")  # what a vehicle's computer would run it on
-    ident = Path(prepared_dir) / "ident.csv"
-    model, original = load_model(path, method.family, windows_dir, ident, cfg.drift_s)
+    val_log = source_log(prepared_dir, "val")
+    model, original = load_model(path, method.family, windows_dir, val_log, cfg.drift_s)
 
     parent = open_parent("monitor", {"source": str(source)} | cfg.model_dump())
 

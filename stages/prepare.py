@@ -7,8 +7,9 @@ one, its last prepare.test_fraction held out as test (cut on the raw log, before
 A cleaned log whose positions and angles do not move as its own velocities and rates say stops
 the stage, with the channel and the likely fix (auvid.data.consistency).
 Writes OUT_DIR (data/prepared/): ident.csv, test.csv (cleaned, resampled, with a `segment`
-column), val.csv where runs have the role val, for simulated logs {ident,test}_truth.csv (the
-noise-free states at the same rows, for the scores against the truth), for a field log with
+column), val.csv where runs have the role val, with runs runs.json (the run of each segment,
+per split), for simulated logs {ident,test}_truth.csv (the noise-free states at the same rows,
+for the scores against the truth), for a field log with
 prepare.test_truth test_truth.csv; METRICS (how the test split was made, `test_split`:
 independent, runs, second_log or tail; rows in and out, per split) and beside it details.json
 (rows and cells per cleaning reason and the kinematic misfit per channel, per split; the worst
@@ -36,9 +37,9 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
     cfg = load_params(params_path).prepare
     logs, split = raw_logs(raw_dir, cfg)
     channels = declared(cfg.profile)
-    tables, metrics = {}, {"test_split": split}
+    tables, metrics, segments = {}, {"test_split": split}, {}
     for name, runs in logs.items():  # each split cleaned on its own rows only, run by run
-        parts, counts = [], Counter()
+        parts, counts, segments[name] = [], Counter(), []
         for source, log in runs.items():
             part, found = clean_log(log, cfg, source)
             # stops a log that contradicts itself; judged on the channels it records
@@ -48,6 +49,7 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
                 key, e = f"kinematic_misfit_{channel}", round(e, 4)
                 counts[key] = max(counts[key], e) if key in counts else e
             parts.append(part)
+            segments[name] += [Path(source).stem] * part["segment"].nunique()  # the run's name
         tables[name] = join_runs(parts, cfg.dt, cfg.max_gap_s)
         metrics |= {f"{name}_{reason}": n for reason, n in counts.items()}
     if split == "independent":
@@ -61,6 +63,8 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
     with staged_dir(out_dir) as tmp:
         for name, table in tables.items():
             write_log(table, tmp / f"{name}.csv")
+        if split == "runs":  # each segment's run, by split (data/runs.py)
+            write_json(tmp / "runs.json", segments)
     absent = [c for c in PROFILES["auv6"] if c not in channels]
     write_json(Path(metrics_path).with_name("details.json"), metrics | {"absent_channels": absent})
     write_json(metrics_path, {k: metrics[k] for k in HEADLINE})

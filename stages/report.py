@@ -14,7 +14,8 @@ spread.csv, summary.csv and repeats.csv of the exhaustive table's replay, for th
 the search worth it?", if they are there (for a field log headed as the simulated AUV's,
 without this run's configurations looked up in it).
 DETECTION_DIR (benchmarks/monitor_detection/): summary.csv and choice.json of the monitor's
-operating characteristic, if they are there.
+operating characteristic, if they are there. With evaluate.zigzag, evaluate/zigzag.csv and
+zigzag_paths.csv: the section "Whole runs as zigzags" and a figure per run.
 """
 
 import json
@@ -28,7 +29,7 @@ from auvid.hpo.grayboxgrid import replay_candidates
 from auvid.hpo.qlearning import Grid, agent_settings
 from auvid.outputs import staged_dir, staged_file
 from auvid.params import load_params
-from auvid.report import figures, operating, reading, sections, tables, wholerun
+from auvid.report import figures, operating, sections, splits, tables, wholerun, zigzag
 
 
 def main(
@@ -53,12 +54,15 @@ def main(
     multistep = both("multistep.csv")
     series = pd.read_csv(r / "evaluate/series.csv").merge(pd.read_csv(r / "compare/series.csv"))
     metrics = r / "prepare/metrics.json"
-    split = reading.split_name(params, json.loads(metrics.read_text()), str(metrics))
+    split = splits.split_name(params, json.loads(metrics.read_text()), str(metrics))
     # checked before anything is read for the text, so that a bad stretch fails first
     stretch = figures.stretch(series, params.report.stretch_s, split.short)
     baseline, monitor = read("train_baseline/details.json"), read("monitor/details.json")
     candidates = pd.read_csv(r / "train_graybox/candidates.csv")
     grid, agent = Grid(params.search.space.graybox.model_dump()), agent_settings(params.search)
+    replayed = None  # the optimizers on the gray-box's grid: not one chosen on whole runs
+    if params.graybox.selection is None:
+        replayed = replay_candidates(candidates, grid, agent, params.seed)
     characteristic = operating.load(detection_dir)  # the monitor's, from a benchmark
     lines = sections.document(
         params,
@@ -73,11 +77,14 @@ def main(
         hybrid=read("train_hybrid/details.json"),
         graybox=read("train_graybox/details.json"),
         coefficients=pd.read_csv(r / "train_graybox/coefficients.csv"),
-        graybox_replay=replay_candidates(candidates, grid, agent, params.seed),
+        graybox_replay=replayed,
         monitor=monitor,
         operating=characteristic,
         hpo=sections.load_hpo(hpo_dir),
     )
+    if params.evaluate.zigzag:  # every test run simulated whole as a zigzag, before the figures
+        scores, at = pd.read_csv(r / "evaluate/zigzag.csv"), lines.index("## Figures")
+        lines[at:at] = zigzag.section(params, scores, candidates, details)
     with staged_dir(figures_dir) as folder, staged_file(report_path) as report:
         figures.draw_all(
             folder,
@@ -99,6 +106,8 @@ def main(
             operating=None if characteristic is None else characteristic["summary"],
         )
         wholerun.run_figure(folder, both("whole_run_paths.csv"), details, split.short)
+        if params.evaluate.zigzag:
+            zigzag.run_figures(folder, pd.read_csv(r / "evaluate/zigzag_paths.csv"), details)
         report.write_text("\n".join(lines))
     print(f"report: {report_path} and {len(list(Path(figures_dir).glob('*.png')))} figures")
 

@@ -3,15 +3,15 @@ Tables 2-4): the paper's LSTM by default, or the gray-box's lags and K.
 
 Reads params.yaml (seed, train, search, prepare.dt, common.horizons, graybox.terms,
 common.ridge_alpha), WINDOWS_DIR/{train,val,test}.npz (test only for the scores on each
-training's MLflow run), SCALER and PREPARED_DIR/ident.csv (the log of the val windows, for
-`search.objective: position`). Writes MODEL (models/best.pt, the best configuration's
-checkpoint) and OUT_DIR (reports/search/): trials.csv (one row per agent step), episodes.csv
-(the best so far per episode: Table 4), losses.csv (per-epoch losses of every configuration:
-Fig. 8; none for the gray-box), q_table.csv, best.json, summary.json and metrics.json (its
-headline: best val MSE x 1e6, configurations, trained, cached, seconds); and
+training's MLflow run), SCALER and PREPARED_DIR (the log of the val windows, ident.csv or with
+val runs val.csv, for `search.objective: position`). Writes MODEL (models/best.pt, the best
+configuration's checkpoint) and OUT_DIR (reports/search/): trials.csv (one row per agent step),
+episodes.csv (the best so far per episode: Table 4), losses.csv (per-epoch losses of every
+configuration: Fig. 8; none for the gray-box), q_table.csv, best.json, summary.json and
+metrics.json (its headline: best val MSE x 1e6, configurations, trained, cached, seconds); and
 MLflow runs: a parent for the search, a nested child per training. Trainings are cached in
-.auvid/ (or $AUVID_STATE) and the search checkpoints every step: run it again after a kill and it
-resumes.
+.auvid/ (or $AUVID_STATE) and the search checkpoints every step: run it again after a kill and
+it resumes.
 """
 
 import json
@@ -22,7 +22,7 @@ from pathlib import Path
 import pandas as pd
 
 from auvid.data.scaling import MinMaxScaler
-from auvid.data.windowing import load_windows
+from auvid.data.windowing import load_windows, source_log
 from auvid.errors import stage_cli
 from auvid.evaluation.metrics import headline
 from auvid.hpo.search import episodes_table, finish, loss_table, q_table, run_search, search_spec
@@ -54,7 +54,7 @@ def main(
     trains = trainer(params, splits, scaler)
     objective = None  # the paper's: the val MSE
     if search.objective == "position":
-        val_log = pd.read_csv(Path(prepared_dir) / "ident.csv")
+        val_log = pd.read_csv(source_log(prepared_dir, "val"))
         horizon = max(params.common.horizons)
         objective = position_objective(trains.cache, splits["val"], val_log, horizon)
     records = Path(out_dir) / RECORDS

@@ -2,14 +2,15 @@
 
 Reads params.yaml (seed, graybox, search.space.graybox, common.ridge_alpha, common.horizons,
 prepare.dt, prepare.source), WINDOWS_DIR ({train,val,test}.npz, scaler.json) and PREPARED_DIR
-(ident.csv, test.csv: the logs the windows were cut from, for the validation rollouts). Fits
+(the logs the windows were cut from, `windowing.source_log`, for the val rollouts). Fits
 the terms by ridge least squares for every candidate of search.space.graybox: propeller_lag_s x
 fin_lag_s x sum_steps (and per pair of lags, each degree of freedom at its best K) and keeps the
 one whose validation rollouts drift least after the longest of common.horizons
-(`grayboxgrid.identify`; test is never looked at to choose), then refines the coefficients of
-graybox.refine_dofs on rollouts (`refine`; seed: the batches' order) and picks the gains of
-the observer its rollouts start from (graybox.observer, on val M^H: `choose_observer`). Writes
-MODEL (models/graybox.pt: the family with its coefficients, no network) and OUT_DIR
+(`grayboxgrid.identify`; test is never looked at), or every candidate of graybox.selection on
+whole held-out runs (`trialfolds.identify_on_runs`; the best linear one: linear.pt), then
+refines graybox.refine_dofs on rollouts (`refine`; seed: the batches' order) and picks the
+observer's gains (graybox.observer, on val M^H: `choose_observer`). Writes MODEL
+(models/graybox.pt: the family with its coefficients, no network) and OUT_DIR
 (reports/train_graybox/): coefficients.csv (term, dof, value, standard_error, and for the
 simulated vehicle `implied`, the value its own equations of motion give a term that maps one to
 one), candidates.csv (every candidate and its validation score), observers.csv (every
@@ -17,7 +18,6 @@ observer's), details.json (one-step val and test scores, the chosen candidate, t
 fit's seconds) and metrics.json; and one MLflow run.
 """
 
-import json
 import time
 from pathlib import Path
 
@@ -29,12 +29,12 @@ from auvid.errors import stage_cli
 from auvid.evaluation.metrics import headline
 from auvid.evaluation.onestep import split_scores
 from auvid.evaluation.score import load_inputs
-from auvid.hpo.grayboxgrid import identify
+from auvid.hpo.grayboxgrid import choose_graybox
 from auvid.models.checkpoint import save_checkpoint
 from auvid.models.graybox import GrayboxFamily
 from auvid.models.observer import choose_observer
 from auvid.models.refine import refine
-from auvid.outputs import staged_files
+from auvid.outputs import staged_files, write_json
 from auvid.params import load_params
 from auvid.physics.implied import implied_coefficients
 from auvid.physics.vehicle import VehicleModel
@@ -52,19 +52,19 @@ def main(
     horizon, options = max(params.common.horizons), GrayboxFamily.options(params)
 
     started, start = time.time(), time.perf_counter()
-    grid = params.search.space.graybox.model_dump()
-    family, best, candidates, fit_seconds = identify(
-        splits, tables["val"], scaler, dt, horizon, grid, **options
+    cfg = params.graybox
+    family, best, candidates, fit_seconds, linear, grid = choose_graybox(
+        params, splits, tables["val"], scaler, prepared_dir
     )
     seconds = time.perf_counter() - start
-    cfg = params.graybox
-    refine_args = cfg.refine_dofs, cfg.refine_steps, cfg.refine_epochs, params.seed
-    family, history = refine(family, splits, scaler, *refine_args)
+    refine_args = cfg.refine_steps, cfg.refine_epochs, params.seed
+    family, history = refine(family, splits, scaler, cfg.refine_dofs, *refine_args)
     observer_args = horizon, cfg.observer.rows, cfg.observer.attitude, cfg.observer.velocity
     family.observer, observers = choose_observer(
         family, splits["val"], tables["val"], scaler, *observer_args
     )
     drift = float(observers.loc[observers["chosen"], "position_error_m"].iloc[0])
+    closed = float(best.get("val_position_error_m", drift))  # whole runs: no closed-form score
 
     metrics = split_scores(None, family, splits)
     metrics |= {
@@ -74,7 +74,7 @@ def main(
         "integration": family.integration,
         "instruments": family.instruments,
         f"val_position_error_m_at_{horizon}": drift,  # refined, from the observer's estimate
-        f"val_position_error_m_at_{horizon}_closed_form": float(best["val_position_error_m"]),
+        f"val_position_error_m_at_{horizon}_closed_form": closed,
         "refine_epochs": max(len(history) - 1, 0),
         "observer_gains": family.observer["gains"] if family.observer else [1.0, 1.0],
         "fit_seconds": fit_seconds,  # the slowest fit
@@ -84,11 +84,13 @@ def main(
     }
     names = ["coefficients.csv", "candidates.csv", "observers.csv", "details.json", "metrics.json"]
     outputs = [model_path, *(Path(out_dir) / name for name in names)]
+    outputs += [Path(model_path).with_name("linear.pt")] if linear else []
     headline_keys = [f"val_position_error_m_at_{horizon}", "fit_seconds"]
     with staged_files(*outputs) as staged:
-        model_file, coefficients_file, candidates_file, observers_file, *json_files = staged
-        details_file, metrics_file = json_files
-        save_checkpoint(model_file, None, family)
+        model_file, coefficients_file, candidates_file, observers_file, *rest = staged
+        details_file, metrics_file, *linear_file = rest
+        for file, model in zip([model_file, *linear_file], [family, linear], strict=False):
+            save_checkpoint(file, None, model)
         coefficients = pd.DataFrame(family.coefficient_table())
         if params.prepare.source == "simulated":  # beside what the simulator's equations imply
             implied = pd.DataFrame(implied_coefficients(VehicleModel(), dt))
@@ -96,8 +98,8 @@ def main(
         coefficients.to_csv(coefficients_file, index=False)
         candidates.to_csv(candidates_file, index=False)
         observers.to_csv(observers_file, index=False)
-        details_file.write_text(json.dumps(metrics, indent=2) + "\n")
-        metrics_file.write_text(json.dumps(headline(metrics, headline_keys), indent=2) + "\n")
+        write_json(details_file, metrics)
+        write_json(metrics_file, headline(metrics, headline_keys))
         chosen = {"family": "graybox", "chosen_sum_steps": family.sum_steps}
         run_params = params.graybox.model_dump() | grid | options | chosen
         words = ("sum_steps", "integration", "observer_gains")  # MLflow: numbers only
@@ -108,7 +110,7 @@ def main(
     print(
         f"train_graybox: {metrics['terms']} terms, lags {best['propeller_lag_s']:g} s (propeller), "
         f"{best['fin_lag_s']:g} s (fins), sums of K = {best['sum_steps']} steps, val position "
-        f"error after {horizon} steps {best['val_position_error_m']:.4f} m (refined "
+        f"error after {horizon} steps {closed:.4f} m (refined "
         f"{drift:.4f} m, observer gains {metrics['observer_gains']}), {len(candidates)} "
         f"candidates in {seconds:.1f} s -> {model_path}"
     )

@@ -30,9 +30,11 @@ def run_stage(main: Callable[..., object], *args: str) -> int:
 
 
 def stage_cli(main: Callable[..., object], doc: str, *names: str) -> None:
-    """A stage script's command line: positional paths `names`, passed to `main` in order."""
+    """A stage script's command line: positional paths `names`, passed to `main` in order, and
+    `--params FILE` (params.yaml; a vessel's, e.g. vessels/kvlcc2/params.yaml) after them."""
     parser = argparse.ArgumentParser(description=doc.splitlines()[0])
     for name in names:
         parser.add_argument(name)
+    parser.add_argument("--params", default="params.yaml", help="the params file")
     args = parser.parse_args()
-    sys.exit(run_stage(main, *(getattr(args, name) for name in names)))
+    sys.exit(run_stage(main, *(getattr(args, name) for name in names), args.params))

@@ -21,7 +21,9 @@ from auvid.schema import (
     Rate,
     Run,
     Section,
+    Table,
     TermGroup,
+    WholeRuns,
     check_library,
     check_runs,
     read_params,
@@ -116,6 +118,7 @@ class Prepare(Section):
     columns: dict[str, str]
     angle_unit: Literal["rad", "deg"]
     propeller_unit: Literal["rpm", "rps"]
+    speed_unit: Literal["m/s", "kn"]  # of u v w (or the earth-fixed x_dot y_dot) in the log
     min_rows: Annotated[int, Field(ge=2)]
     max_gap_s: Positive
     spike_threshold: Positive
@@ -183,10 +186,13 @@ class Graybox(Section):
     refine_steps: Annotated[int, Field(ge=2)]  # K of the rollouts the refinement's loss runs
     refine_epochs: Annotated[int, Field(ge=1)]  # at most: stopped on the val loss
     observer: Observer  # of the rollouts' start state (models.observer)
+    selection: WholeRuns | None  # chosen on whole held-out runs; None: on search.space.graybox
 
     @model_validator(mode="after")
     def _of_the_library(self) -> "Graybox":
         check_library(self.library, terms=self.terms, refine_dofs=self.refine_dofs)
+        for groups in self.selection.terms if self.selection else []:
+            check_library(self.library, **{"selection.terms": groups})
         return self
 
 
@@ -223,14 +229,9 @@ class Search(Section):
     replay: Annotated[int, Field(ge=0)]
 
 
-class Table(Section):
-    seeds: Annotated[list[Annotated[int, Field(ge=0)]], Field(min_length=1)]
-    workers: Annotated[int, Field(ge=0)]  # local Ray workers; 0: one per core
-    address: str | None  # an existing Ray cluster; RAY_ADDRESS overrides
-
-
 class Evaluate(Section):
     methods: Annotated[dict[str, Method], Field(min_length=1)]  # by name, in the tables' order
+    zigzag: bool  # every test run also simulated whole as a zigzag (evaluation/zigzag.py)
 
 
 class Monitor(Section):

@@ -1,4 +1,4 @@
-"""The building blocks of the params models (params.py, vesselparams.py): the strict section
+"""The building blocks of the params models (params.py): the strict section
 every model derives from, the constrained types its keys take, the checks they share, and the
 reader that validates a file against one."""
 
@@ -64,14 +64,33 @@ class Section(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
 
-def read_params(path: Path, model: type[BaseModel]) -> BaseModel:
-    """A params file validated against `model`; AuvidError names the file, the key and the fix."""
+def read_yaml(path: Path) -> dict:
     try:
-        raw = yaml.safe_load(path.read_text()) or {}
+        return yaml.safe_load(path.read_text()) or {}
     except FileNotFoundError:
         raise AuvidError(f"{path}: not found; run from the project root") from None
     except yaml.YAMLError as exc:
         raise AuvidError(f"{path}: not valid YAML: {exc}") from None
+
+
+def extended(path: Path) -> dict:
+    """A params file's values. One with `extends: BASE` (a path relative to it) gives what
+    differs from BASE's: each key of a section it names replaces BASE's value whole, the other
+    keys and sections are BASE's."""
+    raw = read_yaml(path)
+    if "extends" not in raw:
+        return raw
+    merged = extended(path.parent / raw.pop("extends"))
+    for key, value in raw.items():
+        both = isinstance(value, dict) and isinstance(merged.get(key), dict)
+        merged[key] = merged[key] | value if both else value
+    return merged
+
+
+def read_params(path: Path, model: type[BaseModel]) -> BaseModel:
+    """A params file (`extended`) validated against `model`; AuvidError names the file, the key
+    and the fix."""
+    raw = extended(path)
     try:
         return model.model_validate(raw)
     except ValidationError as exc:
@@ -166,8 +185,31 @@ def check_library(library: str, **values: list[str]) -> None:
     (its term groups) or `refine_dofs` (its degrees of freedom)."""
     known = {"terms": LIBRARY_GROUPS[library], "refine_dofs": LIBRARY_DOFS[library]}
     for key, given in values.items():
-        if unknown := [v for v in given if v not in known[key]]:
+        allowed = known[key.split(".")[-1]]  # selection.terms: terms
+        if unknown := [v for v in given if v not in allowed]:
             raise ValueError(
                 f"graybox.{key}: {unknown[0]} is not one of the {library} library's "
-                f"({', '.join(known[key])}); drop it or change graybox.library"
+                f"({', '.join(allowed)}); drop it or change graybox.library"
             )
+
+
+class Table(Section):  # the exhaustive table of the search's grid (benchmarks/hpo)
+    seeds: Annotated[list[Annotated[int, Field(ge=0)]], Field(min_length=1)]
+    workers: Annotated[int, Field(ge=0)]  # local Ray workers; 0: one per core
+    address: str | None  # an existing Ray cluster; RAY_ADDRESS overrides
+
+
+def some(item: type) -> type:
+    """A list of at least one `item`."""
+    return Annotated[list[item], Field(min_length=1)]
+
+
+class WholeRuns(Section):  # a gray-box chosen on whole held-out runs (evaluation/trialfolds.py)
+    terms: some(some(TermGroup))  # candidate term libraries
+    ridge_alpha: some(Annotated[float, Field(ge=0)])  # penalty per sample, standardised terms
+    run_offsets: some(bool)  # true: an intercept per run (a held-out run gets their mean)
+    sum_steps: some(Annotated[int, Field(ge=1)])  # K: each change fitted over K rows
+    folds: Literal["val", "leave_one_out"]  # fitted on ident, scored on val | each ident and
+    # val run left out in turn (the chosen one then fitted on them all)
+    balance: Literal["reversals", "own", "fitted"]  # the yaw balance a replay of the measured
+    # rudder is scored with (evaluation/yawbalance.py)

@@ -3,6 +3,7 @@ and exactly the params it reads, so that editing a module or a param re-runs exa
 that use it; and declares each DVC plot once, titled, on columns the stages write."""
 
 import csv
+import importlib.util
 from collections import Counter
 
 import yaml
@@ -24,13 +25,27 @@ def test_every_stage_depends_on_the_modules_it_imports():
         assert listed <= needed, f"{name}: {sorted(listed - needed)} are not imported"
 
 
-def test_every_vessel_stage_depends_on_the_modules_it_imports():
+def test_a_vessel_runs_the_pipelines_stages_on_its_params_file():
+    main = yaml.safe_load((REPO / "dvc.yaml").read_text())["stages"]
+    spec = importlib.util.spec_from_file_location("vessel_dvc", REPO / "tools/vessel_dvc.py")
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
     for dvc_file in sorted((REPO / "vessels").glob("*/dvc.yaml")):
-        for name, stage in yaml.safe_load(dvc_file.read_text())["stages"].items():
-            script = REPO / "vessels" / f"{name}.py"
-            needed = {f"src/auvid/{m}.py" for m in import_closure(script)}
-            listed = {d for d in stage["deps"] if d.startswith("src/auvid/")}
-            assert f"vessels/{name}.py" in stage["deps"] and listed == needed, dvc_file
+        assert dvc_file.read_text() == tool.vessel_dvc(dvc_file.parent.name, REPO), (
+            f"{dvc_file} is not current: python tools/vessel_dvc.py {dvc_file.parent.name}"
+        )
+        params_file = dvc_file.with_name("params.yaml").relative_to(REPO).as_posix()
+        stages = yaml.safe_load(dvc_file.read_text())["stages"]
+        assert list(stages) == [name for name in main if name != "simulate"], dvc_file
+        for name, stage in stages.items():
+            assert stage["cmd"].startswith(f"python stages/{name}.py "), name
+            assert stage["cmd"].endswith(f"--params {params_file}"), name
+            listed = {d for d in stage["deps"] if d.startswith(("src/", "stages/"))}
+            assert listed == {d for d in main[name]["deps"] if d.startswith(("src/", "stages/"))}
+            # the project's keys the stage reads, and those the vessel's file gives of them
+            files = {f: keys for entry in stage["params"] for f, keys in entry.items()}
+            assert files["params.yaml"] == main[name].get("params", []), name
+            assert set(files.get(params_file, [])) <= set(files["params.yaml"]), name
 
 
 def covers(listed: str, key: str) -> bool:

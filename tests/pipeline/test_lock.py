@@ -88,15 +88,18 @@ def declared_outs(stage: dict) -> list[str]:
     ]
 
 
-def stale_entries(root: Path) -> list[str]:
-    """One line per place where dvc.lock at `root` disagrees with the committed tree."""
-    stages = load_yaml(root / "dvc.yaml")["stages"]
-    locked_stages = load_yaml(root / "dvc.lock").get("stages", {})
+def stale_entries(root: Path, pipeline: str = "dvc.yaml") -> list[str]:
+    """One line per place where the dvc.lock beside `pipeline` (a dvc.yaml under `root`, whose
+    stages run in `root`) disagrees with the committed tree."""
+    stages = load_yaml(root / pipeline)["stages"]
+    lock = Path(pipeline).with_name("dvc.lock").as_posix()
+    locked_stages = load_yaml(root / lock).get("stages", {}) if (root / lock).is_file() else {}
+    target = "" if pipeline == "dvc.yaml" else f"{pipeline}:"
     tracked = tracked_files(root)
     problems: list[str] = []
     for name, stage in stages.items():
-        fix = f"fix: `dvc repro {name}` then commit dvc.lock"
-        where = f"dvc.lock, stage {name}"
+        fix = f"fix: `dvc repro {target}{name}` then commit {lock}"
+        where = f"{lock}, stage {name}"
         if "foreach" in stage or "matrix" in stage or "${" in str(stage.get("cmd", "")):
             problems.append(f"dvc.yaml, stage {name}: templated stages are not checked here")
             continue
@@ -147,6 +150,14 @@ def test_dvc_lock_matches_the_committed_tree():
         pytest.skip("not a git checkout: the committed files are unknown")
     problems = stale_entries(REPO)
     assert not problems, "dvc.lock is stale:\n" + "\n".join(problems)
+
+
+def test_every_vessels_lock_matches_the_committed_tree():
+    if not (REPO / ".git").exists():
+        pytest.skip("not a git checkout: the committed files are unknown")
+    pipelines = sorted(p.relative_to(REPO).as_posix() for p in REPO.glob("vessels/*/dvc.yaml"))
+    problems = [line for pipeline in pipelines for line in stale_entries(REPO, pipeline)]
+    assert pipelines and not problems, "a vessel's dvc.lock is stale:\n" + "\n".join(problems)
 
 
 def dump_yaml(path: Path, data: dict) -> None:

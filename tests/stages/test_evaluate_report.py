@@ -16,7 +16,7 @@ from auvid.errors import AuvidError, run_stage
 from auvid.hpo.hpobench import median_differences
 from auvid.params import load_params
 from auvid.report import reading as rp
-from auvid.report import sections
+from auvid.report import sections, splits
 from auvid.report.figures import STATE_FIGURES
 from auvid.report.reading import reduction
 
@@ -353,11 +353,11 @@ def test_without_the_replay_the_section_says_how_to_make_it():
 )
 def test_the_test_split_is_named_as_prepare_made_it(tmp_path, changes, metrics, kind, words):
     params = load_params(write_params(tmp_path / "params.yaml", **changes))
-    name = rp.split_name(params, metrics, "reports/prepare/metrics.json")
+    name = splits.split_name(params, metrics, "reports/prepare/metrics.json")
     assert name.kind == kind and words in name.title
 
 
 def test_an_unknown_test_split_is_a_clear_error(tmp_path):
     params = load_params(write_params(tmp_path / "params.yaml"))
     with pytest.raises(AuvidError, match=r"reports/prepare/metrics.json: test_split 'future'"):
-        rp.split_name(params, {"test_split": "future"}, "reports/prepare/metrics.json")
+        splits.split_name(params, {"test_split": "future"}, "reports/prepare/metrics.json")

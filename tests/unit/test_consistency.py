@@ -46,7 +46,7 @@ CORPUS = {  # export -> (the log as exported, the channel named, the fix named)
     "degrees": (in_degrees, "disagree", "prepare.angle_unit: deg"),
     "east-north-up": (east_north_up, "disagree", "east-north-up"),
     "z up": (lambda log: log.assign(z=-log["z"]), "'z'", "positive down; negate it"),
-    "knots": (in_knots, "disagree", "convert them to m/s"),
+    "knots": (in_knots, "disagree", "set prepare.speed_unit: kn"),
     "u and v swapped": (lambda log: log.rename(columns={"u": "v", "v": "u"}), "'", "u and v"),
 }
 

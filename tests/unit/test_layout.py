@@ -63,11 +63,7 @@ def test_the_imports_have_no_circle():
 
 
 def test_no_module_or_function_is_too_long():
-    files = [
-        *PACKAGE.rglob("*.py"),
-        *(REPO / "stages").glob("*.py"),
-        *(REPO / "vessels").glob("*.py"),
-    ]
+    files = [*PACKAGE.rglob("*.py"), *(REPO / "stages").glob("*.py")]
     long_modules = [
         f"{f.name}: {n} lines"
         for f in files
@@ -81,3 +77,24 @@ def test_no_module_or_function_is_too_long():
         and node.end_lineno - node.lineno + 1 > MAX_FUNCTION_LINES
     ]
     assert not long_modules and not long_functions, long_modules + long_functions
+
+
+# A vehicle's own code: the reader of its logs' format and its term library; what picks one of
+# them by params (the log reader, the gray-box's libraries) is the only module that imports it.
+OWN_MODULES = {"data/hsva", "models/fossen", "models/mmg"}
+REGISTRIES = {"data/logformat", "models/graybox"}
+VEHICLE_WORDS = ("vessel", "ship", "surface", "kvlcc", "sailfish", "auv", "hsva")
+
+
+def test_a_vehicle_is_configuration_with_only_its_reader_and_term_library_as_code():
+    importers = {
+        name
+        for name, path in modules().items()
+        if OWN_MODULES & set(auvid_imports(path)) and name not in OWN_MODULES
+    }
+    assert importers <= REGISTRIES, (
+        f"{sorted(importers - REGISTRIES)} import a vehicle's own module"
+    )
+    named = [m for m in modules() if m not in OWN_MODULES and any(w in m for w in VEHICLE_WORDS)]
+    assert not named, f"{named}: a module for one vehicle; make it configuration"
+    assert not list((REPO / "vessels").rglob("*.py")), "a vessel is its params and dvc.yaml"

@@ -1,14 +1,16 @@
-"""A vessel's trials: reading them through params, the gray-box's fit, the zigzag marks."""
-
-import typing
+"""A ship's runs: its log read as the HSVA trial, its params, the gray-box's fit, the zigzag
+marks, the yaw balances."""
 
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 from helpers import REPO
 
 from auvid.data.hsva import read_hsva
-from auvid.data.runs import Trial, read_trial, trial_scaler, trial_windows
+from auvid.data.logformat import read_log
+from auvid.data.profiles import declared
+from auvid.data.runs import Trial, trial_scaler, trial_windows
 from auvid.errors import AuvidError
 from auvid.evaluation.trialfolds import fit_graybox
 from auvid.evaluation.yawbalance import balanced_scores, yaw_balance, yaw_shifted
@@ -27,12 +29,12 @@ from auvid.models.hybrid import HybridFamily
 from auvid.models.mmg import GROUPS, MMG
 from auvid.models.network import LSTMConfig
 from auvid.models.training import TrainSettings, train_model
-from auvid.vesselparams import Group, Read, VesselParams, load_vessel_params
+from auvid.params import load_params
+from auvid.schema import LIBRARY_GROUPS
 
 DT = 0.05
 RATES = [0, 1, 5]  # u, v, r among the gray-box's degrees of freedom
 TRIAL = REPO / "data/external/kvlcc2_hsva/HSVA_CPMC_KVLCC2_Z_20_05.dat"
-HSVA = Read(format="hsva", columns={}, units={})
 
 
 def zigzag_trial(seconds: float = 120.0, dt: float = 0.05) -> pd.DataFrame:
@@ -74,7 +76,7 @@ def test_the_graybox_recovers_a_model_inside_its_library_from_noise_free_trials(
         table = zigzag_trial(seconds)
         simulated = replay(truth, Trial("z", "ident", table))
         trials.append(Trial("z", "ident", table.assign(**{c: simulated[c] for c in simulated})))
-    fitted = fit_graybox(trials, groups, 0.0, False, sum_steps)
+    fitted = fit_graybox(trials, "mmg", groups, 0.0, False, sum_steps)
     stored = GrayboxFamily.from_dict(fitted.to_dict(), UNIT)
     assert fitted.sum_steps == stored.sum_steps == [sum_steps] * 6 and stored.library == "mmg"
     # each coefficient times its term's spread: the cubic terms of small v, r are tiny, so their
@@ -117,7 +119,7 @@ def test_a_csv_log_in_other_names_and_units_reads_as_the_hsva_trial(tmp_path):
             "north": trial["x"],
             "east": trial["y"],
             "heading": np.degrees(trial["psi"]),
-            "vn": (cos * trial["u"] - sin * trial["v"]) / 0.514444,
+            "vn": (cos * trial["u"] - sin * trial["v"]) / 0.514444,  # earth-fixed, in knots
             "ve": (sin * trial["u"] + cos * trial["v"]) / 0.514444,
             "yaw_rate": np.degrees(trial["r"]),
             "rudder": np.degrees(trial["delta_r"]),
@@ -127,26 +129,11 @@ def test_a_csv_log_in_other_names_and_units_reads_as_the_hsva_trial(tmp_path):
     logger.to_csv(tmp_path / "log.csv", sep=";", index=False)
     columns = {"time": "t", "north": "x", "east": "y", "heading": "psi", "vn": "x_dot"}
     columns |= {"ve": "y_dot", "yaw_rate": "r", "rudder": "delta_r", "rpm": "n"}
-    units = {"psi": "deg", "x_dot": "kn", "y_dot": "kn", "r": "deg/s", "delta_r": "deg"}
-    read = Read(format="csv", columns=columns, units=units | {"n": "rpm"})
-    got = read_trial(tmp_path / "log.csv", "test", read).table
-    expected = trial.assign(phi=0.0)[list(got.columns)]
+    surface = declared("surface")
+    units = {"angle_unit": "deg", "speed_unit": "kn"}
+    got = read_log(tmp_path / "log.csv", columns, channels=surface, **units)
+    expected = read_log(TRIAL, propeller_unit="rps", channels=surface, log_format="hsva")
     np.testing.assert_allclose(got.to_numpy(), expected.to_numpy(), atol=1e-9)
-
-
-def test_a_csv_log_without_a_channel_names_it_and_the_key(tmp_path):
-    pd.DataFrame({"t": [0.0, 0.1], "x": [0.0, 0.1]}).to_csv(tmp_path / "log.csv", index=False)
-    with pytest.raises(AuvidError, match=r"log.csv: no channel y, psi.*read.columns"):
-        read_trial(tmp_path / "log.csv", "ident", Read(format="csv", columns={}, units={}))
-
-
-def test_a_trial_in_degrees_is_refused_by_its_kinematics(tmp_path):
-    trial = read_hsva(TRIAL)
-    trial.assign(psi=np.degrees(trial["psi"]), r=np.degrees(trial["r"])).to_csv(
-        tmp_path / "log.csv", index=False
-    )
-    with pytest.raises(AuvidError, match="angles look like degrees"):
-        read_trial(tmp_path / "log.csv", "ident", Read(format="csv", columns={}, units={}))
 
 
 @pytest.mark.parametrize(
@@ -155,38 +142,40 @@ def test_a_trial_in_degrees_is_refused_by_its_kinematics(tmp_path):
         ({"runs": "drop test"}, "no run has the role test"),
         ({"runs": "twice"}, "a run is listed twice"),
         ({"runs": "outside"}, "outside data/external/"),
-        ({"lstm": {"max_trainings": 0}}, "lstm.max_trainings"),
+        ({"search": {"max_trainings": 0}}, "search.max_trainings"),
         ({"train": {"epochs": 0}}, "train.epochs"),
-        ({"graybox": {"terms": [["quartic"]]}}, "graybox.terms.0.0"),
+        ({"graybox": {"terms": ["quartic"]}}, "graybox.terms.0"),
+        ({"graybox": {"terms": ["thrust"]}}, "thrust is not one of the mmg library's"),
         ({"colour": "red"}, "colour: unknown key"),
     ],
 )
 def test_an_invalid_vessel_params_file_names_the_key(tmp_path, change, message):
-    import yaml
-
     raw = yaml.safe_load((REPO / "vessels/kvlcc2/params.yaml").read_text())
+    raw["extends"] = str(REPO / "params.yaml")
     ((key, value),) = change.items()
     if key == "runs":
-        runs = raw["runs"]
-        raw["runs"] = {
+        runs = raw["prepare"]["runs"]
+        raw["prepare"]["runs"] = {
             "drop test": [r for r in runs if r["role"] != "test"],
             "twice": [*runs, runs[0]],
             "outside": [*runs[1:], runs[0] | {"path": "/tmp/trial.dat"}],
         }[value]
     elif isinstance(value, dict):
-        raw[key] |= value
+        raw[key] = raw.get(key, {}) | value
     else:
         raw[key] = value
-    (tmp_path / "params.yaml").write_text(yaml.safe_dump(raw))
+    (tmp_path / "ship.yaml").write_text(yaml.safe_dump(raw))
     with pytest.raises(AuvidError, match=message):
-        load_vessel_params(tmp_path / "params.yaml")
+        load_params(tmp_path / "ship.yaml")
 
 
 def test_the_kvlcc2_params_are_valid_and_name_every_role():
-    params = load_vessel_params(REPO / "vessels/kvlcc2/params.yaml")
-    assert isinstance(params, VesselParams)
-    assert {r.role for r in params.runs} == {"ident", "val", "test"}
-    assert set(typing.get_args(Group)) == set(GROUPS)  # every term group can be asked for
+    params = load_params(REPO / "vessels/kvlcc2/params.yaml")
+    assert {r.role for r in params.prepare.runs} == {"ident", "val", "test"}
+    assert params.graybox.library == "mmg" and params.evaluate.zigzag
+    assert set(LIBRARY_GROUPS["mmg"]) == set(GROUPS)  # every term group can be asked for
+    # what it does not give is the project's
+    assert params.search.alpha == load_params(REPO / "params.yaml").search.alpha
 
 
 def test_the_zigzag_rule_read_from_a_trial_reverses_the_rudder_at_the_switching_angle():

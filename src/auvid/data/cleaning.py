@@ -41,8 +41,10 @@ def read_source(path: str | Path, cfg: Prepare, field: bool = True) -> pd.DataFr
     if field:
         options = {"columns": cfg.columns, "angle_unit": cfg.angle_unit}
         options |= {"propeller_unit": cfg.propeller_unit, "channels": declared(cfg.profile)}
+        options |= {"speed_unit": cfg.speed_unit}
         if cfg.format == "hsva":  # its own units: SI, rev/s
             options |= {"angle_unit": "rad", "propeller_unit": "rps", "log_format": "hsva"}
+            options |= {"speed_unit": "m/s"}
     return read_log(path, min_rows=cfg.min_rows, time_unit=cfg.time_unit, dt=cfg.dt, **options)
 
 

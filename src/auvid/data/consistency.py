@@ -100,7 +100,7 @@ CANDIDATES: list[tuple[str, Callable[[pd.DataFrame], pd.DataFrame]]] = [
         lambda table: _scaled(("z",), -1.0)(_swap("x", "y")(table)),
     ),
     (
-        "u, v, w look like knots: convert them to m/s (1 kn = 0.5144 m/s)",
+        "u, v, w look like knots: set prepare.speed_unit: kn",
         _scaled(("u", "v", "w"), KNOT),
     ),
     ("u and v look swapped: map them the other way round in prepare.columns", _swap("u", "v")),

@@ -2,10 +2,12 @@
 
 Columns (SI units): t [s]; x y z [m, NED, z down]; phi theta psi [rad, psi unwrapped];
 u v w [m/s, body]; p q r [rad/s, body]; n [rpm]; delta_r delta_s [rad].
-A field log with other names or units is read through `prepare.columns`, `prepare.angle_unit`
-and `prepare.propeller_unit`; one that records only some channels declares them with
-`prepare.profile` (auvid.data.profiles), and the others are set to 0. A tank trial in the HSVA
-format (`prepare.format: hsva`, auvid.data.hsva) is read into the same columns.
+A field log with other names or units is read through `prepare.columns`, `prepare.angle_unit`,
+`prepare.propeller_unit` and `prepare.speed_unit`; one that records only some channels declares
+them with `prepare.profile` (auvid.data.profiles), and the others are set to 0. A tank trial in
+the HSVA format (`prepare.format: hsva`, auvid.data.hsva) is read into the same columns. A log
+with the earth-fixed velocities x_dot, y_dot (north, east) in place of u, v has them turned into
+the body frame by its heading.
 """
 
 import difflib
@@ -16,7 +18,8 @@ import numpy as np
 import pandas as pd
 import pandera.pandas as pa
 
-from auvid.data.hsva import read_hsva
+from auvid.data.consistency import KNOT
+from auvid.data.hsva import body_velocities, read_hsva
 from auvid.errors import AuvidError
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
 
@@ -72,6 +75,7 @@ def read_log(
     dt: float | None = None,
     channels: tuple[str, ...] = STATE_NAMES + CONTROL_NAMES,
     log_format: str = "csv",
+    speed_unit: str = "m/s",
 ) -> pd.DataFrame:
     """Read a log into the log format (float columns in LOG_COLUMNS order, SI units). The
     delimiter (comma, semicolon, tab or bar) is taken from the header; `t` may be seconds,
@@ -96,6 +100,10 @@ def read_log(
     except pd.errors.ParserError as exc:
         raise AuvidError(f"{path}: not a readable CSV table ({exc})") from None
     raw = raw.rename(columns=lambda c: str(c).strip()).rename(columns=columns or {})
+    if {"x_dot", "y_dot", "psi"} <= set(raw) and not {"u", "v"} & set(raw):  # earth-fixed
+        numbers = raw[["x_dot", "y_dot", "psi"]].apply(pd.to_numeric, errors="coerce")
+        numbers["psi"] *= np.pi / 180 if angle_unit == "deg" else 1.0
+        raw = raw.assign(**body_velocities(numbers)[["u", "v"]])
     _require_columns(path, raw, ("t", *channels))
     raw = raw.assign(**{c: 0.0 for c in LOG_COLUMNS[1:] if c not in channels})
     if len(raw) < min_rows:
@@ -115,6 +123,8 @@ def read_log(
         table[list(ANGLE_COLUMNS)] = np.radians(table[list(ANGLE_COLUMNS)])
     if propeller_unit == "rps":
         table["n"] *= 60.0
+    if speed_unit == "kn":
+        table[["u", "v", "w"]] *= KNOT
     try:
         PLAUSIBLE.validate(table, lazy=True)
     except pa.errors.SchemaErrors as exc:

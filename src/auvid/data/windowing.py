@@ -105,3 +105,15 @@ def split(windows: dict[str, np.ndarray], n_train: int) -> tuple[dict, dict]:
     head = {k: v[:n_train] for k, v in windows.items()}
     tail = {k: v[n_train:] for k, v in windows.items()}
     return head, tail
+
+
+def source_log(prepared_dir: str | Path, split: str) -> Path:
+    """The prepared log a split's windows were cut from: test.csv for `test`; for `val`, val.csv
+    where prepare wrote one (its val runs), else the identification log (its tail); ident.csv
+    for `train`."""
+    folder = Path(prepared_dir)
+    if split == "test":
+        return folder / "test.csv"
+    if split == "val" and (folder / "val.csv").exists():
+        return folder / "val.csv"
+    return folder / "ident.csv"

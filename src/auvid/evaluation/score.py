@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from auvid.data.scaling import MinMaxScaler
-from auvid.data.windowing import TARGET_NAMES, load_windows, state_changes
+from auvid.data.windowing import TARGET_NAMES, load_windows, source_log, state_changes
 from auvid.errors import AuvidError
 from auvid.evaluation.metrics import headline, summarize
 from auvid.evaluation.wholerun import run_path, run_rows, whole_run
@@ -37,16 +37,16 @@ FILES = (
     "whole_run_paths.csv",  # and its path
 )
 N_PATHS = 4  # open-loop test trajectories drawn in the report, from evenly spaced start points
-SPLITS = {"val": "ident.csv", "test": "test.csv"}  # split: the prepared log its windows come from
+SPLITS = ("val", "test")  # the splits scored
 
 
 def load_inputs(windows_dir: str, prepared_dir: str) -> tuple[dict, dict, dict]:
     """The val and test windows, the prepared logs they were cut from, and those logs' truth
     (by split; empty for a field log)."""
-    prepared = Path(prepared_dir)
     windows = {s: load_windows(Path(windows_dir) / f"{s}.npz") for s in SPLITS}
-    tables = {s: pd.read_csv(prepared / name) for s, name in SPLITS.items()}
-    truth = {s: prepared / name.replace(".csv", "_truth.csv") for s, name in SPLITS.items()}
+    logs = {s: source_log(prepared_dir, s) for s in SPLITS}
+    tables = {s: pd.read_csv(path) for s, path in logs.items()}
+    truth = {s: path.with_name(path.stem + "_truth.csv") for s, path in logs.items()}
     truths = {s: pd.read_csv(path) for s, path in truth.items() if path.exists()}
     return windows, tables, truths
 
@@ -69,10 +69,15 @@ def write_scores(
     paths: pd.DataFrame,
     run_rows: list[dict],
     runs: pd.DataFrame,
+    tables: dict[str, pd.DataFrame] | None = None,
 ) -> None:
-    """The outputs (FILES), replacing the old ones together."""
-    with staged_files(*(Path(out_dir) / name for name in FILES)) as staged:
-        files = dict(zip(FILES, staged, strict=True))
+    """The outputs (FILES, and `tables` by file name), replacing the old ones together."""
+    tables = tables or {}
+    names = [*FILES, *tables]
+    with staged_files(*(Path(out_dir) / name for name in names)) as staged:
+        files = dict(zip(names, staged, strict=True))
+        for name, table in tables.items():
+            table.to_csv(files[name], index=False)
         files["metrics.json"].write_text(json.dumps(metrics, indent=2) + "\n")
         files["details.json"].write_text(json.dumps(details, indent=2) + "\n")
         pd.DataFrame(rows).to_csv(files["multistep.csv"], index=False)

@@ -15,6 +15,7 @@ from tqdm import tqdm
 from auvid.data.scaling import MinMaxScaler
 from auvid.errors import AuvidError
 from auvid.evaluation.score import open_loop_errors
+from auvid.evaluation.trialfolds import identify_on_runs
 from auvid.hpo.hpobench import optimizers, replay, summary
 from auvid.hpo.qlearning import AgentSettings, Grid
 from auvid.hpo.trials import DIVERGED_M
@@ -29,6 +30,23 @@ class Identified(NamedTuple):
     best: pd.Series  # its row of `candidates`
     candidates: pd.DataFrame  # every candidate: lags, K per degree of freedom, val score
     fit_seconds: float  # the slowest fit (design and solve)
+
+
+def choose_graybox(
+    params, splits: dict, val_log: pd.DataFrame, scaler: MinMaxScaler, prepared_dir: str
+) -> tuple[GrayboxFamily, dict, pd.DataFrame, float, GrayboxFamily | None, dict]:
+    """The train_graybox stage's gray-box: on the val rollouts' drift over
+    search.space.graybox (`identify`), or with graybox.selection on whole held-out runs
+    (`trialfolds.identify_on_runs`, with the best linear candidate); the kept family, its
+    settings, every candidate's scores, the slowest fit's seconds, the linear model (None) and
+    the grid."""
+    cfg, horizon = params.graybox, max(params.common.horizons)
+    if cfg.selection is not None:
+        chosen = identify_on_runs(prepared_dir, scaler, cfg.library, cfg.selection)
+        return *chosen, cfg.selection.model_dump()
+    grid, options = params.search.space.graybox.model_dump(), GrayboxFamily.options(params)
+    kept = identify(splits, val_log, scaler, params.prepare.dt, horizon, grid, **options)
+    return *kept, None, grid
 
 
 def identify(

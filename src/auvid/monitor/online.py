@@ -96,17 +96,17 @@ def load_model(
     path: str | Path,
     kind: str | None,
     windows_dir: str | Path,
-    ident_path: str | Path,
+    val_log: str | Path,
     drift_s: float,
 ) -> tuple[Model, tuple[np.ndarray, np.ndarray]]:
     """A checkpoint (of the family `kind`; None: any) calibrated on its validation windows
-    (WINDOWS_DIR/val.npz and the prepared identification log), and its original training arrays
-    (WINDOWS_DIR/train.npz)."""
+    (WINDOWS_DIR/val.npz and `val_log`, the prepared log they were cut from), and its original
+    training arrays (WINDOWS_DIR/train.npz)."""
     network, family = load_checkpoint(path, kind)
     if family.name == "graybox":  # the alarm levels were set on its rollouts from the
         family.observer = None  # recorded state (docs/graybox.md, "The start state")
     val, train = (load_windows(Path(windows_dir) / f"{s}.npz") for s in ("val", "train"))
-    model = calibrate(network, family, val, pd.read_csv(ident_path), drift_s)
+    model = calibrate(network, family, val, pd.read_csv(val_log), drift_s)
     return model, family.training_arrays(train, model.time_step)
 
 

@@ -1,17 +1,13 @@
-"""The report's computed sentences and prose: the introduction, the names of the test split,
-the notes under the tables, the improvement sentence computed from a table's printed values, the
-run's settings, the monitor's description and the reading of "Is the search worth it?"."""
+"""The report's computed sentences and prose: the notes under the tables, the improvement
+sentence computed from a table's printed values, the run's settings, the monitor's description
+and the reading of "Is the search worth it?"."""
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import pandas as pd
 
-from auvid.data.profiles import declared
-from auvid.errors import AuvidError
 from auvid.hpo.hpobench import regrets
 from auvid.params import Monitor, Params
-from auvid.physics.vehicle import STATE_NAMES
 from auvid.report.tables import METRICS, fmt, sides
 
 RESIDUALS = {  # hybrid.residual: what the report says the network corrects
@@ -35,52 +31,6 @@ AGENT = "Q-learning, improved (default)"
 RIVALS = {"random search": "random search", "TPE": "TPE (Optuna)"}
 
 
-def intro(params: Params, field: bool) -> str:
-    simulated = "the simulated Sailfish-210 (6-DOF model, sensor noise)"
-    data = f"the field log `{params.prepare.source}`" if field else simulated
-    states = [s for s in declared(params.prepare.profile) if s in STATE_NAMES]
-    scored = "all 12 state changes"
-    if len(states) < len(STATE_NAMES):
-        scored = f"the {len(states)} state changes the log records ({', '.join(states)}; "
-        scored += "prepare.profile: the others are taken as 0 and not scored)"
-    return (
-        f"Reproduction of Tables 4-6 and Figures 7-13 of the paper on {data}. Errors are in the "
-        f"normalised units of Eq. 23-24 (the paper's scale), over {scored}. The "
-        "paper's numbers come from its own vehicle data and noise, so their size is not "
-        "comparable one to one; the trends and ratios are."
-    )
-
-
-@dataclass(frozen=True)
-class SplitName:
-    """How the report names the test split: `title` in Table 5's heading, `short` elsewhere."""
-
-    kind: str  # independent | second_log | tail, as prepare writes it
-    title: str
-    short: str
-
-
-def split_name(params: Params, prepare_metrics: dict, path: str) -> SplitName:
-    """The test split's names, from prepare's `test_split` key (or, in metrics written before
-    prepare wrote it, from params)."""
-    cfg = params.prepare
-    kind = prepare_metrics.get("test_split")
-    if kind is None:
-        simulated, second = cfg.source == "simulated", cfg.test_source is not None
-        kind = "independent" if simulated else "second_log" if second else "tail"
-    if kind == "independent":
-        return SplitName(kind, "independent test trajectory", "test trajectory")
-    if kind == "second_log":
-        return SplitName(kind, f"second log `{cfg.test_source}` (test)", "test log")
-    if kind == "tail":
-        held = f"last {cfg.test_fraction:.0%} of the identification log, held out"
-        return SplitName(kind, held, "held-out tail of the log")
-    raise AuvidError(
-        f"{path}: test_split {kind!r} is none of independent, second_log, tail; "
-        "run prepare again (dvc repro prepare)"
-    )
-
-
 def table4_note(search: dict, best: dict) -> str:
     objective = best.get("objective", "mse")
     by = "" if objective == "mse" else f" by `search.objective: {objective}` (its errors beside)"
@@ -90,15 +40,6 @@ def table4_note(search: dict, best: dict) -> str:
         f"the best configuration{by} found by the end of that episode. The paper ran 100 "
         "episodes."
     )
-
-
-def field_label(source: str) -> str:
-    if Path(source).parts[:2] == ("data", "raw"):
-        return (
-            f"Data: `{source}`, the simulator's faulty field-like log (dropouts, spikes, frozen "
-            "readings, duplicated and out-of-order rows). It is synthetic, not a sea trial."
-        )
-    return f"Data: the field log `{source}`."
 
 
 def reduction(ours: float, other: float) -> float:
@@ -123,14 +64,19 @@ def improvement_sentence(
     )
 
 
+def windows_split(params: Params) -> str:
+    if any(run.role == "val" for run in params.prepare.runs):
+        return "every window of the identification runs trains, the val runs validate"
+    return f"{params.window.n_train} train, the rest of the identification log validate"
+
+
 def settings(
     params: Params, baseline: dict, search: dict, hybrid: dict, details: dict, split: str
 ) -> str:
     train = params.train
     items = [
         f"seed {params.seed}; data: `{params.prepare.source}`, dt {params.prepare.dt} s",
-        f"windows: {params.window.n_train} train, the rest of the identification log validate; "
-        f"longest time step {params.window.length}",
+        f"windows: {windows_split(params)}; longest time step {params.window.length}",
         f"training: {train.epochs} epochs, Adam lr {train.learning_rate}, "
         f"patience {train.patience}",
         f"unoptimised network {details['unoptimized']['configuration']}: "

@@ -11,7 +11,7 @@ import yaml
 from auvid.data.profiles import declared
 from auvid.errors import AuvidError
 from auvid.hpo.hpobench import median_differences, regrets
-from auvid.params import Monitor, Params
+from auvid.params import Monitor, Params, Prepare
 from auvid.report import wholerun
 from auvid.report.figures import figure_links
 from auvid.report.operating import section as operating_section
@@ -21,12 +21,9 @@ from auvid.report.reading import (
     HPO_KEYS,
     RIVALS,
     SearchRun,
-    SplitName,
     change,
     differences_note,
-    field_label,
     improvement_sentence,
-    intro,
     monitor_intro,
     rank_lines,
     search_reading,
@@ -34,6 +31,7 @@ from auvid.report.reading import (
     settings,
     table4_note,
 )
+from auvid.report.splits import SplitName, field_label, intro
 from auvid.report.tables import (
     METRICS,
     PAPER_TABLE5,
@@ -67,7 +65,7 @@ def document(
     hybrid: dict,
     graybox: dict,
     coefficients: pd.DataFrame,
-    graybox_replay: pd.DataFrame,
+    graybox_replay: pd.DataFrame | None,
     monitor: dict,
     operating: dict | None,
     hpo: dict[str, pd.DataFrame] | None,
@@ -82,7 +80,7 @@ def document(
     lines += [table4(stages), "", table4_note(search, best), ""]
     lines += table5_sections(details, split, baseline.get("noise_floor_mse"))
     if field:
-        lines += table6_section(details, params.prepare.source)
+        lines += table6_section(details, params.prepare)
     lines += accuracy_sections(details, multistep, split.short)
     lines += wholerun.section(runs, details, split.short)
     lines += graybox_section(graybox, coefficients, graybox_replay, params.prepare.profile)
@@ -151,7 +149,10 @@ def observer_note(gains: list[float]) -> str:
 
 
 def graybox_section(
-    graybox: dict, coefficients: pd.DataFrame, replayed: pd.DataFrame, profile: str | list[str]
+    graybox: dict,
+    coefficients: pd.DataFrame,
+    replayed: pd.DataFrame | None,
+    profile: str | list[str],
 ) -> list[str]:
     """The identified gray-box model: its actuator lags, its K, every coefficient (of the degrees
     of freedom the log records, `profile`), and beside the simulator's own values where a term
@@ -160,14 +161,20 @@ def graybox_section(
     recorded = declared(profile)
     dofs = zip(("u", "v", "w", "p", "q", "r"), graybox["sum_steps"], strict=True)
     sums = ", ".join(f"{d} {k}" for d, k in dofs if d in recorded)
+    kept = (
+        f"for {graybox['candidates']} candidates of actuator lags and steps summed over; kept on "
+        f"the validation rollouts: propeller {graybox['propeller_lag_s']:g} s, fins "
+        f"{graybox['fin_lag_s']:g} s"
+        if replayed is not None
+        else f"chosen among {graybox['candidates']} candidates of terms, penalty, intercepts "
+        'and K on whole held-out runs ("Whole runs as zigzags")'
+    )
     lines = ["## The gray-box model's coefficients", ""]
     lines += [
         f"{graybox['terms']} terms of the equations of motion (docs/graybox.md), fitted by "
         f"{fit_method(graybox.get('instruments', 0))} ({graybox['fit_seconds']:.2f} s a fit), "
         "each step "
-        f"{graybox.get('integration', 'euler')}, for {graybox['candidates']} "
-        "candidates of actuator lags and steps summed over; kept on the validation rollouts: "
-        f"propeller {graybox['propeller_lag_s']:g} s, fins {graybox['fin_lag_s']:g} s, "
+        f"{graybox.get('integration', 'euler')}, {kept}, "
         f"K = {sums}.{refined_note(graybox.get('refine_epochs', 0))}"
         f"{observer_note(graybox.get('observer_gains', [1.0, 1.0]))} Each value is the change "
         "of the degree of freedom over one step per unit of the term (SI units, n in rev/s), "
@@ -184,6 +191,8 @@ def graybox_section(
             implied_table(coefficients),
             "",
         ]
+    if replayed is None:  # chosen on whole runs: the section "Whole runs as zigzags"
+        return lines
     lines += ["### Optimizers replayed on the gray-box's candidates", ""]
     lines += [
         "Every configuration of `search.space.graybox` is fitted and scored in this run "
@@ -199,13 +208,13 @@ def graybox_section(
     return lines
 
 
-def table6_section(details: dict, source: str) -> list[str]:
+def table6_section(details: dict, cfg: Prepare) -> list[str]:
     """Table 6, for a field log: the proposed method and DR on validation, beside the paper's."""
     val = method_values({m: details[m] for m in ("optimized", "dr", "hybrid")}, "val")
     titles = ["Proposed method", "DR", details["hybrid"]["title"]]  # the paper's names
     values = dict(zip(titles, val.values(), strict=True))
     lines = ["## Table 6. Error comparison on the field log (validation)", ""]
-    lines += [field_label(source), ""]
+    lines += [field_label(cfg), ""]
     lines += [method_table(values, PAPER_TABLE6), "", PAPER_TABLE6_NOTE, ""]
     return lines + [improvement_sentence(values, "Proposed method", ["DR"]), ""]
 

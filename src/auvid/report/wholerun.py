@@ -37,11 +37,13 @@ def section(runs: pd.DataFrame, details: dict, split: str) -> list[str]:
     """The section's lines: what was simulated, a table per target, the figure."""
     seconds = runs["seconds"].iloc[0]
     lines = [f"## Whole-run simulation ({split})", ""]
+    what = f"the longest of the {split}" if split.endswith("runs") else f"the {split}"
+    limit = "; `limit` is the simulator's own model from the same recorded state"
     lines += [
-        f"Each method simulates the {split} open-loop over {seconds:.0f} s, from the end of its "
+        f"Each method simulates {what} open-loop over {seconds:.0f} s, from the end of its "
         "first window to its end, with the recorded commands and its own states fed back "
-        '(docs/definitions.md, "Whole-run error"); `limit` is the simulator\'s own model from '
-        "the same recorded state. Errors over the whole run:",
+        '(docs/definitions.md, "Whole-run error")'
+        f"{limit if 'limit' in set(runs['method']) else ''}. Errors over the whole run:",
         "",
     ]
     for target in dict.fromkeys(runs["target"]):

@@ -1,0 +1,204 @@
+"""The report's whole-run zigzag section (evaluate.zigzag): the whole-run scores of every method
+per run and rudder case, the zigzag figures of merit measured beside predicted, the gray-box's
+candidates scored on whole held-out runs (graybox.selection), and a figure per run (heading
+against time, and the track) with the measured trace and every method's simulation."""
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from auvid.evaluation.yawbalance import CASES as BALANCED
+from auvid.report.figures import save_figure
+from auvid.report.tables import markdown
+from auvid.schema import Shown
+
+MEASURED = Shown(title="measured", style=["k", "-"])  # the trace every simulation is drawn against
+
+
+CASES = {  # a rudder case of the scores -> what its table shows
+    "measured": "The measured rudder replayed, with the mean yaw balance of the runs the model "
+    "was fitted on. Overshoots are measured / predicted.",
+    "zigzag rule": "The zigzag rule's rudder. Overshoots are measured / predicted.",
+    BALANCED["reversals"]: "The measured rudder replayed, each model's yaw acceleration shifted "
+    "by the constant that puts its heading at the switching angle at each of the rudder's "
+    "reversals (the run's yaw balance, from its rudder log and the zigzag rule's switching "
+    "angle: a prediction). Overshoots are measured / predicted.",
+    BALANCED["own"]: "The measured rudder replayed, each model's yaw acceleration shifted by the "
+    "constant that fits the run's own heading best (a diagnostic: found on the heading it is "
+    "scored on, it shows what the dynamics are worth apart from the run's yaw balance, which "
+    "no other run tells). Overshoots are measured / predicted.",
+}
+PANELS = {  # the rudder cases a run's figure draws -> their titles
+    "measured": "measured rudder, mean balance",
+    BALANCED["reversals"]: "measured rudder, balance from the reversals",
+    "zigzag rule": "zigzag rule",
+}
+BALANCES = {  # graybox.balance -> the replay the selection scores
+    "reversals": "each run's yaw balance from its rudder's reversals",
+    "own": "each run's own yaw balance",
+    "fitted": "the mean intercept of the runs the candidate was fitted on",
+}
+
+
+def run_figure(path: Path, name: str, paths: pd.DataFrame, methods: dict[str, Shown]) -> None:
+    """Heading (deg) against time under each of `PANELS`, and the track (x against y) under the
+    measured rudder, of one run: its rows of zigzag_paths.csv (method `measured`: the record),
+    drawn as `methods` say."""
+    traces = {
+        rudder: {method: rows for method, rows in part.groupby("method", sort=False)}
+        for rudder, part in paths.groupby("rudder", sort=False)
+    }
+    measured = traces["measured"].pop("measured")
+
+    def draw(fig):
+        *panels, track = (
+            fig.add_subplot(1, len(PANELS) + 1, i + 1) for i in range(len(PANELS) + 1)
+        )
+        for axes, (rudder, title) in zip(panels, PANELS.items(), strict=True):
+            for method, trace in ({"measured": measured} | traces[rudder]).items():
+                shown = MEASURED if method == "measured" else methods[method]
+                colour, line = shown.style
+                style = {"color": colour, "linestyle": line, "label": shown.title, "linewidth": 1.1}
+                axes.plot(trace["t"], np.degrees(trace["psi"]), **style)
+                if rudder == "measured":
+                    track.plot(trace["y"], trace["x"], **style)
+            axes.set(xlabel="t (s)", ylabel="heading (deg)", title=title)
+            axes.set_ylim(*widened(np.degrees(measured["psi"])))
+        track.set(xlabel="y (m)", ylabel="x (m)", title="track (measured rudder)")
+        track.set(xlim=widened(measured["y"]), ylim=widened(measured["x"]))
+        track.set_aspect("equal", adjustable="datalim")
+        panels[0].legend(fontsize=7)
+        fig.suptitle(name)
+
+    save_figure(path, draw, size=(17.0, 4.2))
+
+
+def widened(measured: pd.Series) -> tuple[float, float]:
+    """A measured trace's range, three times as wide: a simulation that drifts away leaves the
+    axes readable."""
+    low, high = measured.min(), measured.max()
+    middle, half = (low + high) / 2, (high - low) / 2
+    return middle - 3 * half, middle + 3 * half
+
+
+def scores_table(scores: pd.DataFrame, methods: dict[str, Shown], prefix: str) -> str:
+    """One row per run (its name without `prefix`) and method: RMSEs and the overshoots,
+    measured / predicted."""
+    rows = []
+    for _, row in scores.iterrows():
+        rows.append(
+            {
+                "run": row["run"].removeprefix(prefix),
+                "method": methods[row["method"]].title,
+                "heading RMSE (deg)": f"{row['heading_rmse_deg']:.2f}",
+                "yaw rate RMSE (deg/s)": f"{row['yaw_rate_rmse_deg_s']:.3f}",
+                "track RMSE (m)": f"{row['track_rmse_m']:.2f}",
+                "1st overshoot (deg)": marks(row, 1),
+                "2nd overshoot (deg)": marks(row, 2),
+            }
+        )
+    return markdown(pd.DataFrame(rows))
+
+
+def common_prefix(names: list[str]) -> str:
+    """What every run's name starts with, up to its last underscore (HSVA_CPMC_KVLCC2_)."""
+    prefix = os.path.commonprefix(names)
+    return prefix[: prefix.rfind("_") + 1]
+
+
+def selection_table(selection: pd.DataFrame, balance: str) -> str:
+    """Every gray-box candidate with its mean scores on the runs it was not fitted on: the
+    measured rudder replayed with the mean intercept and, unless `balance` is `fitted`, with
+    each run's yaw balance of that kind, and the zigzag rule."""
+    balanced = f"heading_rmse_deg_{balance}_balance"
+    rmse = {"heading RMSE (deg), measured rudder": selection["heading_rmse_deg"]}
+    if balance != "fitted":
+        rmse[BALANCED[balance].removeprefix("measured, ")] = selection[balanced]
+    rmse["zigzag rule"] = selection["heading_rmse_deg_zigzag_rule"]
+    return markdown(
+        pd.DataFrame(
+            {
+                "terms": selection["terms"],
+                "ridge penalty": selection["ridge_alpha"].map("{:g}".format),
+                "intercept per run": selection["run_offsets"].map({True: "yes", False: "no"}),
+                "K": selection["sum_steps"],
+            }
+            | {name: column.map("{:.2f}".format) for name, column in rmse.items()}
+            | {
+                "score (deg)": selection["score"].map("{:.2f}".format),
+                "track RMSE (m)": selection["track_rmse_m"].map("{:.2f}".format),
+                "fit (s)": selection["fit_seconds"].map("{:.3f}".format),
+                "chosen as": selection["chosen"].fillna(""),
+            }
+        )
+    )
+
+
+def marks(row: pd.Series, i: int) -> str:
+    measured, predicted = row[f"measured_overshoot_{i}_deg"], row[f"predicted_overshoot_{i}_deg"]
+    return f"{measured:.2f} / {predicted:.2f}"
+
+
+def shown(details: dict[str, dict]) -> dict[str, Shown]:
+    """How the report shows each method of evaluate's and compare's details.json."""
+    return {n: Shown(title=d["title"], style=d["style"]) for n, d in details.items()}
+
+
+def run_figures(folder: Path, paths: pd.DataFrame, details: dict[str, dict]) -> None:
+    """`run_figure` of every run of zigzag_paths.csv, as zigzag_<run>.png in `folder`."""
+    for name, rows in paths.groupby("run", sort=False):
+        run_figure(folder / f"zigzag_{name}.png", name, rows, shown(details))
+
+
+def section(
+    params, scores: pd.DataFrame, candidates: pd.DataFrame, details: dict[str, dict]
+) -> list[str]:
+    """The section's lines: `scores` (zigzag.csv), the gray-box's `candidates` (with
+    graybox.selection), each method's title and configuration from `details`."""
+    methods = shown(details)
+    configurations = {n: d["configuration"] for n, d in details.items()}
+    runs = {role: [Path(r.path).stem for r in params.prepare.runs if r.role == role] for role in
+            ("ident", "val", "test")}  # fmt: skip
+    prefix = common_prefix([name for names in runs.values() for name in names])
+    means = scores.groupby(["rudder", "method"])["heading_rmse_deg"].mean()
+    best = {rudder: methods[means[rudder].idxmin()].title for rudder in PANELS}
+    selection = params.graybox.selection
+    lines = [
+        "## Whole runs as zigzags",
+        "",
+        f"Identified on {', '.join(runs['ident'])}, the networks' epochs chosen on "
+        f"{', '.join(runs['val'])}; reported on {', '.join(runs['test'])}. Each test run is "
+        "simulated open-loop over its whole length from its first state with the measured "
+        "propeller: with the measured rudder replayed, with the mean yaw balance of the runs "
+        "the model was fitted on and with the run's own from its rudder's reversals, under "
+        "the zigzag rule the run followed (the rudder reversed when the simulated heading "
+        "reaches the switching angle, as SIMMAN simulates a zigzag) and, as a diagnostic, with "
+        "the measured rudder and the yaw balance fitted on the run's heading "
+        "(evaluation/trialruns.py).",
+        "",
+        "Lowest mean heading RMSE on the test runs: "
+        + "; ".join(f"{PANELS[rudder]}, **{title}**" for rudder, title in best.items())
+        + ". "
+        + " ".join(f"{methods[n].title}: {label}." for n, label in configurations.items()),
+        "",
+    ]
+    for rudder, name in (PANELS | {BALANCED["own"]: "measured rudder, own balance"}).items():
+        table = scores_table(scores[scores["rudder"] == rudder], methods, prefix)
+        lines += [f"### Test runs, {name}", "", CASES[rudder], "", table, ""]
+    if selection is not None:
+        lines += [
+            "### The gray-box's candidates, scored on runs they were not fitted on",
+            "",
+            "Mean heading RMSE (deg) over the runs each was scored on "
+            + ("(the val runs)" if selection.folds == "val" else "(each ident and val run left "
+               "out in turn, the chosen one then fitted on them all)")
+            + ". The score, the lowest kept, is the mean of the zigzag rule's and the measured "
+            "rudder's, this one with " + BALANCES[selection.balance] + ".",
+            "",
+            selection_table(candidates, selection.balance),
+            "",
+        ]  # fmt: skip
+    figures = [f"![{n}](figures/zigzag_{n}.png)" for n in dict.fromkeys(scores["run"])]
+    return lines + figures + [""]
