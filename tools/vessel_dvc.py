@@ -20,11 +20,14 @@ MOVED = ("data/prepared", "data/windows", "models", "reports")  # a vessel's own
 REPORT = {"cache": False, "persist": True}
 EXTRA_OUTS = {  # written only where the vessel's params ask for them
     "train_graybox": [{"models/linear.pt": {"persist": True}}],  # graybox.selection
-    "evaluate": [  # evaluate.zigzag; the paths (15 MB for the KVLCC2 runs) in DVC's cache only
+    "evaluate": [  # evaluate.zigzag
         {"reports/evaluate/zigzag.csv": REPORT},
         {"reports/evaluate/zigzag_paths.csv": {"persist": True}},
     ],
 }
+# Outputs kept in DVC's cache, not in git, for a vessel: its runs are longer than the simulated
+# test trajectory (the KVLCC2 runs' one-step series is 8 MB, their zigzag paths 15 MB).
+IN_CACHE = {"reports/evaluate/series.csv": {"persist": True}}
 
 
 def moved(path: str, name: str) -> str:
@@ -57,6 +60,7 @@ def outputs(kind: str, entries: list, name: str) -> list[str]:
     lines = [f"    {kind}:"]
     for entry in entries:
         ((path, options),) = entry.items() if isinstance(entry, dict) else [(entry, {})]
+        options = IN_CACHE.get(path, options)
         lines.append(f"      - {moved(path, name)}:")
         lines += [f"          {k}: {str(v).lower()}" for k, v in (options or {}).items()]
     return lines

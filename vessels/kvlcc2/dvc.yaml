@@ -438,7 +438,6 @@ stages:
           cache: false
           persist: true
       - reports/kvlcc2/evaluate/series.csv:
-          cache: false
           persist: true
       - reports/kvlcc2/evaluate/trajectories.csv:
           cache: false
