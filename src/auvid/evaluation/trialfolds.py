@@ -9,36 +9,12 @@ from itertools import product
 import numpy as np
 import pandas as pd
 
-from auvid.data.runs import Trial, prepared_runs, trial_scaler, trial_windows
+from auvid.data.runs import Trial, prepared_runs, trial_windows
 from auvid.data.scaling import MinMaxScaler
 from auvid.evaluation.yawbalance import balanced_scores
-from auvid.evaluation.zigzag import UNIT, Trained, simulate_both
-from auvid.models.families import family_class
+from auvid.evaluation.zigzag import UNIT, simulate_both
 from auvid.models.graybox import GrayboxFamily
-from auvid.models.network import LSTMConfig
-from auvid.models.training import TrainSettings, train_model
-from auvid.params import Train
 from auvid.schema import WholeRuns
-
-
-def train_network(
-    kind: str,
-    ident: list[Trial],
-    val: list[Trial],
-    config: LSTMConfig,
-    train: Train,
-    seed: int,
-    graybox: GrayboxFamily | None = None,
-) -> Trained:
-    """A network family (`lstm`, or `hybrid` on `graybox`) trained with `train` from `seed` on
-    the windows of the `ident` trials (normalised by their scaler), its epoch chosen on the
-    `val` trials': the network and its family."""
-    scaler = trial_scaler(ident)
-    windows = [trial_windows(trials, scaler, config.time_step) for trials in (ident, val)]
-    options = {} if graybox is None else {"graybox": graybox}
-    family = family_class(kind).fit(windows[0], scaler, ident[0].dt, config.time_step, **options)
-    settings = TrainSettings(**train.model_dump(), seed=seed)
-    return train_model(family, config, *windows, settings).model, family
 
 
 def fit_graybox(

@@ -10,12 +10,8 @@ import numpy as np
 import pandas as pd
 
 from auvid.evaluation.yawbalance import CASES as BALANCED
-from auvid.report.figures import save_figure
+from auvid.report.figures import method_styles, save_figure
 from auvid.report.tables import markdown
-from auvid.schema import Shown
-
-MEASURED = Shown(title="measured", style=["k", "-"])  # the trace every simulation is drawn against
-
 
 CASES = {  # a rudder case of the scores -> what its table shows
     "measured": "The measured rudder replayed, with the mean yaw balance of the runs the model "
@@ -42,10 +38,11 @@ BALANCES = {  # graybox.balance -> the replay the selection scores
 }
 
 
-def run_figure(path: Path, name: str, paths: pd.DataFrame, methods: dict[str, Shown]) -> None:
+def run_figure(path: Path, name: str, paths: pd.DataFrame, details: dict[str, dict]) -> None:
     """Heading (deg) against time under each of `PANELS`, and the track (x against y) under the
     measured rudder, of one run: its rows of zigzag_paths.csv (method `measured`: the record),
-    drawn as `methods` say."""
+    drawn with each method's title and style (details.json; the record as `recorded`)."""
+    styles = method_styles(details)
     traces = {
         rudder: {method: rows for method, rows in part.groupby("method", sort=False)}
         for rudder, part in paths.groupby("rudder", sort=False)
@@ -58,9 +55,10 @@ def run_figure(path: Path, name: str, paths: pd.DataFrame, methods: dict[str, Sh
         )
         for axes, (rudder, title) in zip(panels, PANELS.items(), strict=True):
             for method, trace in ({"measured": measured} | traces[rudder]).items():
-                shown = MEASURED if method == "measured" else methods[method]
-                colour, line = shown.style
-                style = {"color": colour, "linestyle": line, "label": shown.title, "linewidth": 1.1}
+                measured_trace = method == "measured"
+                colour, line = styles["recorded" if measured_trace else method]
+                label = "measured" if measured_trace else details[method]["title"]
+                style = {"color": colour, "linestyle": line, "label": label, "linewidth": 1.1}
                 axes.plot(trace["t"], np.degrees(trace["psi"]), **style)
                 if rudder == "measured":
                     track.plot(trace["y"], trace["x"], **style)
@@ -83,7 +81,7 @@ def widened(measured: pd.Series) -> tuple[float, float]:
     return middle - 3 * half, middle + 3 * half
 
 
-def scores_table(scores: pd.DataFrame, methods: dict[str, Shown], prefix: str) -> str:
+def scores_table(scores: pd.DataFrame, details: dict[str, dict], prefix: str) -> str:
     """One row per run (its name without `prefix`) and method: RMSEs and the overshoots,
     measured / predicted."""
     rows = []
@@ -91,7 +89,7 @@ def scores_table(scores: pd.DataFrame, methods: dict[str, Shown], prefix: str) -
         rows.append(
             {
                 "run": row["run"].removeprefix(prefix),
-                "method": methods[row["method"]].title,
+                "method": details[row["method"]]["title"],
                 "heading RMSE (deg)": f"{row['heading_rmse_deg']:.2f}",
                 "yaw rate RMSE (deg/s)": f"{row['yaw_rate_rmse_deg_s']:.3f}",
                 "track RMSE (m)": f"{row['track_rmse_m']:.2f}",
@@ -141,15 +139,10 @@ def marks(row: pd.Series, i: int) -> str:
     return f"{measured:.2f} / {predicted:.2f}"
 
 
-def shown(details: dict[str, dict]) -> dict[str, Shown]:
-    """How the report shows each method of evaluate's and compare's details.json."""
-    return {n: Shown(title=d["title"], style=d["style"]) for n, d in details.items()}
-
-
 def run_figures(folder: Path, paths: pd.DataFrame, details: dict[str, dict]) -> None:
     """`run_figure` of every run of zigzag_paths.csv, as zigzag_<run>.png in `folder`."""
     for name, rows in paths.groupby("run", sort=False):
-        run_figure(folder / f"zigzag_{name}.png", name, rows, shown(details))
+        run_figure(folder / f"zigzag_{name}.png", name, rows, details)
 
 
 def section(
@@ -157,13 +150,12 @@ def section(
 ) -> list[str]:
     """The section's lines: `scores` (zigzag.csv), the gray-box's `candidates` (with
     graybox.selection), each method's title and configuration from `details`."""
-    methods = shown(details)
     configurations = {n: d["configuration"] for n, d in details.items()}
     runs = {role: [Path(r.path).stem for r in params.prepare.runs if r.role == role] for role in
             ("ident", "val", "test")}  # fmt: skip
     prefix = common_prefix([name for names in runs.values() for name in names])
     means = scores.groupby(["rudder", "method"])["heading_rmse_deg"].mean()
-    best = {rudder: methods[means[rudder].idxmin()].title for rudder in PANELS}
+    best = {rudder: details[means[rudder].idxmin()]["title"] for rudder in PANELS}
     selection = params.graybox.selection
     lines = [
         "## Whole runs as zigzags",
@@ -181,11 +173,11 @@ def section(
         "Lowest mean heading RMSE on the test runs: "
         + "; ".join(f"{PANELS[rudder]}, **{title}**" for rudder, title in best.items())
         + ". "
-        + " ".join(f"{methods[n].title}: {label}." for n, label in configurations.items()),
+        + " ".join(f"{details[n]['title']}: {label}." for n, label in configurations.items()),
         "",
     ]
     for rudder, name in (PANELS | {BALANCED["own"]: "measured rudder, own balance"}).items():
-        table = scores_table(scores[scores["rudder"] == rudder], methods, prefix)
+        table = scores_table(scores[scores["rudder"] == rudder], details, prefix)
         lines += [f"### Test runs, {name}", "", CASES[rudder], "", table, ""]
     if selection is not None:
         lines += [
