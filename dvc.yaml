@@ -5,6 +5,7 @@ stages:
     cmd: python stages/simulate.py data/raw
     deps:
       - stages/simulate.py
+      - src/auvid/data/coarse.py
       - src/auvid/data/consistency.py
       - src/auvid/data/hsva.py
       - src/auvid/data/logformat.py
@@ -30,6 +31,7 @@ stages:
       - data/raw
       - data/external
       - src/auvid/data/cleaning.py
+      - src/auvid/data/coarse.py
       - src/auvid/data/consistency.py
       - src/auvid/data/hsva.py
       - src/auvid/data/logformat.py
@@ -37,6 +39,7 @@ stages:
       - src/auvid/errors.py
       - src/auvid/outputs.py
       - src/auvid/params.py
+      - src/auvid/physics/froude.py
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
       - src/auvid/schema.py
@@ -364,6 +367,7 @@ stages:
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
       - src/auvid/evaluation/limit.py
+      - src/auvid/evaluation/manoeuvres.py
       - src/auvid/evaluation/methods.py
       - src/auvid/evaluation/metrics.py
       - src/auvid/evaluation/score.py
@@ -391,6 +395,7 @@ stages:
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/physics/batch.py
+      - src/auvid/physics/froude.py
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/planar.py
       - src/auvid/physics/simulation.py
@@ -494,6 +499,7 @@ stages:
       - models/best.pt
       - models/graybox.pt
       - src/auvid/data/cleaning.py
+      - src/auvid/data/coarse.py
       - src/auvid/data/consistency.py
       - src/auvid/data/hsva.py
       - src/auvid/data/logformat.py
@@ -628,6 +634,7 @@ stages:
       - src/auvid/physics/planar.py
       - src/auvid/physics/vehicle.py
       - src/auvid/report/figures.py
+      - src/auvid/report/manoeuvres.py
       - src/auvid/report/operating.py
       - src/auvid/report/reading.py
       - src/auvid/report/sections.py

@@ -186,6 +186,8 @@ evaluate:                  # what the evaluate stage scores and the report shows
                        style: [tab:brown, "--"]}
   zigzag: false            # true: every test run (prepare.runs) also simulated whole as the
                            # zigzag it was, under the measured rudder and the zigzag rule
+  manoeuvres: null         # the standard manoeuvres from every model, from the approach of
+                           # the runs (prepare.runs; vessels/kvlcc2/params.yaml)
 
 monitor:                   # online check and re-identification (README "Monitoring")
   source: simulated        # simulated: data/raw/changed_recorded.csv | a log under data/external/

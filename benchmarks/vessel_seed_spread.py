@@ -9,9 +9,9 @@ LSTM, train_baseline.config the search's configuration, models/NAME/best.pt) dri
 stages/train_hybrid.py (on models/NAME/graybox.pt) and stages/train_baseline.py over
 data/NAME/windows, in a temporary folder with its own MLflow store. Every test run of
 data/NAME/prepared is simulated whole, with the measured rudder and under the zigzag rule
-(`zigzag.simulate_both`). Writes OUT (a row per family, seed, run and rudder: heading and track
-RMSE, the first two overshoots) and prints the mean and range per family. Seed 2022 is the
-pipeline's own: it gives its models to the last digit.
+(`zigzag.simulate_both`: predictions, the rule at the nominal check angle). Writes OUT (a row per
+family, seed, run and rudder: heading and track RMSE, the first two overshoots) and prints the
+mean and range per family. Seed 2022 is the pipeline's own: it gives its models to the last digit.
 """
 
 import argparse
@@ -25,7 +25,7 @@ import pandas as pd
 import yaml
 
 from auvid.data.runs import prepared_runs
-from auvid.evaluation.zigzag import simulate_both
+from auvid.evaluation.zigzag import Helm, simulate_both
 from auvid.models.checkpoint import load_checkpoint
 
 COLUMNS = ["heading_rmse_deg", "track_rmse_m", "predicted_overshoot_1_deg"]
@@ -58,13 +58,14 @@ def main() -> None:
     parser.add_argument("--out", default="benchmarks/vessel_seed_spread.csv")
     args = parser.parse_args()
     runs = prepared_runs(f"data/{args.name}/prepared", ("test",))
+    helm = Helm.of(prepared_runs(f"data/{args.name}/prepared", ("ident", "val")))
     rows = []
     with tempfile.TemporaryDirectory() as folder:
         for seed in args.seeds:
             for family in ("hybrid", "lstm"):
                 model = load_checkpoint(trained(args.name, family, seed, Path(folder)))
                 for run in runs:
-                    for rudder, (_, scores) in simulate_both(model, run).items():
+                    for rudder, (_, scores) in simulate_both(model, run, helm).items():
                         rows.append({"family": family, "seed": seed, "run": run.name})
                         rows[-1] |= {"rudder": rudder} | {c: scores[c] for c in COLUMNS}
     table = pd.DataFrame(rows)

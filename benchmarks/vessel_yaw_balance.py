@@ -1,8 +1,10 @@
 """How much of the gray-box's whole-trial heading error under the measured rudder is the trial's own
-yaw balance: each trial simulated with the intercept it gets (the mean of the trials it was fitted
-on), with the one constant yaw intercept that fits its own measured heading best (an oracle: found
-on the heading it is scored on, so a diagnostic, not a method), and with the one found from its
-rudder's reversals (`yaw_balance(..., "reversals")`, a prediction).
+yaw balance, and which balance a prediction should take: each trial predicted with the intercept
+it gets (`mean`: the mean of the trials it was fitted on) and with the one fitted on its approach
+(`approach`, `yaw_balance(..., "approach")` on what a prediction knows), both predictions; and
+simulated with the constant yaw intercept that fits its own measured heading best (`oracle`) and
+with the one found from its rudder's reversals (`reversals`), both calibrated on the scored
+heading, so diagnostics, not methods. The rule is the nominal one (`zigzag.nominal_rule`).
 
     python benchmarks/vessel_yaw_balance.py [--name kvlcc2]
         [--out benchmarks/vessel_yaw_balance.csv]
@@ -23,16 +25,16 @@ import pandas as pd
 from auvid.data.runs import Trial, prepared_runs
 from auvid.evaluation.trialfolds import chosen_candidate, fit_graybox, folds
 from auvid.evaluation.yawbalance import yaw_balance, yaw_shifted
-from auvid.evaluation.zigzag import Trained, simulate_both
+from auvid.evaluation.zigzag import Helm, Trained, given, simulate_both
 from auvid.params import load_params
 
 MARKS = ["measured_overshoot_1_deg", "measured_overshoot_2_deg"]
 PREDICTED = ["heading_rmse_deg", "predicted_overshoot_1_deg", "predicted_overshoot_2_deg"]
 
 
-def scored(model: Trained, trial: Trial, shift: float, case: str) -> dict:
+def scored(model: Trained, trial: Trial, helm: Helm, shift: float, case: str) -> dict:
     row = {"run": trial.name, "role": trial.role, "case": case, "shift": shift}
-    for rudder, (_, scores) in simulate_both(yaw_shifted(model, shift), trial).items():
+    for rudder, (_, scores) in simulate_both(yaw_shifted(model, shift), trial, helm).items():
         row |= {f"{key}_{rudder}": scores[key] for key in PREDICTED}
     return row | {key: scores[key] for key in MARKS}
 
@@ -50,20 +52,20 @@ def main() -> None:
     pool = [t for t in trials if t.role in ("ident", "val")]
     rows = []
     for fitted_on, scored_on in folds(trials, "leave_one_out") + [(pool, test)]:
-        model = None, fit_graybox(fitted_on, library, *settings)
+        model, helm = (None, fit_graybox(fitted_on, library, *settings)), Helm.of(fitted_on)
         for trial in scored_on:
-            shift = yaw_balance(model, trial, "own")
-            reversal = yaw_balance(model, trial, "reversals")
-            rows += [scored(model, trial, 0.0, "mean"), scored(model, trial, shift, "oracle")]
-            rows += [scored(model, trial, reversal, "reversals")]
-            print(
-                f"{trial.name}: shift {shift:.2e} (oracle), {reversal:.2e} (reversals)", flush=True
-            )
+            shifts = {"mean": 0.0, "approach": yaw_balance(model, given(trial, model), "approach")}
+            shifts |= {"oracle": yaw_balance(model, trial, "own")}
+            shifts |= {"reversals": yaw_balance(model, trial, "reversals")}
+            rows += [scored(model, trial, helm, shift, case) for case, shift in shifts.items()]
+            print(f"{trial.name}: " + ", ".join(f"{s:.2e} ({c})" for c, s in shifts.items()))
     table = pd.DataFrame(rows)
     table.to_csv(args.out, index=False)
     shifts = table[table["case"] == "oracle"]["shift"]
     print(table.round(2).to_string(index=False))
     print(f"oracle shifts: sd {shifts.std():.2e}, range {shifts.min():.2e} to {shifts.max():.2e}")
+    held = table[table["role"] != "test"].groupby("case", sort=False)
+    print("mean over the folds:", held[[c for c in table if "heading_rmse" in c]].mean().round(2))
     print(f"-> {args.out}")
 
 

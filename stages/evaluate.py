@@ -19,7 +19,8 @@ state_mse_at_h, position_error_m, starts), position_error_test.csv (the DVC plot
 start points, and the truth's), whole_run.csv (the test log's longest run simulated whole:
 heading, yaw-rate, track and surge RMSE per method and target, evaluation/wholerun.py) and
 whole_run_paths.csv (those runs' paths, and the reference's); with evaluate.zigzag, zigzag.csv
-and zigzag_paths.csv (every test run simulated whole as a zigzag, evaluation/trialruns.py).
+and zigzag_paths.csv (every test run simulated whole as a zigzag, evaluation/trialruns.py); with
+evaluate.manoeuvres, manoeuvres.csv and manoeuvres_paths.csv (the standard manoeuvres).
 """
 
 import pandas as pd
@@ -38,7 +39,7 @@ from auvid.evaluation.score import (
     true_series,
     write_scores,
 )
-from auvid.evaluation.trialruns import zigzag_scores
+from auvid.evaluation.trialruns import manoeuvre_tables, zigzag_scores
 from auvid.evaluation.wholerun import run_path
 from auvid.models.rollout import start_rows
 from auvid.params import load_params
@@ -96,9 +97,13 @@ def main(
     runs.insert(0, run_path("truth" if truths else "recorded", along))
     tables = {}
     if params.evaluate.zigzag:  # every test run simulated whole, as the zigzag it was
-        zigzags, zigzag_paths, means = zigzag_scores(listed, prepared_dir)
+        selection = params.graybox.selection  # its balance makes every method's predictions
+        balance = "fitted" if selection is None else selection.balance
+        zigzags, zigzag_paths, means = zigzag_scores(listed, prepared_dir, balance)
         tables = {"zigzag.csv": zigzags, "zigzag_paths.csv": zigzag_paths}
         metrics = {n: metrics.get(n, {}) | means.get(n, {}) for n in {**metrics, **means}}
+    if params.evaluate.manoeuvres is not None:  # the standard manoeuvres from every model
+        tables |= manoeuvre_tables(listed, prepared_dir, params.evaluate.manoeuvres)
     args = metrics, details, rows, series, pd.concat(paths), run_rows, pd.concat(runs)
     write_scores(out_dir, *args, tables)
 

@@ -1,19 +1,20 @@
 """Validate, clean and normalise the identification and test logs.
 
 Reads params.yaml (prepare) and either RAW_DIR/{ident,test}_recorded.csv (prepare.source:
-simulated), the logs of prepare.runs by their roles (source: runs; each run cleaned on its own,
-a segment of its split), or a field log, with prepare.test_source as its test log or, without
-one, its last prepare.test_fraction held out as test (cut on the raw log, before any cleaning).
+simulated), the logs of prepare.runs by their roles (source: runs; each run read at the model's
+scale and cleaned on its own, a segment of its split), or a field log, with prepare.test_source
+as its test log or, without one, its last prepare.test_fraction held out as test (cut on the raw
+log, before any cleaning).
 A cleaned log whose positions and angles do not move as its own velocities and rates say stops
 the stage, with the channel and the likely fix (auvid.data.consistency).
 Writes OUT_DIR (data/prepared/): ident.csv, test.csv (cleaned, resampled, with a `segment`
 column), val.csv where runs have the role val, with runs runs.json (the run of each segment,
-per split), for simulated logs {ident,test}_truth.csv (the noise-free states at the same rows,
-for the scores against the truth), for a field log with
-prepare.test_truth test_truth.csv; METRICS (how the test split was made, `test_split`:
-independent, runs, second_log or tail; rows in and out, per split) and beside it details.json
-(rows and cells per cleaning reason and the kinematic misfit per channel, per split; the worst
-run's).
+per split, and each zigzag's nominal check angle, check_deg), for simulated logs
+{ident,test}_truth.csv (the noise-free states at the same rows, for the scores against the
+truth), for a field log with prepare.test_truth test_truth.csv; METRICS (how the test split
+was made, `test_split`: independent, runs, second_log or tail; rows in and out, per split) and
+beside it details.json (rows and cells per cleaning reason and the kinematic misfit per channel,
+per split; the worst run's).
 """
 
 from collections import Counter
@@ -23,11 +24,12 @@ import pandas as pd
 
 from auvid.data.cleaning import clean_log, join_runs, read_source, split_tail, truth_at
 from auvid.data.consistency import check_kinematics
-from auvid.data.logformat import read_log, write_log
+from auvid.data.logformat import nominal_check, read_log, write_log
 from auvid.data.profiles import PROFILES, declared
 from auvid.errors import AuvidError, stage_cli
 from auvid.outputs import staged_dir, write_json
 from auvid.params import Prepare, load_params
+from auvid.physics.froude import froude_scaled
 
 HEADLINE = ["test_split", "ident_rows_in", "ident_rows_out", "ident_segments"]
 HEADLINE += ["test_rows_in", "test_rows_out", "test_segments"]
@@ -63,8 +65,11 @@ def main(raw_dir: str, out_dir: str, metrics_path: str, params_path: str = "para
     with staged_dir(out_dir) as tmp:
         for name, table in tables.items():
             write_log(table, tmp / f"{name}.csv")
-        if split == "runs":  # each segment's run, by split (data/runs.py)
-            write_json(tmp / "runs.json", segments)
+        if split == "runs":  # each segment's run, by split, and the check angles (data/runs.py)
+            checks = {Path(r.path).stem: r.check_deg or nominal_check(r.path, cfg.format)
+                      for r in cfg.runs}  # fmt: skip
+            checks = {name: angle for name, angle in checks.items() if angle}
+            write_json(tmp / "runs.json", segments | {"check_deg": checks})
     absent = [c for c in PROFILES["auv6"] if c not in channels]
     write_json(Path(metrics_path).with_name("details.json"), metrics | {"absent_channels": absent})
     write_json(metrics_path, {k: metrics[k] for k in HEADLINE})
@@ -88,11 +93,12 @@ def raw_logs(raw_dir: str, cfg: Prepare) -> tuple[dict[str, dict[str, pd.DataFra
             )
         paths = {name: str(Path(raw_dir) / f"{name}_recorded.csv") for name in ("ident", "test")}
         return {n: {p: read_source(p, cfg, field=False)} for n, p in paths.items()}, "independent"
-    if cfg.source == "runs":
+    if cfg.source == "runs":  # each at the model's scale (a full-scale trial: Froude's law)
         roles = [role for role in ("ident", "val", "test") if any(r.role == role for r in cfg.runs)]
-        runs = {role: [r.path for r in cfg.runs if r.role == role] for role in roles}
+        runs = {role: [r for r in cfg.runs if r.role == role] for role in roles}
         return {
-            role: {p: read_source(p, cfg) for p in paths} for role, paths in runs.items()
+            role: {r.path: froude_scaled(read_source(r.path, cfg), 1 / r.scale) for r in listed}
+            for role, listed in runs.items()
         }, "runs"
     if cfg.test_source is not None:
         paths = {"ident": cfg.source, "test": cfg.test_source}

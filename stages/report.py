@@ -1,8 +1,8 @@
 """Render reports/REPORT.md and reports/figures/*.png in the paper's format (Sec. 4).
 
 Reads params.yaml and REPORTS_DIR: prepare/metrics.json (`test_split`: how the test split is
-named), train_baseline/ (loss.csv, details.json), search/
-(episodes.csv, losses.csv, summary.json), train_hybrid/details.json, train_graybox/
+named), train_baseline/ (loss.csv, details.json), search/ (episodes.csv, losses.csv,
+summary.json), train_hybrid/details.json, train_graybox/
 (details.json, coefficients.csv, candidates.csv: the optimizers are replayed on it here, in
 seconds), evaluate/ and compare/ (details.json, multistep.csv, series.csv, trajectories.csv,
 whole_run.csv, whole_run_paths.csv), monitor/ (checks.csv, events.csv, details.json). Writes
@@ -10,12 +10,11 @@ REPORT (Tables 4, 5 and, for a field log, 6, each beside the paper's numbers; pe
 multi-step and whole-run tables, against the recorded states and, for simulated logs, the
 truth; the run's settings) and FIGURES_DIR (Figures 7-13, the multi-step error against horizon,
 the open-loop trajectories, the whole run, the monitor's score). HPO_DIR (benchmarks/hpo/):
-spread.csv, summary.csv and repeats.csv of the exhaustive table's replay, for the section "Is
-the search worth it?", if they are there (for a field log headed as the simulated AUV's,
-without this run's configurations looked up in it).
-DETECTION_DIR (benchmarks/monitor_detection/): summary.csv and choice.json of the monitor's
-operating characteristic, if they are there. With evaluate.zigzag, evaluate/zigzag.csv and
-zigzag_paths.csv: the section "Whole runs as zigzags" and a figure per run.
+spread.csv, summary.csv and repeats.csv of the exhaustive table's replay, for "Is the search
+worth it?", if there (for a field log headed as the simulated AUV's, without this run's
+configurations looked up in it). DETECTION_DIR (benchmarks/monitor_detection/): the monitor's
+operating characteristic (summary.csv, choice.json), if there. evaluate.zigzag's and
+evaluate.manoeuvres' tables and paths: "Whole runs as zigzags", "Standard manoeuvres", figures.
 """
 
 import json
@@ -29,7 +28,7 @@ from auvid.hpo.grayboxgrid import replay_candidates
 from auvid.hpo.qlearning import Grid, agent_settings
 from auvid.outputs import staged_dir, staged_file
 from auvid.params import load_params
-from auvid.report import figures, operating, sections, splits, tables, wholerun, zigzag
+from auvid.report import figures, manoeuvres, operating, sections, splits, tables, wholerun, zigzag
 
 
 def main(
@@ -40,8 +39,7 @@ def main(
     detection_dir: str,
     params_path: str = "params.yaml",
 ) -> None:
-    params = load_params(params_path)
-    r = Path(reports_dir)
+    params, r = load_params(params_path), Path(reports_dir)
 
     def read(name: str) -> dict:
         return json.loads((r / name).read_text())
@@ -53,8 +51,7 @@ def main(
     details = read("compare/details.json") | read("evaluate/details.json")  # the tables' order
     multistep = both("multistep.csv")
     series = pd.read_csv(r / "evaluate/series.csv").merge(pd.read_csv(r / "compare/series.csv"))
-    metrics = r / "prepare/metrics.json"
-    split = splits.split_name(params, json.loads(metrics.read_text()), str(metrics))
+    split = splits.split_name(params, read("prepare/metrics.json"), str(r / "prepare/metrics.json"))
     # checked before anything is read for the text, so that a bad stretch fails first
     stretch = figures.stretch(series, params.report.stretch_s, split.short)
     baseline, monitor = read("train_baseline/details.json"), read("monitor/details.json")
@@ -82,9 +79,11 @@ def main(
         operating=characteristic,
         hpo=sections.load_hpo(hpo_dir),
     )
-    if params.evaluate.zigzag:  # every test run simulated whole as a zigzag, before the figures
-        scores, at = pd.read_csv(r / "evaluate/zigzag.csv"), lines.index("## Figures")
-        lines[at:at] = zigzag.section(params, scores, candidates, details)
+    at, scored = lines.index("## Figures"), r / "evaluate"  # a vessel's sections before it
+    if params.evaluate.manoeuvres is not None:  # the standard manoeuvres from every model
+        lines[at:at] = manoeuvres.section(params, scored / "manoeuvres.csv", details)
+    if params.evaluate.zigzag:  # every test run simulated whole as a zigzag
+        lines[at:at] = zigzag.section(params, scored / "zigzag.csv", candidates, details)
     with staged_dir(figures_dir) as folder, staged_file(report_path) as report:
         figures.draw_all(
             folder,
@@ -107,7 +106,9 @@ def main(
         )
         wholerun.run_figure(folder, both("whole_run_paths.csv"), details, split.short)
         if params.evaluate.zigzag:
-            zigzag.run_figures(folder, pd.read_csv(r / "evaluate/zigzag_paths.csv"), details)
+            zigzag.run_figures(folder, pd.read_csv(scored / "zigzag_paths.csv"), details)
+        if params.evaluate.manoeuvres is not None:
+            manoeuvres.turning_figure(folder, scored / "manoeuvres_paths.csv", details)
         report.write_text("\n".join(lines))
     print(f"report: {report_path} and {len(list(Path(figures_dir).glob('*.png')))} figures")
 

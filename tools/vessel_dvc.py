@@ -20,9 +20,11 @@ MOVED = ("data/prepared", "data/windows", "models", "reports")  # a vessel's own
 REPORT = {"cache": False, "persist": True}
 EXTRA_OUTS = {  # written only where the vessel's params ask for them
     "train_graybox": [{"models/linear.pt": {"persist": True}}],  # graybox.selection
-    "evaluate": [  # evaluate.zigzag
+    "evaluate": [  # evaluate.zigzag, evaluate.manoeuvres
         {"reports/evaluate/zigzag.csv": REPORT},
         {"reports/evaluate/zigzag_paths.csv": {"persist": True}},
+        {"reports/evaluate/manoeuvres.csv": REPORT},
+        {"reports/evaluate/manoeuvres_paths.csv": {"persist": True}},
     ],
 }
 # Outputs kept in DVC's cache, not in git, for a vessel: its runs are longer than the simulated

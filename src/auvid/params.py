@@ -1,5 +1,6 @@
 """params.yaml, validated when read: a wrong type, an out-of-range value or an unknown key stops
-the stage with a message that names the key. One model per params section, in pipeline order."""
+the stage with a message that names the key. One model per params section, in pipeline order
+(their shared parts, and the simulator's sub-sections, in schema.py)."""
 
 from pathlib import Path
 from typing import Annotated, Literal
@@ -9,16 +10,23 @@ from pydantic import BaseModel, Field, field_validator, model_validator
 from auvid.schema import (
     Ascending,
     Candidates,
+    Change,
+    DepthHold,
+    Envelope,
     Epsilon,
+    Excitation,
+    Faults,
     Grid,
     Hull,
     Hyperparameters,
     Increasing,
+    Initial,
+    Manoeuvres,
     Method,
+    Noise,
     NonNegative,
     Observer,
     Positive,
-    Rate,
     Run,
     Section,
     Table,
@@ -29,56 +37,6 @@ from auvid.schema import (
     read_params,
     tracked,
 )
-
-
-class Excitation(Section):
-    rpm: Ascending
-    rudder_deg: Ascending
-    stern_deg: Ascending
-    hold_s: Ascending
-
-
-class Initial(Section):
-    z: Positive
-    u: NonNegative
-    n: NonNegative
-
-
-class DepthHold(Section):
-    z_ref: Positive
-    depth_gain: NonNegative  # rad of stern plane per m of depth error
-    pitch_gain: NonNegative  # rad of stern plane per rad of pitch
-
-
-class Envelope(Section):
-    max_pitch_deg: Annotated[float, Field(gt=0, lt=90)]
-    min_depth_m: NonNegative
-
-
-class Noise(Section):
-    position: NonNegative
-    attitude: NonNegative
-    linear_velocity: NonNegative
-    angular_velocity: NonNegative
-
-
-class Faults(Section):
-    dropout_rate: Rate
-    spike_rate: Rate
-    spike_size: Positive
-    frozen_runs: Annotated[int, Field(ge=0)]
-    frozen_length: Annotated[int, Field(ge=2)]
-    duplicate_rate: Rate
-    out_of_order_rate: Rate
-    time_jitter_s: NonNegative
-
-
-class Change(Section):
-    samples: Annotated[int, Field(ge=50)]
-    at_s: Positive
-    thrust: Positive  # multipliers of the coefficients; 1: unchanged
-    rudder: Positive
-    mass: Positive
 
 
 class Simulate(Section):
@@ -232,6 +190,7 @@ class Search(Section):
 class Evaluate(Section):
     methods: Annotated[dict[str, Method], Field(min_length=1)]  # by name, in the tables' order
     zigzag: bool  # every test run also simulated whole as a zigzag (evaluation/zigzag.py)
+    manoeuvres: Manoeuvres | None  # the standard manoeuvres from every model (a vessel's runs)
 
 
 class Monitor(Section):

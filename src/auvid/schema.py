@@ -1,5 +1,6 @@
 """The building blocks of the params models (params.py): the strict section
-every model derives from, the constrained types its keys take, the checks they share, and the
+every model derives from, the constrained types its keys take, the checks they share, the
+sub-sections (a run, a method, the simulator's excitation, noise and faults, ...), and the
 reader that validates a file against one."""
 
 from pathlib import Path
@@ -134,6 +135,10 @@ def tracked(value: str | None) -> str | None:
 class Run(Section):  # one recorded run of a vehicle, and what it is for
     path: str  # under data/external/, which dvc.yaml tracks
     role: Literal["ident", "val", "test"]
+    check_deg: Positive | None = None  # a zigzag's nominal check angle; an HSVA trial's header
+    # gives it (Z20/5: 5)
+    scale: Positive = 1.0  # its craft's size over the model's (a full-scale trial of a tank
+    # model's ship: lambda); read at the model's scale by Froude's law (physics/froude.py)
 
     _check = field_validator("path")(tracked)
 
@@ -211,5 +216,64 @@ class WholeRuns(Section):  # a gray-box chosen on whole held-out runs (evaluatio
     sum_steps: some(Annotated[int, Field(ge=1)])  # K: each change fitted over K rows
     folds: Literal["val", "leave_one_out"]  # fitted on ident, scored on val | each ident and
     # val run left out in turn (the chosen one then fitted on them all)
-    balance: Literal["reversals", "own", "fitted"]  # the yaw balance a replay of the measured
-    # rudder is scored with (evaluation/yawbalance.py)
+    balance: Literal["fitted", "approach"]  # the yaw balance a prediction is made with: the
+    # fitted runs' | shifted to fit the run's approach (evaluation/yawbalance.py)
+
+
+class Manoeuvres(Section):  # the standard manoeuvres from each model (evaluation/manoeuvres.py)
+    length_m: Positive  # the model's length between perpendiculars
+    scale: Annotated[float, Field(ge=1)]  # lambda: the ship is this many times the model
+    turns_deg: some(float)  # turning circles: the rudder angle (+: its positive side)
+    zigzags_deg: some(Annotated[list[Positive], Field(min_length=2, max_length=2)])  # zigzags:
+    # [the rudder angle, the check angle]
+    seconds: Positive  # each manoeuvre's length at the model's scale
+
+
+class Excitation(Section):
+    rpm: Ascending
+    rudder_deg: Ascending
+    stern_deg: Ascending
+    hold_s: Ascending
+
+
+class Initial(Section):
+    z: Positive
+    u: NonNegative
+    n: NonNegative
+
+
+class DepthHold(Section):
+    z_ref: Positive
+    depth_gain: NonNegative  # rad of stern plane per m of depth error
+    pitch_gain: NonNegative  # rad of stern plane per rad of pitch
+
+
+class Envelope(Section):
+    max_pitch_deg: Annotated[float, Field(gt=0, lt=90)]
+    min_depth_m: NonNegative
+
+
+class Noise(Section):
+    position: NonNegative
+    attitude: NonNegative
+    linear_velocity: NonNegative
+    angular_velocity: NonNegative
+
+
+class Faults(Section):
+    dropout_rate: Rate
+    spike_rate: Rate
+    spike_size: Positive
+    frozen_runs: Annotated[int, Field(ge=0)]
+    frozen_length: Annotated[int, Field(ge=2)]
+    duplicate_rate: Rate
+    out_of_order_rate: Rate
+    time_jitter_s: NonNegative
+
+
+class Change(Section):
+    samples: Annotated[int, Field(ge=50)]
+    at_s: Positive
+    thrust: Positive  # multipliers of the coefficients; 1: unchanged
+    rudder: Positive
+    mass: Positive

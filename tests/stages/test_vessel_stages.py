@@ -34,11 +34,20 @@ SHIP = {  # what the ship's params file changes of the project's (tiny) params.y
             "run_offsets": [False, True],
             "sum_steps": [1, 20],
             "folds": "leave_one_out",
-            "balance": "reversals",
+            "balance": "approach",
         },
     },
     "hybrid": {"rollout_steps": 1},
-    "evaluate": {"zigzag": True},
+    "evaluate": {
+        "zigzag": True,
+        "manoeuvres": {
+            "length_m": 7.0,
+            "scale": 45.714,
+            "turns_deg": [35.0],
+            "zigzags_deg": [[10.0, 10.0]],
+            "seconds": 60.0,
+        },
+    },  # fmt: skip
     "monitor": {"source": "simulated"},  # nothing to check
 }
 METHODS = ("unoptimized", "optimized", "hybrid", "graybox", "linear")
@@ -103,26 +112,51 @@ def test_every_method_is_scored_on_the_whole_test_run_and_reported(ship_run, mon
     scores = pd.read_csv(ship_run / "reports/evaluate/zigzag.csv")
     assert set(scores["run"]) == {"HSVA_CPMC_KVLCC2_Z_15_05"}  # the val run chose: not scored
     cases = scores.groupby("method")["rudder"].apply(set)
-    balanced = {"measured, balance from the reversals", "measured, own yaw balance"}
+    balanced = {f"measured, {b} (calibrated on the scored heading)" for b in
+                ("balance from the reversals", "own yaw balance")}  # fmt: skip
     for name in METHODS:
         assert cases[name] == {"measured", "zigzag rule"} | balanced, name
     assert cases["dr"] == {"measured", "zigzag rule"}  # no dynamics for a balance to shift
     metrics = json.loads((ship_run / "reports/evaluate/metrics.json").read_text())
-    assert {"heading_rmse_deg", "heading_rmse_deg_zigzag_rule"} <= set(metrics["graybox"])
+    # the predictions only: nothing calibrated on the scored heading
+    assert set(metrics["graybox"]) >= {"heading_rmse_deg", "heading_rmse_deg_zigzag_rule"}
+    assert not any("balance" in key for key in metrics["graybox"])
+    prepared = json.loads((ship_run / "data/prepared/runs.json").read_text())
+    assert prepared["check_deg"]["HSVA_CPMC_KVLCC2_Z_15_05"] == 5.0  # from the header: Z15/5
     report = (ship_run / "reports/REPORT.md").read_text()
     assert "## Whole runs as zigzags" in report
-    assert "### Test runs, measured rudder, balance from the reversals" in report
+    assert "### Test runs, balance from the reversals (calibrated)" in report
     assert "| term | u | v | r |" in report  # the mmg library's coefficients
     figure = ship_run / "reports/figures/zigzag_HSVA_CPMC_KVLCC2_Z_15_05.png"
     assert figure.stat().st_size > 10_000
 
 
+def test_every_model_sails_the_standard_manoeuvres_at_both_scales(ship_run):
+    table = pd.read_csv(ship_run / "reports/evaluate/manoeuvres.csv")
+    assert len(table) == len(METHODS) * 2 * 2  # a turning circle and a zigzag, at two scales
+    turns = table[table["manoeuvre"] == "turning circle +35 deg"].set_index(["method", "scale"])
+    ship, model = turns.xs("ship", level="scale"), turns.xs("model", level="scale")
+    assert ship["advance_m"].to_numpy() == pytest.approx(45.714 * model["advance_m"].to_numpy())
+    assert ship["time_to_90_deg_s"].to_numpy() == pytest.approx(
+        45.714**0.5 * model["time_to_90_deg_s"].to_numpy()
+    )
+    assert ship["advance_per_length"].to_numpy() == pytest.approx(
+        model["advance_per_length"].to_numpy()
+    )  # Froude's law keeps the ship's proportions
+    assert "## Standard manoeuvres" in (ship_run / "reports/REPORT.md").read_text()
+    assert (ship_run / "reports/figures/turning_circles.png").stat().st_size > 10_000
+
+
 def test_the_graybox_is_the_best_candidate_on_whole_held_out_runs(ship_run):
     candidates = pd.read_csv(ship_run / "reports/train_graybox/candidates.csv")
     assert len(candidates) == 8  # (linear, linear+second) x run_offsets x sum_steps
-    assert candidates.loc[candidates["chosen"] == "graybox", "score"].item() == min(
-        candidates.loc[candidates["terms"] == "linear+second", "score"]
+    chosen = candidates["chosen"].fillna("").str.split("+")
+    assert candidates.loc[chosen.map(lambda c: "graybox" in c), "score"].item() == min(
+        candidates["score"]
     )
+    folds = [c for c in candidates if c.startswith("score_")]  # a score per held-out run
+    assert len(folds) == 3
+    assert candidates[folds].mean(axis=1).to_numpy() == pytest.approx(candidates["score"])
     assert (ship_run / "models/linear.pt").exists()
     details = json.loads((ship_run / "reports/train_graybox/details.json").read_text())
     assert details["candidates"] == 8

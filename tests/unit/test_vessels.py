@@ -7,15 +7,16 @@ import pytest
 import yaml
 from helpers import REPO
 
-from auvid.data.hsva import read_hsva
+from auvid.data.hsva import check_angle, read_hsva
 from auvid.data.logformat import read_log
 from auvid.data.profiles import declared
 from auvid.data.runs import Trial, trial_scaler, trial_windows
 from auvid.errors import AuvidError
 from auvid.evaluation.trialfolds import fit_graybox
-from auvid.evaluation.yawbalance import balanced_scores, yaw_balance, yaw_shifted
+from auvid.evaluation.yawbalance import balanced_scores, predicted, yaw_balance, yaw_shifted
 from auvid.evaluation.zigzag import (
     UNIT,
+    Helm,
     Trained,
     ZigzagRule,
     replay,
@@ -258,3 +259,34 @@ def test_a_zigzags_yaw_balance_is_found_from_its_rudders_reversals_alone():
     _, scores = balanced_scores(model, trial, "reversals")
     unbalanced = trial_scores(table, replay(model, trial))["heading_rmse_deg"]
     assert scores["heading_rmse_deg"] < 0.01 * unbalanced
+
+
+def test_a_prediction_reads_the_trials_inputs_and_its_approach_nothing_later():
+    """A zigzag made under the rule (check angle 5 deg, reversed 2 rows after the heading got
+    there), predicted under the measured rudder and the nominal rule with either yaw balance:
+    its states after the first execute changed beyond recognition, the predictions do not
+    change; the rule with the helm's lag reverses where the trial did."""
+    rule = ZigzagRule(20, 1.0, np.radians(15), np.radians(5), np.radians(15), 0.05, 0.0, -1.0, 2)
+    model, trial = shifted_zigzag(-2e-4, rule)
+    trial = Trial("z", "test", trial.table, check=np.radians(5))
+    helm = Helm.of([trial])
+    assert helm == Helm(-1.0, 2)
+    later = trial.table.index > 20
+    garbled = trial.table.copy()
+    garbled.loc[later, ["x", "y", "psi", "u", "v", "r"]] = 1e3
+    for balance in ("fitted", "approach"):
+        cases = predicted(model, trial, helm, balance)
+        blind = predicted(model, Trial("z", "test", garbled, check=trial.check), helm, balance)
+        for rudder, (path, _) in cases.items():
+            assert np.isfinite(path.to_numpy()).all()
+            pd.testing.assert_frame_equal(path, blind[rudder][0])
+    ruled = cases["zigzag rule"][0]
+    made = reversals(trial.table["delta_r"].to_numpy())
+    np.testing.assert_array_equal(reversals(ruled["delta_r"].to_numpy())[:4], made[:4])
+
+
+def test_the_nominal_check_angle_comes_from_an_hsva_trials_header(tmp_path):
+    assert check_angle(TRIAL) == 5.0  # Z20/5
+    other = tmp_path / "other.dat"
+    other.write_text("HSVA\nKVLCC2\nturning circle\nmotions\n0 1 2\n", encoding="cp1252")
+    assert check_angle(other) is None

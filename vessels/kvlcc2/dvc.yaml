@@ -12,6 +12,7 @@ stages:
       - stages/prepare.py
       - data/external/kvlcc2_hsva
       - src/auvid/data/cleaning.py
+      - src/auvid/data/coarse.py
       - src/auvid/data/consistency.py
       - src/auvid/data/hsva.py
       - src/auvid/data/logformat.py
@@ -19,6 +20,7 @@ stages:
       - src/auvid/errors.py
       - src/auvid/outputs.py
       - src/auvid/params.py
+      - src/auvid/physics/froude.py
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/vehicle.py
       - src/auvid/schema.py
@@ -390,6 +392,7 @@ stages:
       - src/auvid/data/windowing.py
       - src/auvid/errors.py
       - src/auvid/evaluation/limit.py
+      - src/auvid/evaluation/manoeuvres.py
       - src/auvid/evaluation/methods.py
       - src/auvid/evaluation/metrics.py
       - src/auvid/evaluation/score.py
@@ -417,6 +420,7 @@ stages:
       - src/auvid/outputs.py
       - src/auvid/params.py
       - src/auvid/physics/batch.py
+      - src/auvid/physics/froude.py
       - src/auvid/physics/kinematics.py
       - src/auvid/physics/planar.py
       - src/auvid/physics/simulation.py
@@ -458,6 +462,11 @@ stages:
           cache: false
           persist: true
       - reports/kvlcc2/evaluate/zigzag_paths.csv:
+          persist: true
+      - reports/kvlcc2/evaluate/manoeuvres.csv:
+          cache: false
+          persist: true
+      - reports/kvlcc2/evaluate/manoeuvres_paths.csv:
           persist: true
     metrics:
       - reports/kvlcc2/evaluate/metrics.json:
@@ -535,6 +544,7 @@ stages:
       - models/kvlcc2/best.pt
       - models/kvlcc2/graybox.pt
       - src/auvid/data/cleaning.py
+      - src/auvid/data/coarse.py
       - src/auvid/data/consistency.py
       - src/auvid/data/hsva.py
       - src/auvid/data/logformat.py
@@ -675,6 +685,7 @@ stages:
       - src/auvid/physics/planar.py
       - src/auvid/physics/vehicle.py
       - src/auvid/report/figures.py
+      - src/auvid/report/manoeuvres.py
       - src/auvid/report/operating.py
       - src/auvid/report/reading.py
       - src/auvid/report/sections.py

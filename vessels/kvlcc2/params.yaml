@@ -73,10 +73,9 @@ graybox:                   # the manoeuvring model from the equations of motion 
     folds: leave_one_out   # val (fitted on the ident runs, simulated over the val runs) |
                            # leave_one_out (each ident and val run simulated by the candidate
                            # fitted on the others; the chosen one then fitted on them all)
-    balance: reversals     # the yaw balance a replay of the measured rudder is scored with:
-                           # reversals (the scored run's, from its rudder log) | own (fitted on
-                           # its heading: a diagnostic) | fitted (the fitted runs' mean);
-                           # docs/vessels.md
+    balance: fitted        # the yaw balance every prediction is made with: fitted (the
+                           # fitted runs' mean) | approach (fitted on the run's approach, up
+                           # to its first execute); docs/vessels.md "Predictions"
 
 evaluate:
   methods:                 # name: family, checkpoint, title, [colour, line]
@@ -94,6 +93,12 @@ evaluate:
     ridge_structured: {family: hybrid, checkpoint: null, title: "Ridge, physics-structured",
                        style: [tab:brown, "--"]}
   zigzag: true             # every test run also simulated whole as the zigzag it was
+  manoeuvres:              # the standard manoeuvres from every model, from the runs' approach
+    length_m: 7.0          # the model's Lpp (data/external/kvlcc2_hsva/ship_data.yml)
+    scale: 45.714          # lambda: the 320 m ship (HSVA's test report)
+    turns_deg: [35, -35]   # turning circles
+    zigzags_deg: [[10, 10], [20, 20]]
+    seconds: 180           # each, at the model's scale (20 min at the ship's)
 
 monitor:
   source: simulated        # nothing to check: the trials record no change (README "Monitoring")

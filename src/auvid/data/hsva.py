@@ -8,6 +8,7 @@ rotated by the heading into surge u and sway v (the horizontal plane: a surface 
 depth, pitch, heave or pitch rate to record).
 """
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -52,3 +53,12 @@ def body_velocities(numbers: pd.DataFrame) -> pd.DataFrame:
     numbers["u"] = cos * numbers["x_dot"] + sin * numbers["y_dot"]
     numbers["v"] = -sin * numbers["x_dot"] + cos * numbers["y_dot"]
     return numbers
+
+
+def check_angle(path: str | Path) -> float | None:
+    """A zigzag trial's nominal check angle (deg) from its header's name of the manoeuvre
+    (`Z20°/5°`: 5), None where the header names none."""
+    with open(path, encoding="cp1252") as file:
+        header = [next(file, "") for _ in range(HEADER_LINES)]
+    found = re.search(r"\bZ\s*\d+(?:\.\d+)?\W*/\s*(\d+(?:\.\d+)?)", " ".join(header))
+    return float(found.group(1)) if found else None

@@ -18,8 +18,9 @@ import numpy as np
 import pandas as pd
 import pandera.pandas as pa
 
+from auvid.data.coarse import kinematic_positions, rebuilt_time
 from auvid.data.consistency import KNOT
-from auvid.data.hsva import body_velocities, read_hsva
+from auvid.data.hsva import body_velocities, check_angle, read_hsva
 from auvid.errors import AuvidError
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
 
@@ -43,9 +44,9 @@ def _plausible(*checks: pa.Check) -> pa.Column:
 
 
 _DEG = "looks like degrees; set prepare.angle_unit: deg"
-_RPS = pa.Check(  # a running propeller under 100 "rpm" is a log in rev/s
-    lambda s: bool(s.abs().max() == 0 or s.abs().quantile(0.99) >= 100),
-    error="looks like rev/s (under 100 rpm); set prepare.propeller_unit: rps",
+_RPS = pa.Check(  # under 40 "rpm" is a log in rev/s (a ship turns 50-120 rpm, a model 5-40 rps)
+    lambda s: bool(s.abs().max() == 0 or s.abs().quantile(0.99) >= 40),
+    error="looks like rev/s (under 40 rpm); set prepare.propeller_unit: rps",
 )
 PLAUSIBLE = pa.DataFrameSchema(  # limits in SI units, after the unit options are applied
     {
@@ -81,6 +82,9 @@ def read_log(
     delimiter (comma, semicolon, tab or bar) is taken from the header; `t` may be seconds,
     milliseconds (`time_unit: ms`) or timestamps (ISO 8601: seconds from the first). Only the
     declared `channels` are read; the other states and commands are 0 (not recorded).
+
+    A time column printed coarsely (it repeats while the rows come at a constant rate) is
+    rebuilt from the row index, and the positions then from the kinematics (data/coarse.py).
 
     Raises AuvidError with the file, the column or row, and the fix for: an unreadable or empty
     file, too few rows, a missing column, a non-numeric value, a time column that cannot order
@@ -125,12 +129,28 @@ def read_log(
         table["n"] *= 60.0
     if speed_unit == "kn":
         table[["u", "v", "w"]] *= KNOT
+    rebuilt = rebuilt_time(table["t"].to_numpy()) if table["t"].notna().all() else None
+    if rebuilt is not None:  # printed with too few digits: the rows' constant rate is the truth
+        print(
+            f"{path}: column 't' repeats while the rows come at a constant rate (printed "
+            f"coarsely): time rebuilt from the row index, {rebuilt[1] - rebuilt[0]:.4g} s a row; "
+            "x and y from the velocities and heading"
+        )
+        table["t"] = rebuilt
+        if {"x", "y", "psi", "u", "v"} <= set(channels):
+            table = kinematic_positions(table)
     try:
         PLAUSIBLE.validate(table, lazy=True)
     except pa.errors.SchemaErrors as exc:
         case = exc.failure_cases.iloc[0]
         raise AuvidError(f"{path}: column '{case['column']}' {case['check']}") from None
     return table
+
+
+def nominal_check(path: str | Path, log_format: str) -> float | None:
+    """A zigzag log's nominal check angle (deg) where its format records one (an HSVA trial's
+    header), else None."""
+    return check_angle(path) if log_format == "hsva" else None
 
 
 def _require_columns(path: Path, raw: pd.DataFrame, needed: tuple[str, ...]) -> None:

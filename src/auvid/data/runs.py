@@ -6,7 +6,7 @@ inside one.
 """
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
 
@@ -20,6 +20,7 @@ from auvid.errors import AuvidError
 from auvid.physics.vehicle import CONTROL_NAMES, STATE_NAMES
 
 CHANNELS = ("t", "x", "y", "psi", "u", "v", "r", "phi", "delta_r", "n")
+INPUTS = ("t", "delta_r", "n")  # what a prediction of a trial reads whole
 ALL_CHANNELS = (*STATE_NAMES, *CONTROL_NAMES)
 GAP = 10  # sampling intervals between two trials' windows: no run of windows spans both
 
@@ -29,10 +30,18 @@ class Trial:
     name: str  # the file's stem
     role: str
     table: pd.DataFrame  # CHANNELS (phi 0 where it is not logged)
+    check: float | None = None  # a zigzag's nominal check angle (rad), where the run gives it
     dt: float = field(init=False)  # the sampling interval, s
 
     def __post_init__(self):
         object.__setattr__(self, "dt", float(np.median(np.diff(self.table["t"]))))
+
+    def given(self, rows: int) -> "Trial":
+        """The trial as a prediction of it may read it: its inputs (INPUTS) whole, its states
+        in the first `rows` rows only (NaN after them)."""
+        table = self.table.copy()
+        table.loc[rows:, [c for c in CHANNELS if c not in INPUTS]] = np.nan
+        return replace(self, table=table)
 
     @cached_property
     def states(self) -> pd.DataFrame:
@@ -46,7 +55,7 @@ class Trial:
 def prepared_runs(prepared_dir: str | Path, roles: tuple[str, ...]) -> list[Trial]:
     """The runs of the splits `roles` of a prepared folder (the prepare stage's logs of
     `prepare.runs`, cleaned run by run), one Trial per segment, named by its run (runs.json),
-    its time from 0 at its first row."""
+    its time from 0 at its first row, with its nominal check angle where the run gives one."""
     folder = Path(prepared_dir)
     if not (folder / "runs.json").exists():
         raise AuvidError(
@@ -62,7 +71,9 @@ def prepared_runs(prepared_dir: str | Path, roles: tuple[str, ...]) -> list[Tria
             if names[role].count(name) > 1:  # a run that a long gap cut in two
                 name = f"{name}#{names[role][: int(segment) + 1].count(name)}"
             run = rows.assign(t=rows["t"] - rows["t"].iloc[0])[list(CHANNELS)]
-            trials.append(Trial(name, role, run.reset_index(drop=True)))
+            check = names.get("check_deg", {}).get(names[role][int(segment)])
+            check = None if check is None else float(np.radians(check))
+            trials.append(Trial(name, role, run.reset_index(drop=True), check))
     return trials
 
 

@@ -9,7 +9,9 @@ steady turning diameter (2 U / r at the end of the run), the speed loss and the 
 180 deg. Zigzag (`zigzag_figures`): each overshoot past the switching angle the rule reversed at
 and past the nominal check angle (IMO's), the time to the first execute and to each overshoot's
 peak, from the approach's start (the turning circle's times from its first simulated row);
-lengths in the units of the model's states."""
+lengths in the units of the model's states. `standard_manoeuvres` (the evaluate stage's, with
+`evaluate.manoeuvres`) runs them all for every method, from the approach of a vessel's trials, at
+the model's scale and at the ship's by Froude's law (`physics.froude`)."""
 
 from dataclasses import dataclass
 
@@ -18,6 +20,8 @@ import pandas as pd
 
 from auvid.data.runs import CHANNELS, Trial
 from auvid.evaluation.zigzag import Trained, ZigzagRule, reads, replay, reversals, zigzag_marks
+from auvid.physics.froude import froude_scaled
+from auvid.schema import Manoeuvres
 
 
 @dataclass
@@ -117,3 +121,51 @@ def zigzag_figures(path: pd.DataFrame, check: float, count: int = 2) -> dict[str
         figures[f"overshoot_{i}_past_check_deg"] = float(turn * change[peak] - np.degrees(check))
         figures[f"time_to_overshoot_{i}_s"] = float(t[peak])
     return figures
+
+
+def trials_approach(trials: list[Trial]) -> dict[str, float]:
+    """The approach a vessel's trials share: the medians of their surge speed and propeller
+    speed at the first rudder execute, of their rudder rate (`ZigzagRule.of`) and of their step."""
+    rows = [(t, int(reversals(t.table["delta_r"].to_numpy())[0])) for t in trials]
+    return {
+        "speed": float(np.median([t.table["u"].iloc[row] for t, row in rows])),
+        "n": float(np.median([t.table["n"].iloc[row] for t, row in rows])),
+        "rate": float(np.median([ZigzagRule.of(t.table).rate for t in trials])),
+        "dt": float(np.median([t.dt for t in trials])),
+    }
+
+
+def standard_manoeuvres(
+    models: dict[str, Trained | None], trials: list[Trial], cfg: Manoeuvres
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Every model's turning circles (`cfg.turns_deg`) and zigzags (`cfg.zigzags_deg`) from the
+    trials' approach (`trials_approach`), `cfg.seconds` each, at the model's scale and at the
+    ship's (x `cfg.scale`, Froude): their figures (a row per method, manoeuvre and scale;
+    lengths also per ship length, `cfg.length_m` at the model's scale) and the turning
+    circles' paths (t, x, y, psi per method, manoeuvre and scale)."""
+    at = trials_approach(trials)
+    speed, n, rate, dt = (at[k] for k in ("speed", "n", "rate", "dt"))
+    scales = {"model": 1.0, "ship": cfg.scale}
+    rows, paths = [], []
+    for method, model in models.items():
+        for angle in cfg.turns_deg:
+            turn, name = np.radians(angle), f"turning circle {angle:+g} deg"
+            path, _ = turning_circle(model, speed, n, turn, cfg.seconds, dt, rate)
+            for scale, factor in scales.items():
+                scaled, length = froude_scaled(path, factor), cfg.length_m * factor
+                marks = turning_marks(scaled)
+                marks |= {f"{k[:-2]}_per_length": v / length for k, v in marks.items()
+                          if k.endswith("_m")}  # fmt: skip
+                rows.append({"method": method, "manoeuvre": name, "scale": scale} | marks)
+                path_rows = scaled[["t", "x", "y", "psi"]].assign(method=method, manoeuvre=name)
+                paths.append(path_rows.assign(scale=scale))
+        for angle, check in cfg.zigzags_deg:
+            name, turns = f"zigzag {angle:g}/{check:g}", np.radians([angle, check])
+            path, _ = zigzag(model, speed, n, *turns, cfg.seconds, dt, rate)
+            for scale, factor in scales.items():
+                figures = zigzag_figures(froude_scaled(path, factor), turns[1])
+                rows.append({"method": method, "manoeuvre": name, "scale": scale} | figures)
+        print(f"evaluate: {method}'s standard manoeuvres simulated")
+    table = pd.DataFrame(rows)
+    table.insert(3, "approach_speed_m_s", speed * np.sqrt(table["scale"].map(scales)))
+    return table, pd.concat(paths, ignore_index=True).round(4)

@@ -11,8 +11,8 @@ import pandas as pd
 
 from auvid.data.runs import Trial, prepared_runs, trial_windows
 from auvid.data.scaling import MinMaxScaler
-from auvid.evaluation.yawbalance import balanced_scores
-from auvid.evaluation.zigzag import UNIT, simulate_both
+from auvid.evaluation.yawbalance import predicted
+from auvid.evaluation.zigzag import UNIT, Helm
 from auvid.models.graybox import GrayboxFamily
 from auvid.schema import WholeRuns
 
@@ -56,29 +56,27 @@ def fitted_on(trials: list[Trial], selection: str) -> list[Trial]:
 def fold_scores(
     trials: list[Trial], library: str, candidate: tuple, selection: str, balance: str
 ) -> dict[str, float]:
-    """A candidate's mean heading RMSE over the trials its folds score: under the measured rudder
-    with the yaw balance of the trials it was fitted on, and, unless `balance` is `fitted`, with
-    each scored trial's own balance of that kind (`own` or `reversals`, `balanced_scores`); under
-    the zigzag rule; and the track RMSE. `score`, what is minimised, is the mean of the zigzag
-    rule's and the measured rudder's with the `balance` asked for: the replayed rudder leaves a
-    nearly course-unstable ship's heading at the mercy of a yaw balance no other trial tells. A
-    diverged simulation scores inf."""
-    scores, column = [], "heading_rmse_deg" + ("" if balance == "fitted" else f"_{balance}_balance")
+    """A candidate's predictions (`yawbalance.predicted`, with the yaw balance `balance`) of
+    the trials its folds score: the mean heading RMSE under the measured rudder and under the
+    zigzag rule, the track RMSE, and `score`, what is minimised, the mean of the two heading
+    RMSEs, over them all and per scored trial (`score_<run>`). A diverged simulation scores
+    inf."""
+    scores, per_trial = [], {}
     for fitted_on, scored_on in folds(trials, selection):
         model = None, fit_graybox(fitted_on, library, *candidate)
+        helm = Helm.of(fitted_on)
         for trial in scored_on:
             with np.errstate(all="ignore"):
-                (_, replay), (_, ruled) = simulate_both(model, trial).values()
-                balanced = (
-                    replay if balance == "fitted" else balanced_scores(model, trial, balance)[1]
-                )
+                (_, replay), (_, ruled) = predicted(model, trial, helm, balance).values()
             scores.append(
                 {key: replay[key] for key in ("heading_rmse_deg", "track_rmse_m")}
-                | {column: balanced["heading_rmse_deg"]}
                 | {"heading_rmse_deg_zigzag_rule": ruled["heading_rmse_deg"]}
             )
-    means = pd.DataFrame(scores).mean().fillna(np.inf)
-    return means.to_dict() | {"score": (means[column] + means["heading_rmse_deg_zigzag_rule"]) / 2}
+            both = (replay["heading_rmse_deg"] + ruled["heading_rmse_deg"]) / 2
+            per_trial[f"score_{trial.name}"] = both if np.isfinite(both) else np.inf
+    means = pd.DataFrame(scores).fillna(np.inf).mean()  # a diverged fold: inf, not skipped
+    score = (means["heading_rmse_deg"] + means["heading_rmse_deg_zigzag_rule"]) / 2
+    return means.to_dict() | {"score": score} | per_trial
 
 
 def chosen_candidate(selection: pd.DataFrame, name: str = "graybox") -> tuple:

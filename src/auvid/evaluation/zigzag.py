@@ -7,6 +7,11 @@ replays the measured rudder has the measured reversals, and the switching angle 
 the measured heading change at it; a simulation under the zigzag rule (`ZigzagRule`, the
 manoeuvre as SIMMAN simulates it) reverses its own rudder, at its own switching angles. Overshoot
 i is how far the heading goes beyond the switching angle before the next reversal, in degrees.
+
+A prediction of a trial (`given`, docs/vessels.md "Predictions") reads its inputs whole and its
+states only up to its first rudder execute (the approach), or through the model's first window
+where that is longer: every later state is NaN in what the simulation gets, so a simulation that
+read one would show it.
 """
 
 from dataclasses import dataclass
@@ -16,6 +21,7 @@ import pandas as pd
 
 from auvid.data.runs import ALL_CHANNELS, Trial
 from auvid.data.scaling import MinMaxScaler
+from auvid.errors import AuvidError
 from auvid.evaluation.wholerun import run_errors, simulate_run
 from auvid.models.base import Family
 from auvid.models.deadreckoning import dr_predictor
@@ -54,7 +60,8 @@ class ZigzagRule:
     """The zigzag manoeuvre's rudder: at the execute row to `angle` on `side`, then reversed, at
     `rate` (rad/s), each time the heading has changed by `switch` (rad) from `psi0` in the
     direction the rudder drives it (`response`: +1 when a positive rudder turns the heading
-    positive). A fresh rule per simulation: it keeps the side it is on."""
+    positive), `lag` rows after the heading got there (the helm's delay). A fresh rule per
+    simulation: it keeps the side it is on."""
 
     execute: int
     side: float
@@ -64,32 +71,44 @@ class ZigzagRule:
     dt: float
     psi0: float
     response: float
+    lag: int = 0
+    reached: int | None = None  # the row the heading reached the switching angle, till reversed
 
     @classmethod
-    def of(cls, trial: pd.DataFrame) -> "ZigzagRule":
-        """The rule a measured zigzag followed: its execute, rudder angle, switching angle and
-        rudder rate."""
-        delta, psi = trial["delta_r"].to_numpy(), trial["psi"].to_numpy()
+    def of(
+        cls, table: pd.DataFrame, check: float | None = None, response: float | None = None
+    ) -> "ZigzagRule":
+        """The rule a zigzag followed: its execute, rudder angle and rate, and as switching angle
+        `check` (rad, the nominal check angle) with the rudder's `response` (a prediction: of
+        the heading only its value at the execute is read) or, without them, the median of the
+        measured heading changes at the reversals (the check angle plus the ship's reaction; a
+        diagnostic) and the response they show."""
+        delta, psi = table["delta_r"].to_numpy(), table["psi"].to_numpy()
         rows = reversals(delta)
         side = np.sign(delta[rows[1]]) if len(rows) > 1 else np.sign(delta[-1])
-        change = wrap_angle(psi[rows[1:]] - psi[rows[0]])
-        step, dt = np.abs(np.diff(delta)), float(np.median(np.diff(trial["t"])))
+        if check is None:
+            change = wrap_angle(psi[rows[1:]] - psi[rows[0]])
+            check, response = float(np.median(np.abs(change))), np.sign(change[0]) * side
+        step, dt = np.abs(np.diff(delta)), float(np.median(np.diff(table["t"])))
         return cls(
             execute=int(rows[0]),
             side=float(side),
             angle=float(np.median(np.abs(delta)[np.abs(delta) > 0.9 * np.abs(delta).max()])),
-            switch=float(np.median(np.abs(change))),
+            switch=float(check),
             rate=float(np.median(step[step > 0.5 * step.max()]) / dt),
             dt=dt,
             psi0=float(psi[rows[0]]),
-            response=float(np.sign(change[0]) * side),
+            response=float(response),
         )
 
     def __call__(self, row: int, psi: float, delta: float) -> float:
         if row <= self.execute:
             return delta
-        if self.response * self.side * wrap_angle(psi - self.psi0) >= self.switch:
-            self.side = -self.side
+        turned = self.response * self.side * wrap_angle(psi - self.psi0)
+        if self.reached is None and turned >= self.switch:
+            self.reached = row
+        if self.reached is not None and row >= self.reached + self.lag:
+            self.side, self.reached = -self.side, None
         target = self.side * self.angle
         return float(delta + np.clip(target - delta, -self.rate * self.dt, self.rate * self.dt))
 
@@ -170,13 +189,71 @@ def trial_scores(measured: pd.DataFrame, simulated: pd.DataFrame, own_rudder: bo
     return scores
 
 
-def simulate_both(model: Trained | None, trial: Trial) -> dict[str, tuple[pd.DataFrame, dict]]:
-    """The trial simulated by `model` (`replay`) under each of `RUDDERS`, each with its
-    `trial_scores`: the measured rudder, and a fresh `ZigzagRule` of the trial (a rule keeps the
-    side it is on)."""
-    both = {}
+@dataclass(frozen=True)
+class Helm:
+    """How a vessel's zigzags were steered, from its fitted trials: the side a positive rudder
+    turns its heading (`response`, +1 or -1) and the rows from the heading reaching the check
+    angle to the rudder's first move back (`lag`)."""
+
+    response: float
+    lag: int
+
+    @classmethod
+    def of(cls, trials: list[Trial]) -> "Helm":
+        """The sign most of `trials` show, and the median lag over their reversals (0 where no
+        trial gives a check angle)."""
+        responses, lags = [], []
+        for trial in trials:
+            rule = ZigzagRule.of(trial.table)
+            responses.append(rule.response)
+            if trial.check is not None:
+                lags += reversal_lags(trial, rule)
+        response = float(np.sign(np.median(responses)) or 1.0)
+        return cls(response, int(np.median(lags)) if lags else 0)
+
+
+def reversal_lags(trial: Trial, rule: ZigzagRule) -> list[int]:
+    """Per reversal after the execute, the rows from the measured heading reaching the trial's
+    check angle (to the side the rudder drove it) to the rudder's first move back."""
+    rows = reversals(trial.table["delta_r"].to_numpy())
+    change = wrap_angle(trial.table["psi"].to_numpy() - rule.psi0)
+    lags = []
+    for i in range(1, len(rows)):
+        turn = rule.response * rule.side * (-1.0) ** (i - 1)
+        reached = np.flatnonzero(turn * change[rows[i - 1] : rows[i] + 1] >= trial.check)
+        lags += [int(rows[i] + 1 - rows[i - 1] - reached[0])] if len(reached) else []
+    return lags
+
+
+def given(trial: Trial, model: Trained | None) -> Trial:
+    """What a prediction of `trial` by `model` may read (`Trial.given`): its states up to its
+    first rudder execute, or through the model's first window where that is longer."""
+    execute = int(reversals(trial.table["delta_r"].to_numpy())[0])
+    return trial.given(max(execute + 1, reads(model)))
+
+
+def nominal_rule(trial: Trial, helm: Helm) -> ZigzagRule:
+    """The zigzag rule of a prediction of `trial`: reversing `helm.lag` rows after the heading
+    reached its nominal check angle."""
+    if trial.check is None:
+        raise AuvidError(
+            f"{trial.name}: no nominal check angle for the zigzag rule; give the run's check_deg "
+            "in prepare.runs (an HSVA trial's header gives it: Z20/5 is 5 deg)"
+        )
+    rule = ZigzagRule.of(trial.table, trial.check, helm.response)
+    rule.lag = helm.lag
+    return rule
+
+
+def simulate_both(
+    model: Trained | None, trial: Trial, helm: Helm
+) -> dict[str, tuple[pd.DataFrame, dict]]:
+    """Predictions of the trial by `model` (`replay` of what `given` leaves of it) under each of
+    `RUDDERS`, each with its `trial_scores` against the whole trial: the measured rudder, and
+    a fresh `nominal_rule` steered as `helm` (a rule keeps the side it is on)."""
+    known, both = given(trial, model), {}
     for rudder in RUDDERS:
-        rule = ZigzagRule.of(trial.table) if rudder == "zigzag rule" else None
-        simulated = replay(model, trial, rule)
+        rule = nominal_rule(known, helm) if rudder == "zigzag rule" else None
+        simulated = replay(model, known, rule)
         both[rudder] = simulated, trial_scores(trial.table, simulated, own_rudder=rule is not None)
     return both

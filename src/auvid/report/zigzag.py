@@ -14,27 +14,25 @@ from auvid.report.figures import method_styles, save_figure
 from auvid.report.tables import markdown
 
 CASES = {  # a rudder case of the scores -> what its table shows
-    "measured": "The measured rudder replayed, with the mean yaw balance of the runs the model "
-    "was fitted on. Overshoots are measured / predicted.",
-    "zigzag rule": "The zigzag rule's rudder. Overshoots are measured / predicted.",
-    BALANCED["reversals"]: "The measured rudder replayed, each model's yaw acceleration shifted "
-    "by the constant that puts its heading at the switching angle at each of the rudder's "
-    "reversals (the run's yaw balance, from its rudder log and the zigzag rule's switching "
-    "angle: a prediction). Overshoots are measured / predicted.",
-    BALANCED["own"]: "The measured rudder replayed, each model's yaw acceleration shifted by the "
-    "constant that fits the run's own heading best (a diagnostic: found on the heading it is "
-    "scored on, it shows what the dynamics are worth apart from the run's yaw balance, which "
-    "no other run tells). Overshoots are measured / predicted.",
+    "measured": "A prediction: the measured rudder replayed, with {balance}. Overshoots are "
+    "measured / predicted.",
+    "zigzag rule": "A prediction: the zigzag rule at the run's nominal check angle (the rudder "
+    "reversed when the simulated heading has turned by it, as SIMMAN simulates a zigzag), with "
+    "{balance}. Overshoots are measured / predicted.",
+    BALANCED["reversals"]: "Calibrated on the scored heading, not a prediction: the measured "
+    "rudder replayed, each model's yaw acceleration shifted by the constant that puts its "
+    "heading at the switching angle at each of the rudder's reversals, the switching angle the "
+    "median of the measured heading changes there. Overshoots are measured / predicted.",
+    BALANCED["own"]: "Calibrated on the scored heading, not a prediction: the measured rudder "
+    "replayed, each model's yaw acceleration shifted by the constant that fits the run's own "
+    "heading best (what the dynamics are worth apart from the run's yaw balance, which no other "
+    "run tells). Overshoots are measured / predicted.",
 }
-PANELS = {  # the rudder cases a run's figure draws -> their titles
-    "measured": "measured rudder, mean balance",
-    BALANCED["reversals"]: "measured rudder, balance from the reversals",
-    "zigzag rule": "zigzag rule",
-}
-BALANCES = {  # graybox.balance -> the replay the selection scores
-    "reversals": "each run's yaw balance from its rudder's reversals",
-    "own": "each run's own yaw balance",
-    "fitted": "the mean intercept of the runs the candidate was fitted on",
+PREDICTIONS = {"measured": "measured rudder", "zigzag rule": "zigzag rule"}  # -> titles
+PANELS = PREDICTIONS | {BALANCED["reversals"]: "balance from the reversals (calibrated)"}
+BALANCES = {  # graybox.selection.balance -> the yaw balance of the predictions
+    "fitted": "the mean yaw balance of the runs the model was fitted on",
+    "approach": "the yaw balance fitted on the run's approach (up to its first rudder execute)",
 }
 
 
@@ -106,32 +104,28 @@ def common_prefix(names: list[str]) -> str:
     return prefix[: prefix.rfind("_") + 1]
 
 
-def selection_table(selection: pd.DataFrame, balance: str) -> str:
-    """Every gray-box candidate with its mean scores on the runs it was not fitted on: the
-    measured rudder replayed with the mean intercept and, unless `balance` is `fitted`, with
-    each run's yaw balance of that kind, and the zigzag rule."""
-    balanced = f"heading_rmse_deg_{balance}_balance"
-    rmse = {"heading RMSE (deg), measured rudder": selection["heading_rmse_deg"]}
-    if balance != "fitted":
-        rmse[BALANCED[balance].removeprefix("measured, ")] = selection[balanced]
-    rmse["zigzag rule"] = selection["heading_rmse_deg_zigzag_rule"]
-    return markdown(
-        pd.DataFrame(
-            {
-                "terms": selection["terms"],
-                "ridge penalty": selection["ridge_alpha"].map("{:g}".format),
-                "intercept per run": selection["run_offsets"].map({True: "yes", False: "no"}),
-                "K": selection["sum_steps"],
-            }
-            | {name: column.map("{:.2f}".format) for name, column in rmse.items()}
-            | {
-                "score (deg)": selection["score"].map("{:.2f}".format),
-                "track RMSE (m)": selection["track_rmse_m"].map("{:.2f}".format),
-                "fit (s)": selection["fit_seconds"].map("{:.3f}".format),
-                "chosen as": selection["chosen"].fillna(""),
-            }
-        )
+def selection_table(selection: pd.DataFrame, prefix: str) -> str:
+    """Every gray-box candidate with its mean scores on the runs it was not fitted on (under the
+    measured rudder and the zigzag rule), its score and each scored run's (`score_<run>`)."""
+    folds = [c for c in selection.columns if c.startswith("score_")]
+    table = pd.DataFrame(
+        {
+            "terms": selection["terms"],
+            "ridge penalty": selection["ridge_alpha"].map("{:g}".format),
+            "intercept per run": selection["run_offsets"].map({True: "yes", False: "no"}),
+            "K": selection["sum_steps"],
+            "heading RMSE (deg), measured rudder": selection["heading_rmse_deg"],
+            "zigzag rule": selection["heading_rmse_deg_zigzag_rule"],
+            "score (deg)": selection["score"],
+        }
+        | {c.removeprefix("score_").removeprefix(prefix): selection[c] for c in folds}
+        | {
+            "track RMSE (m)": selection["track_rmse_m"],
+            "fit (s)": selection["fit_seconds"].map("{:.3f}".format),
+            "chosen as": selection["chosen"].fillna(""),
+        }
     )
+    return markdown(table.map(lambda v: f"{v:.2f}" if isinstance(v, float) else v))
 
 
 def marks(row: pd.Series, i: int) -> str:
@@ -146,50 +140,60 @@ def run_figures(folder: Path, paths: pd.DataFrame, details: dict[str, dict]) -> 
 
 
 def section(
-    params, scores: pd.DataFrame, candidates: pd.DataFrame, details: dict[str, dict]
+    params, scores_csv: Path, candidates: pd.DataFrame, details: dict[str, dict]
 ) -> list[str]:
-    """The section's lines: `scores` (zigzag.csv), the gray-box's `candidates` (with
+    """The section's lines: the scores (zigzag.csv), the gray-box's `candidates` (with
     graybox.selection), each method's title and configuration from `details`."""
+    scores = pd.read_csv(scores_csv)
     configurations = {n: d["configuration"] for n, d in details.items()}
     runs = {role: [Path(r.path).stem for r in params.prepare.runs if r.role == role] for role in
             ("ident", "val", "test")}  # fmt: skip
     prefix = common_prefix([name for names in runs.values() for name in names])
     means = scores.groupby(["rudder", "method"])["heading_rmse_deg"].mean()
-    best = {rudder: details[means[rudder].idxmin()]["title"] for rudder in PANELS}
+    best = {rudder: details[means[rudder].idxmin()]["title"] for rudder in PREDICTIONS}
     selection = params.graybox.selection
+    balance = BALANCES["fitted" if selection is None else selection.balance]
     lines = [
         "## Whole runs as zigzags",
         "",
         f"Identified on {', '.join(runs['ident'])}, the networks' epochs chosen on "
         f"{', '.join(runs['val'])}; reported on {', '.join(runs['test'])}. Each test run is "
-        "simulated open-loop over its whole length from its first state with the measured "
-        "propeller: with the measured rudder replayed, with the mean yaw balance of the runs "
-        "the model was fitted on and with the run's own from its rudder's reversals, under "
-        "the zigzag rule the run followed (the rudder reversed when the simulated heading "
-        "reaches the switching angle, as SIMMAN simulates a zigzag) and, as a diagnostic, with "
-        "the measured rudder and the yaw balance fitted on the run's heading "
+        "predicted open-loop over its whole length from its first state with the measured "
+        "propeller, from its inputs and its approach (its states up to the first rudder "
+        "execute, or through a network's first window where that is longer) and nothing later "
+        "of its states: with the measured rudder replayed and under the zigzag rule at the "
+        f"run's nominal check angle, both with {balance}. Two diagnostics, calibrated on the "
+        "scored heading and so not predictions, replay the measured rudder with the run's yaw "
+        "balance from its rudder's reversals and with the one fitted on its heading "
         "(evaluation/trialruns.py).",
         "",
-        "Lowest mean heading RMSE on the test runs: "
-        + "; ".join(f"{PANELS[rudder]}, **{title}**" for rudder, title in best.items())
+        "Lowest mean heading RMSE of the predictions on the test runs: "
+        + "; ".join(f"{PREDICTIONS[rudder]}, **{title}**" for rudder, title in best.items())
         + ". "
         + " ".join(f"{details[n]['title']}: {label}." for n, label in configurations.items()),
         "",
     ]
-    for rudder, name in (PANELS | {BALANCED["own"]: "measured rudder, own balance"}).items():
+    for rudder, name in (PANELS | {BALANCED["own"]: "own balance (calibrated)"}).items():
         table = scores_table(scores[scores["rudder"] == rudder], details, prefix)
-        lines += [f"### Test runs, {name}", "", CASES[rudder], "", table, ""]
+        lines += [
+            f"### Test runs, {name}",
+            "",
+            CASES[rudder].format(balance=balance),
+            "",
+            table,
+            "",
+        ]
     if selection is not None:
         lines += [
             "### The gray-box's candidates, scored on runs they were not fitted on",
             "",
-            "Mean heading RMSE (deg) over the runs each was scored on "
+            "Mean heading RMSE (deg) of the predictions of the runs each was scored on "
             + ("(the val runs)" if selection.folds == "val" else "(each ident and val run left "
                "out in turn, the chosen one then fitted on them all)")
-            + ". The score, the lowest kept, is the mean of the zigzag rule's and the measured "
-            "rudder's, this one with " + BALANCES[selection.balance] + ".",
+            + f", with {BALANCES[selection.balance]}. The score, the lowest kept, is the mean of "
+            "the zigzag rule's and the measured rudder's, beside it each scored run's.",
             "",
-            selection_table(candidates, selection.balance),
+            selection_table(candidates, prefix),
             "",
         ]  # fmt: skip
     figures = [f"![{n}](figures/zigzag_{n}.png)" for n in dict.fromkeys(scores["run"])]
