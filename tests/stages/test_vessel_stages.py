@@ -14,6 +14,7 @@ from helpers import REPO, snapshot, work_in, write_params
 from mlflow import MlflowClient
 from stage_scripts import STAGE_ARGS
 
+from auvid.data.runs import prepared_runs
 from auvid.errors import run_stage
 from auvid.tracking import experiment_id, tracking_uri
 
@@ -179,6 +180,32 @@ def test_a_further_run_needs_only_its_line_in_the_runs(ship):
     run_stages("prepare", "window", "evaluate")
     scores = pd.read_csv(ship / "reports/evaluate/zigzag.csv")
     assert set(scores["run"]) == {"HSVA_CPMC_KVLCC2_Z_15_05", "HSVA_CPMC_KVLCC2_Z_20_10_S"}
+
+
+def full_scale_copy(name: str, folder, scale: float) -> str:
+    """A short copy of a trial as the ship would log it, `scale` times the model (Froude)."""
+    source = folder / f"HSVA_CPMC_KVLCC2_{name}.dat"
+    lines = source.read_bytes().splitlines(keepends=True)
+    powers = [0.5, 1, 1, 0, 0.5, 0.5, -0.5, 0, 0, -0.5, 0, 0]  # t x y psi x_dot y_dot r phi d n
+    rows = [
+        " ".join(f"{float(v) * scale**p:.9f}" for v, p in zip(line.split(), powers, strict=True))
+        for line in lines[4:]
+    ]
+    target = folder / f"full_scale_{name}.dat"
+    target.write_bytes(b"".join(lines[:4]) + "\n".join(rows).encode() + b"\n")
+    return f"data/external/ship/{target.name}"
+
+
+def test_a_full_scale_trial_is_read_at_the_models_scale(ship):
+    raw = yaml.safe_load((ship / "ship.yaml").read_text())
+    full = full_scale_copy("Z_15_05", ship / "data/external/ship", 45.714)
+    raw["prepare"]["runs"].append({"path": full, "role": "test", "scale": 45.714})
+    (ship / "ship.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
+    run_stages("prepare")
+    runs = prepared_runs(ship / "data/prepared", ("test",))
+    model, ship_run = (r.table for r in runs)
+    assert runs[1].check == runs[0].check  # the header's check angle
+    pd.testing.assert_frame_equal(model, ship_run, atol=1e-6, rtol=1e-6)
 
 
 def test_bad_params_stop_the_stages_and_change_nothing(ship, capsys):

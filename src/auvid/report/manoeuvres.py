@@ -29,7 +29,7 @@ def figures_table(table: pd.DataFrame, columns: dict[str, str], details: dict) -
     shown = rows[["method", "manoeuvre"]].rename(columns=str.capitalize)
     for title, column in columns.items():
         values = rows[column] * (100 if column == "speed_loss" else 1)
-        shown[title] = values.map("{:.2f}".format)
+        shown[title] = values.map(lambda v: "" if pd.isna(v) else f"{v:.2f}")  # NaN: not reached
     return markdown(shown)
 
 
@@ -68,13 +68,16 @@ def turning_figure(folder: Path, paths_csv: Path, details: dict[str, dict]) -> N
     def draw(fig):
         for i, (scale, rows) in enumerate(paths.groupby("scale", sort=False)):
             axes = fig.add_subplot(1, 2, i + 1)
+            # the median method's reach, widened: a model that runs away leaves the axes
+            reach = rows[["x", "y"]].abs().groupby(rows["method"]).max().max(axis=1)
+            limit = 1.5 * float(reach.median())
             for (method, _), track in rows.groupby(["method", "manoeuvre"], sort=False):
                 colour, line = styles[method]
                 axes.plot(track["y"], track["x"], color=colour, linestyle=line, linewidth=1.0)
             for method in dict.fromkeys(rows["method"]):
                 axes.plot([], [], color=styles[method][0], label=details[method]["title"])
             axes.set(xlabel="y (m)", ylabel="x (m)", title=f"turning circles, {scale} scale")
-            axes.set_aspect("equal", adjustable="datalim")
+            axes.set(xlim=(-limit, limit), ylim=(-limit, limit), aspect="equal")
         fig.axes[0].legend(fontsize=7)
 
     save_figure(folder / "turning_circles.png", draw, size=(11.0, 5.0))
