@@ -1,7 +1,7 @@
 """How much of the gray-box's whole-trial heading error under the measured rudder is the trial's own
 yaw balance, and which balance a prediction should take: each trial predicted with the intercept
 it gets (`mean`: the mean of the trials it was fitted on) and with the one fitted on its approach
-(`approach`, `yaw_balance(..., "approach")` on what a prediction knows), both predictions; and
+(`approach`, `yaw_balance(..., "approach")`: on what a prediction may read), both predictions; and
 simulated with the constant yaw intercept that fits its own measured heading best (`oracle`) and
 with the one found from its rudder's reversals (`reversals`), both calibrated on the scored
 heading, so diagnostics, not methods. The rule is the nominal one (`zigzag.nominal_rule`).
@@ -25,7 +25,7 @@ import pandas as pd
 from auvid.data.runs import Trial, prepared_runs
 from auvid.evaluation.trialfolds import chosen_candidate, fit_graybox, folds
 from auvid.evaluation.yawbalance import yaw_balance, yaw_shifted
-from auvid.evaluation.zigzag import Helm, Trained, given, simulate_both
+from auvid.evaluation.zigzag import Helm, Trained, simulate_both
 from auvid.params import load_params
 
 MARKS = ["measured_overshoot_1_deg", "measured_overshoot_2_deg"]
@@ -54,7 +54,7 @@ def main() -> None:
     for fitted_on, scored_on in folds(trials, "leave_one_out") + [(pool, test)]:
         model, helm = (None, fit_graybox(fitted_on, library, *settings)), Helm.of(fitted_on)
         for trial in scored_on:
-            shifts = {"mean": 0.0, "approach": yaw_balance(model, given(trial, model), "approach")}
+            shifts = {"mean": 0.0, "approach": yaw_balance(model, trial, "approach")}
             shifts |= {"oracle": yaw_balance(model, trial, "own")}
             shifts |= {"reversals": yaw_balance(model, trial, "reversals")}
             rows += [scored(model, trial, helm, shift, case) for case, shift in shifts.items()]

@@ -108,11 +108,13 @@ def yaw_balance(model: Trained, trial: Trial, balance: str) -> float:
     `ERRORS[balance]` of the trial: the best of a grid of GRID shifts, replayed as one batch,
     then of a grid around it over the two cells beside it, ROUNDS times (to 1.5e-8 rad/s^2);
     a grid also finds the balance of a replay that diverges without it (a diverged replay's
-    errors count as 10 rad). `approach` fits the rows whose heading is known (a prediction's
-    trial, `given`). 0 where there is nothing to fit (a trial without a reversal after its
-    execute, an approach of one row)."""
-    history = reads(model)
-    steps = int(trial.table["psi"].notna().sum()) - history if balance == "approach" else None
+    errors count as 10 rad). `approach` fits the rows a prediction may read (`given`). 0 where
+    there is nothing to fit (a trial without a reversal after its execute, an approach the
+    model's first window covers)."""
+    history, steps = reads(model), None
+    if balance == "approach":  # a prediction: the rows of the approach it may read
+        trial = given(trial, model)
+        steps = int(trial.table["psi"].notna().sum()) - history
     if (balance == "reversals" and not len(switch_rows(trial, history))) or steps == 0:
         return 0.0
     low, high = -LIMIT, LIMIT
@@ -134,7 +136,7 @@ def predicted(
     from its approach (found on `given`). Each case's scores with the shift, `yaw_shift`."""
     shift = 0.0
     if balance == "approach" and model is not None:
-        shift = yaw_balance(model, given(trial, model), "approach")
+        shift = yaw_balance(model, trial, "approach")
         model = yaw_shifted(model, shift)
     both = simulate_both(model, trial, helm)
     return {
