@@ -285,6 +285,12 @@ def test_a_prediction_reads_the_trials_inputs_and_its_approach_nothing_later():
     np.testing.assert_array_equal(reversals(ruled["delta_r"].to_numpy())[:4], made[:4])
 
 
+def test_a_zigzag_rule_without_a_check_angle_says_where_to_give_it():
+    model, trial = shifted_zigzag(0.0)  # no check angle: not from a header, not in the params
+    with pytest.raises(AuvidError, match="check_deg in prepare.runs"):
+        predicted(model, trial, Helm(-1.0, 2))
+
+
 def test_the_nominal_check_angle_comes_from_an_hsva_trials_header(tmp_path):
     assert check_angle(TRIAL) == 5.0  # Z20/5
     other = tmp_path / "other.dat"
