@@ -11,6 +11,7 @@ import pandas as pd
 
 from auvid.evaluation.yawbalance import CASES as BALANCED
 from auvid.report.figures import method_styles, save_figure
+from auvid.report.splits import runs_of
 from auvid.report.tables import markdown
 
 CASES = {  # a rudder case of the scores -> what its table shows
@@ -146,9 +147,8 @@ def section(
     graybox.selection), each method's title and configuration from `details`."""
     scores = pd.read_csv(scores_csv)
     configurations = {n: d["configuration"] for n, d in details.items()}
-    runs = {role: [Path(r.path).stem for r in params.prepare.runs if r.role == role] for role in
-            ("ident", "val", "test")}  # fmt: skip
-    prefix = common_prefix([name for names in runs.values() for name in names])
+    runs = {role: runs_of(params.prepare, role) for role in ("ident", "val", "test")}
+    prefix = common_prefix([Path(r.path).stem for r in params.prepare.runs])
     means = scores.groupby(["rudder", "method"])["heading_rmse_deg"].mean()
     best = {rudder: details[means[rudder].idxmin()]["title"] for rudder in PREDICTIONS}
     selection = params.graybox.selection
@@ -156,8 +156,13 @@ def section(
     lines = [
         "## Whole runs as zigzags",
         "",
-        f"Identified on {', '.join(runs['ident'])}, the networks' epochs chosen on "
-        f"{', '.join(runs['val'])}; reported on {', '.join(runs['test'])}. Each test run is "
+        f"The networks identified on {runs['ident']}, their epochs chosen on {runs['val']}; "
+        + (
+            "the gray-box fitted on the ident runs"
+            if selection is None or selection.folds == "val"
+            else "the gray-box and the linear model fitted on the ident and val runs"
+        )
+        + f"; reported on {runs['test']}. Each test run is "
         "predicted open-loop over its whole length from its first state with the measured "
         "propeller, from its inputs and its approach (its states up to the first rudder "
         "execute, or through a network's first window where that is longer) and nothing later "
